@@ -1,0 +1,242 @@
+//! `sph`: run, check and render SPH scenes.
+//!
+//! Exit codes: 0 success, 2 bad scene or arguments, 3 the run went unstable (frames so far are
+//! kept), 1 any other failure (e.g. output not writable).
+
+use clap::{Parser, Subcommand};
+use indicatif::{ProgressBar, ProgressStyle};
+use sph_core::render::{self, Field};
+use sph_core::{Error, Kind, Output, Simulation};
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Instant;
+
+/// Weakly compressible SPH after Monaghan: run TOML scenes, check them, and render their output.
+#[derive(Parser)]
+#[command(name = "sph", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run a scene and write particles.h5, particles.xdmf, diagnostics.csv, probes.csv and run.json.
+    Run {
+        /// Scene file (TOML; see docs/scenes.md).
+        scene: PathBuf,
+        /// Output directory [default: out/<scene file stem>].
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Override a scene key, e.g. --set simulation.end_time=0.5 or --set fluid[0].viscosity=1e-6.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+        /// Worker threads [default: all cores].
+        #[arg(long)]
+        threads: Option<usize>,
+        /// No progress output.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Build a scene and print particle counts, h, c0, the first dt and the enabled physics; do not run.
+    Check {
+        /// Scene file.
+        scene: PathBuf,
+        /// Override a scene key (as for `run`).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+    },
+    /// Write PNG pictures of a run's particles coloured by a field, with a colour bar.
+    Render {
+        /// Output directory of a run (holds particles.h5).
+        outdir: PathBuf,
+        /// Frame index to draw [default: the last frame].
+        #[arg(long, conflicts_with = "all")]
+        frame: Option<usize>,
+        /// Draw every frame.
+        #[arg(long)]
+        all: bool,
+        /// Colour by: speed, pressure, density or material.
+        #[arg(long, default_value = "speed")]
+        field: String,
+        /// Picture width in pixels.
+        #[arg(long, default_value_t = 1000)]
+        width: usize,
+    },
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match cli.command {
+        Command::Run { scene, out, set, threads, quiet } => run(&scene, out, &set, threads, quiet),
+        Command::Check { scene, set } => check(&scene, &set),
+        Command::Render { outdir, frame, all, field, width } => render_cmd(&outdir, frame, all, &field, width),
+    }
+}
+
+fn load(scene: &Path, set: &[String]) -> Result<Simulation, ExitCode> {
+    Simulation::from_toml_file(scene, set).map_err(|e| {
+        eprintln!("error: {e}");
+        ExitCode::from(2)
+    })
+}
+
+fn check(scene: &Path, set: &[String]) -> ExitCode {
+    let sim = match load(scene, set) {
+        Ok(s) => s,
+        Err(c) => return c,
+    };
+    println!("scene: {}", scene.display());
+    println!("dimension: {}", sim.dimension());
+    println!(
+        "particles: {} ({} fluid, {} boundary force, {} wall)",
+        sim.n_particles(),
+        sim.count(Kind::Fluid),
+        sim.count(Kind::Boundary),
+        sim.count(Kind::Wall)
+    );
+    sph_core::with_world!(&sim.world, |w| {
+        let p = &w.physics;
+        println!("h: {:.6e} m (dx {:.6e} m, h/dx {})", p.h, sim.scene.simulation.dx, sim.scene.simulation.h_over_dx);
+        for m in &p.materials {
+            println!("fluid {}: rho0 {} kg/m3, c0 {:.4} m/s, nu {:e} m2/s", m.name, m.eos.rho0, m.eos.c0, m.nu);
+        }
+        let (dt, limit) = w.next_dt();
+        println!("first dt: {dt:.6e} s ({limit:?} limit)");
+        println!("end time: {} s, output every {} s", sim.end_time(), sim.output_interval);
+        println!("physics:");
+        print!("{p}");
+    });
+    ExitCode::SUCCESS
+}
+
+fn run(scene: &Path, out: Option<PathBuf>, set: &[String], threads: Option<usize>, quiet: bool) -> ExitCode {
+    if let Some(t) = threads {
+        if t == 0 || rayon::ThreadPoolBuilder::new().num_threads(t).build_global().is_err() {
+            eprintln!("error: --threads must be a positive number");
+            return ExitCode::from(2);
+        }
+    }
+    let mut sim = match load(scene, set) {
+        Ok(s) => s,
+        Err(c) => return c,
+    };
+    let stem = scene.file_stem().map(|s| s.to_string_lossy().to_string()).unwrap_or_else(|| "run".into());
+    let dir = out.unwrap_or_else(|| PathBuf::from("out").join(stem));
+    let mut output = match Output::create(&dir, &sim) {
+        Ok(o) => o,
+        Err(e) => {
+            eprintln!("error: cannot create output in {}: {e}", dir.display());
+            return ExitCode::from(1);
+        }
+    };
+    let n = sim.n_particles();
+    let end = sim.end_time();
+    if !quiet {
+        eprintln!("running {} ({} particles, {} fluid) to t = {end} s → {}", scene.display(), n, sim.count(Kind::Fluid), dir.display());
+    }
+    let tty = std::io::stderr().is_terminal() && !quiet;
+    let bar = tty.then(|| {
+        let b = ProgressBar::new(1000);
+        b.set_style(
+            ProgressStyle::with_template("{bar:40} t = {msg} [{elapsed_precise} < {eta_precise}]").expect("template"),
+        );
+        b
+    });
+    let start = Instant::now();
+    let mut last_line = Instant::now();
+    let steps0 = sim.steps();
+    let mut on_step = |p: &sph_core::Progress| {
+        let wall = start.elapsed().as_secs_f64().max(1e-9);
+        let rate = (p.steps - steps0) as f64 * p.particles as f64 / wall;
+        if let Some(b) = &bar {
+            b.set_position((1000.0 * p.time / p.end_time).min(1000.0) as u64);
+            b.set_message(format!("{:.4} s, step {}, dt {:.2e} s, {:.2} M particle-steps/s", p.time, p.steps, p.dt, rate / 1e6));
+        } else if !quiet && last_line.elapsed().as_secs_f64() > 5.0 {
+            last_line = Instant::now();
+            let eta = wall * (p.end_time - p.time) / p.time.max(1e-12);
+            eprintln!("t = {:.4} s / {} s, step {}, dt {:.2e} s, {:.2} M particle-steps/s, ETA {:.0} s", p.time, p.end_time, p.steps, p.dt, rate / 1e6, eta);
+        }
+        true
+    };
+    let result = sim.run(None, Some(&mut output), &mut on_step);
+    if let Some(b) = &bar {
+        b.finish_and_clear();
+    }
+    match result {
+        Ok(s) => {
+            if !quiet {
+                eprintln!(
+                    "done: {} steps, t = {:.4} s, {:.1} s wall, {:.2} M particle-steps/s, {} frames in {}",
+                    s.steps,
+                    s.time,
+                    s.wall_seconds,
+                    s.particle_steps_per_second / 1e6,
+                    s.frames,
+                    dir.display()
+                );
+            }
+            ExitCode::SUCCESS
+        }
+        Err(Error::Unstable(e)) => {
+            eprintln!("error: {e}\n{} frames written so far are kept in {}", output.frames(), dir.display());
+            ExitCode::from(3)
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(1)
+        }
+    }
+}
+
+fn render_cmd(outdir: &Path, frame: Option<usize>, all: bool, field: &str, width: usize) -> ExitCode {
+    let field: Field = match field.parse() {
+        Ok(f) => f,
+        Err(e) => {
+            eprintln!("error: --field: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let reader = match sph_core::io::read_output(outdir) {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    if reader.is_empty() {
+        eprintln!("error: {} holds no frame", outdir.display());
+        return ExitCode::from(2);
+    }
+    let frames: Vec<usize> = if all {
+        (0..reader.len()).collect()
+    } else {
+        let i = frame.unwrap_or(reader.len() - 1);
+        if i >= reader.len() {
+            eprintln!("error: --frame {i}: the run has frames 0..{}", reader.len() - 1);
+            return ExitCode::from(2);
+        }
+        vec![i]
+    };
+    for i in frames {
+        let path = outdir.join(format!("{}_{:06}.png", field_name(field), i));
+        match reader.frame(i).and_then(|f| render::render(&f, field, &path, width)) {
+            Ok(()) => println!("{}", path.display()),
+            Err(e) => {
+                eprintln!("error: frame {i}: {e}");
+                return ExitCode::from(1);
+            }
+        }
+    }
+    ExitCode::SUCCESS
+}
+
+fn field_name(f: Field) -> &'static str {
+    match f {
+        Field::Speed => "speed",
+        Field::Pressure => "pressure",
+        Field::Density => "density",
+        Field::Material => "material",
+    }
+}

@@ -1,0 +1,26 @@
+//! Density diffusion ("δ-SPH") added to the continuity equation.
+//!
+//! Molteni & Colagrossi 2009 (CPC 180, 861): dρ_a/dt += δ h c₀ Σ_b (m_b/ρ_b) ψ_ab·∇_a W_ab,
+//! ψ_ab = 2(ρ_a - ρ_b) r_ab/(r² + 0.01h²), a Laplacian of density that damps acoustic noise.
+//! Fourtakas et al. 2019 (Comput. Fluids 190, 346) subtract the hydrostatic part of ρ_a - ρ_b so that
+//! still water under gravity gets no spurious flux: ρ_ab^H = ρ₀[(1 + ρ₀ g·r_ba... /B)^(1/γ) - 1].
+
+use serde::{Deserialize, Serialize};
+
+/// Density-diffusion model (`simulation.density_diffusion.model`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DiffusionModel {
+    /// Molteni & Colagrossi 2009.
+    Molteni2009,
+    /// Molteni & Colagrossi with the hydrostatic correction of Fourtakas et al. 2019.
+    Fourtakas2019,
+}
+
+/// One neighbour's diffusive density rate, before the factor δ h c₀.
+///
+/// `drho_ab` is ρ_a - ρ_b (minus its hydrostatic part when corrected); `fac` is (dW/dr)/r.
+#[inline(always)]
+pub fn molteni(m_b: f64, rho_b: f64, drho_ab: f64, fac: f64, r2: f64, h: f64) -> f64 {
+    2.0 * (m_b / rho_b) * drho_ab * fac * r2 / (r2 + 0.01 * h * h)
+}

@@ -1,0 +1,119 @@
+//! The force evaluation: one gather pass over each particle's neighbours that sums every enabled
+//! pair term (continuity, pressure, viscosity, density diffusion, boundary force).
+//!
+//! Each destination particle writes only its own acceleration and density rate, so the pass is
+//! parallel over particles with no locks, and pair forces are antisymmetric by construction.
+
+use crate::boundary::force_particles::boundary_force;
+use crate::dim::Dim;
+use crate::equations::{continuity::continuity, density_diffusion, momentum::pressure_factor, viscosity};
+use crate::grid::{Grid, Periodic};
+use crate::kernel::Kernel;
+use crate::particles::{Kind, Particles};
+use crate::physics::Physics;
+use rayon::prelude::*;
+
+/// Per-material constants copied into a flat table for the hot loop.
+#[derive(Clone, Copy, Debug, Default)]
+struct Mat {
+    nu: f64,
+    c0: f64,
+    rho0: f64,
+}
+
+/// Evaluate pressure from the EOS, then accelerations `a` and density rates `drho` for all fluid
+/// and wall particles (boundary force particles get zero).
+pub fn evaluate<D: Dim, K: Kernel>(k: K, ps: &mut Particles<D>, grid: &Grid, per: &Periodic<D>, phys: &Physics<D>) {
+    // Equation of state.
+    {
+        let mats = &phys.materials;
+        let (p, rho, kind, material) = (&mut ps.p, &ps.rho, &ps.kind, &ps.material);
+        p.par_iter_mut().enumerate().with_min_len(1024).for_each(|(i, p)| {
+            *p = match kind[i] {
+                Kind::Boundary => 0.0,
+                _ => mats[material[i] as usize].eos.pressure(rho[i]),
+            };
+        });
+    }
+    let mats: Vec<Mat> =
+        phys.materials.iter().map(|m| Mat { nu: m.nu, c0: m.eos.c0, rho0: m.eos.rho0 }).collect();
+    let strength: Vec<f64> = phys.boundary_groups.iter().map(|g| g.strength).collect();
+    let h = phys.h;
+    let inv_h = 1.0 / h;
+    let s2 = k.support() * k.support();
+    let eps2 = 1e-12 * h * h;
+    let k_dim = 2.0 * (D::N as f64 + 2.0);
+    let visc = phys.viscosity;
+    let art = phys.artificial_viscosity;
+    let diff = phys.density_diffusion;
+    let hydro = match (diff, phys.gravity) {
+        (Some(d), Some(g)) if d.model == density_diffusion::DiffusionModel::Fourtakas2019 => Some(g),
+        _ => None,
+    };
+    let gravity = phys.gravity.unwrap_or_default();
+
+    let Particles { x, v, rho, p, m, kind, material, a, drho, .. } = ps;
+    let (x, v, rho, p, m, kind, material) = (&*x, &*v, &*rho, &*p, &*m, &*kind, &*material);
+    a.par_iter_mut().zip(drho.par_iter_mut()).enumerate().with_min_len(256).for_each(|(i, (ai, di))| {
+        let kind_i = kind[i];
+        if kind_i == Kind::Boundary {
+            *ai = D::Vector::default();
+            *di = 0.0;
+            return;
+        }
+        let fluid_i = kind_i == Kind::Fluid;
+        let (xi, vi, rhoi, mi) = (x[i], v[i], rho[i], m[i]);
+        let mat_i = mats[material[i] as usize];
+        let pr_i = p[i] / (rhoi * rhoi);
+        let mut acc = D::Vector::default();
+        let mut dr = 0.0;
+        grid.for_each_range::<D>(grid.coords[i], |range| {
+            for j in range {
+                let r_ij = per.wrap(xi - x[j]);
+                let r2 = D::norm2(r_ij);
+                if r2 >= s2 || r2 < eps2 {
+                    continue;
+                }
+                let r = r2.sqrt();
+                if kind[j] == Kind::Boundary {
+                    if fluid_i {
+                        let f = boundary_force(strength[material[j] as usize], r2, r, inv_h, mi, m[j]);
+                        acc += r_ij * f;
+                    }
+                    continue;
+                }
+                let fac = k.fac(r);
+                let grad = r_ij * fac;
+                let (vj, rhoj, mj) = (v[j], rho[j], m[j]);
+                let v_ij = vi - vj;
+                dr += continuity::<D>(mj, v_ij, grad);
+                if let Some(dd) = diff {
+                    let mut drho_ij = rhoi - rhoj;
+                    if let Some(g) = hydro {
+                        // Fourtakas 2019: remove the hydrostatic density difference ρ₀ g·r_ij / c₀².
+                        drho_ij -= mat_i.rho0 * D::dot(g, r_ij) / (mat_i.c0 * mat_i.c0);
+                    }
+                    dr += dd.delta * h * mat_i.c0 * density_diffusion::molteni(mj, rhoj, drho_ij, fac, r2, h);
+                }
+                if fluid_i {
+                    let mut pi_ij = pressure_factor(pr_i, p[j] / (rhoj * rhoj));
+                    if visc.is_some() || art.is_some() {
+                        let vr = D::dot(v_ij, r_ij);
+                        if let Some(vs) = visc {
+                            let nu_j = if kind[j] == Kind::Wall { mat_i.nu } else { mats[material[j] as usize].nu };
+                            let nr = viscosity::mixed_nu_over_rho(mat_i.nu, rhoi, nu_j, rhoj);
+                            pi_ij += viscosity::laminar(vs.form, k_dim, nr, vr, r, r2, h);
+                        }
+                        if let Some(av) = art {
+                            let c_mean = 0.5 * (mat_i.c0 + mats[material[j] as usize].c0);
+                            pi_ij += viscosity::artificial(av.alpha, c_mean, 0.5 * (rhoi + rhoj), vr, r2, h);
+                        }
+                    }
+                    acc -= grad * (mj * pi_ij);
+                }
+            }
+        });
+        *ai = if fluid_i { acc + gravity } else { D::Vector::default() };
+        *di = dr;
+    });
+}

@@ -1,0 +1,263 @@
+//! Uniform cell grid for neighbour search (cell size ≥ kernel support), rebuilt every step.
+//!
+//! Particles are counting-sorted by cell (x fastest), so the three cells ix-1..ix+1 of one row are one
+//! contiguous index range: a neighbour query visits 3 ranges in 2D and 9 in 3D, reading particles
+//! that sit next to each other in memory. Periodic axes wrap cell indices and use the minimum image.
+
+use crate::dim::Dim;
+use rayon::prelude::*;
+use std::ops::Range;
+
+/// Minimum-image convention on periodic axes.
+#[derive(Clone, Copy, Debug)]
+pub struct Periodic<D: Dim> {
+    /// Period per axis; 0 on non-periodic axes.
+    pub period: D::Vector,
+    /// True when any axis is periodic.
+    pub any: bool,
+}
+
+impl<D: Dim> Periodic<D> {
+    /// No periodic axis.
+    pub fn none() -> Self {
+        Self { period: D::Vector::default(), any: false }
+    }
+
+    /// Shortest displacement `r` between two points under the periodic images.
+    #[inline(always)]
+    pub fn wrap(&self, mut r: D::Vector) -> D::Vector {
+        if self.any {
+            for i in 0..D::N {
+                let l = D::get(self.period, i);
+                if l > 0.0 {
+                    let c = D::get(r, i);
+                    D::set(&mut r, i, c - l * (c / l).round());
+                }
+            }
+        }
+        r
+    }
+}
+
+/// The cell grid: cell `c` holds sorted particles `start[c]..start[c+1]`.
+#[derive(Clone, Debug, Default)]
+pub struct Grid {
+    /// Origin of the grid.
+    pub origin: [f64; 3],
+    /// Cell edge per axis (≥ support).
+    pub cell: [f64; 3],
+    /// Cells per axis (1 on unused axes).
+    pub n: [usize; 3],
+    /// Which axes wrap.
+    pub periodic: [bool; 3],
+    /// Prefix sums of the cell counts (length cells + 1).
+    pub start: Vec<u32>,
+    /// Cell coordinates of each sorted particle.
+    pub coords: Vec<[u32; 3]>,
+}
+
+impl Grid {
+    /// Cell coordinates of a point, clamped into the grid.
+    #[inline]
+    pub fn coords_of<D: Dim>(&self, x: D::Vector) -> [u32; 3] {
+        let mut c = [0u32; 3];
+        for (i, ci) in c.iter_mut().enumerate().take(D::N) {
+            let f = ((D::get(x, i) - self.origin[i]) / self.cell[i]).floor();
+            *ci = (f.max(0.0) as usize).min(self.n[i] - 1) as u32;
+        }
+        c
+    }
+
+    #[inline]
+    fn linear(&self, c: [u32; 3]) -> usize {
+        c[0] as usize + self.n[0] * (c[1] as usize + self.n[1] * c[2] as usize)
+    }
+
+    /// Build the grid over `x` and return the order that sorts particles by cell.
+    ///
+    /// `lo`/`hi` bound the grid on periodic axes (the period); other axes use the particles' extent.
+    pub fn build<D: Dim>(
+        x: &[D::Vector],
+        support: f64,
+        periodic: [bool; 3],
+        lo: D::Vector,
+        hi: D::Vector,
+    ) -> (Grid, Vec<u32>) {
+        let (mut bmin, mut bmax) = x
+            .par_iter()
+            .fold(
+                || (D::from_slice(&[f64::MAX; 3]), D::from_slice(&[f64::MIN; 3])),
+                |(a, b), &p| (D::min(a, p), D::max(b, p)),
+            )
+            .reduce(
+                || (D::from_slice(&[f64::MAX; 3]), D::from_slice(&[f64::MIN; 3])),
+                |(a, b), (c, d)| (D::min(a, c), D::max(b, d)),
+            );
+        let mut g = Grid { periodic, n: [1; 3], cell: [support; 3], ..Default::default() };
+        for i in 0..D::N {
+            if periodic[i] {
+                D::set(&mut bmin, i, D::get(lo, i));
+                D::set(&mut bmax, i, D::get(hi, i));
+                let l = D::get(hi, i) - D::get(lo, i);
+                g.n[i] = ((l / support).floor() as usize).max(1);
+                g.cell[i] = l / g.n[i] as f64;
+            } else {
+                let l = (D::get(bmax, i) - D::get(bmin, i)).max(0.0);
+                g.n[i] = (l / support).floor() as usize + 1;
+            }
+            g.origin[i] = D::get(bmin, i);
+        }
+        let coords: Vec<[u32; 3]> = x.par_iter().map(|&p| g.coords_of::<D>(p)).collect();
+        let ncell = g.n[0] * g.n[1] * g.n[2];
+        let mut count = vec![0u32; ncell + 1];
+        let lin: Vec<u32> = coords.iter().map(|&c| g.linear(c) as u32).collect();
+        for &c in &lin {
+            count[c as usize + 1] += 1;
+        }
+        for c in 0..ncell {
+            count[c + 1] += count[c];
+        }
+        let mut next = count.clone();
+        let mut order = vec![0u32; x.len()];
+        for (i, &c) in lin.iter().enumerate() {
+            let slot = &mut next[c as usize];
+            order[*slot as usize] = i as u32;
+            *slot += 1;
+        }
+        g.coords = order.iter().map(|&i| coords[i as usize]).collect();
+        g.start = count;
+        (g, order)
+    }
+
+    /// Call `f` with each index range of sorted particles that may lie within one support of a point
+    /// in cell `c`. Ranges never repeat a particle.
+    #[inline(always)]
+    pub fn for_each_range<D: Dim>(&self, c: [u32; 3], mut f: impl FnMut(Range<usize>)) {
+        let span = |axis: usize, ci: u32| -> ([i64; 3], usize) {
+            let n = self.n[axis] as i64;
+            let ci = ci as i64;
+            if n == 1 {
+                ([0, 0, 0], 1)
+            } else if self.periodic[axis] && n >= 3 && (ci == 0 || ci == n - 1) {
+                ([(ci - 1).rem_euclid(n), ci, (ci + 1) % n], 3)
+            } else if self.periodic[axis] && n >= 3 {
+                ([ci - 1, ci + 1, 0], usize::MAX)
+            } else if self.periodic[axis] {
+                ([0, 1, 0], n as usize)
+            } else {
+                let lo = (ci - 1).max(0);
+                let hi = (ci + 1).min(n - 1);
+                ([lo, hi, 0], usize::MAX) // a contiguous [lo, hi] span
+            }
+        };
+        let (xs, xk) = span(0, c[0]);
+        let (ys, yk) = span(1, c[1]);
+        let (zs, zk) = if D::N == 3 { span(2, c[2]) } else { ([0, 0, 0], 1) };
+        let list = |s: [i64; 3], k: usize| -> ([i64; 3], usize) {
+            if k == usize::MAX {
+                // contiguous span on a non-x axis: expand into a list
+                let mut out = [0i64; 3];
+                let mut m = 0;
+                let mut v = s[0];
+                while v <= s[1] {
+                    out[m] = v;
+                    m += 1;
+                    v += 1;
+                }
+                (out, m)
+            } else {
+                (s, k)
+            }
+        };
+        let (ys, yk) = list(ys, yk);
+        let (zs, zk) = list(zs, zk);
+        for &z in &zs[..zk] {
+            for &y in &ys[..yk] {
+                let row = self.n[0] * (y as usize + self.n[1] * z as usize);
+                if xk == usize::MAX {
+                    let a = self.start[row + xs[0] as usize] as usize;
+                    let b = self.start[row + xs[1] as usize + 1] as usize;
+                    if b > a {
+                        f(a..b);
+                    }
+                } else {
+                    for &x in &xs[..xk] {
+                        let a = self.start[row + x as usize] as usize;
+                        let b = self.start[row + x as usize + 1] as usize;
+                        if b > a {
+                            f(a..b);
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dim::{D2, D3};
+
+    struct Lcg(u64);
+    impl Lcg {
+        fn next(&mut self) -> f64 {
+            self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (self.0 >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
+    fn check<D: Dim>(n: usize, periodic: [bool; 3], seed: u64) {
+        let mut rng = Lcg(seed);
+        let lo = D::from_slice(&[0.0; 3]);
+        let hi = D::from_slice(&[1.0, 0.8, 0.6]);
+        let x: Vec<D::Vector> = (0..n)
+            .map(|_| D::from_slice(&[rng.next(), 0.8 * rng.next(), 0.6 * rng.next()]))
+            .collect();
+        let support = 0.13;
+        let per = Periodic::<D> {
+            period: D::from_slice(&[
+                if periodic[0] { 1.0 } else { 0.0 },
+                if periodic[1] { 0.8 } else { 0.0 },
+                if periodic[2] { 0.6 } else { 0.0 },
+            ]),
+            any: periodic.iter().any(|&p| p),
+        };
+        let (g, order) = Grid::build::<D>(&x, support, periodic, lo, hi);
+        let sorted: Vec<D::Vector> = order.iter().map(|&i| x[i as usize]).collect();
+        for i in 0..n {
+            let mut found = Vec::new();
+            g.for_each_range::<D>(g.coords[i], |r| {
+                for j in r {
+                    if D::norm2(per.wrap(sorted[i] - sorted[j])) < support * support {
+                        found.push(order[j]);
+                    }
+                }
+            });
+            let mut brute: Vec<u32> = (0..n)
+                .filter(|&j| D::norm2(per.wrap(sorted[i] - x[j])) < support * support)
+                .map(|j| j as u32)
+                .collect();
+            let len = found.len();
+            found.sort_unstable();
+            found.dedup();
+            assert_eq!(found.len(), len, "a neighbour was visited twice");
+            brute.sort_unstable();
+            assert_eq!(found, brute, "particle {i}");
+        }
+    }
+
+    #[test]
+    fn same_neighbours_as_brute_force_2d() {
+        check::<D2>(1500, [false, false, false], 1);
+        check::<D2>(1500, [true, false, false], 2);
+        check::<D2>(1500, [true, true, false], 3);
+    }
+
+    #[test]
+    fn same_neighbours_as_brute_force_3d() {
+        check::<D3>(3000, [false, false, false], 4);
+        check::<D3>(3000, [true, false, true], 5);
+        check::<D3>(3000, [true, true, true], 6);
+    }
+}

@@ -1,0 +1,102 @@
+//! `particles.h5`: root attributes `dimension`, `scene`; one group per frame `/frames/NNNNNN` with
+//! datasets `position` (N×D), `velocity` (N×D), `density`, `pressure`, `mass`, `id`, `kind`,
+//! `material` and attributes `time`, `step`. The file is flushed after each frame.
+
+use crate::error::Error;
+use crate::simulation::Frame;
+use hdf5::types::VarLenUnicode;
+use std::path::{Path, PathBuf};
+
+/// Appends frames to a new `particles.h5`.
+pub struct FrameWriter {
+    file: hdf5::File,
+    frames: hdf5::Group,
+}
+
+impl FrameWriter {
+    /// Create the file with its root attributes.
+    pub fn create(path: &Path, dimension: usize, scene: &str) -> Result<Self, Error> {
+        let file = hdf5::File::create(path)?;
+        file.new_attr::<u32>().create("dimension")?.write_scalar(&(dimension as u32))?;
+        let text: VarLenUnicode = scene.parse().map_err(|e| Error::Output(format!("scene text: {e:?}")))?;
+        file.new_attr::<VarLenUnicode>().create("scene")?.write_scalar(&text)?;
+        let frames = file.create_group("frames")?;
+        file.flush()?;
+        Ok(Self { file, frames })
+    }
+
+    /// Write one frame as group `name` and flush.
+    pub fn write(&mut self, name: &str, f: &Frame) -> Result<(), Error> {
+        let g = self.frames.create_group(name)?;
+        let n = f.len();
+        let d = f.dimension;
+        g.new_dataset::<f64>().shape((n, d)).create("position")?.write_raw(f.position.as_slice())?;
+        g.new_dataset::<f64>().shape((n, d)).create("velocity")?.write_raw(f.velocity.as_slice())?;
+        g.new_dataset::<f64>().shape(n).create("density")?.write_raw(f.density.as_slice())?;
+        g.new_dataset::<f64>().shape(n).create("pressure")?.write_raw(f.pressure.as_slice())?;
+        g.new_dataset::<f64>().shape(n).create("mass")?.write_raw(f.mass.as_slice())?;
+        g.new_dataset::<u64>().shape(n).create("id")?.write_raw(f.id.as_slice())?;
+        g.new_dataset::<u8>().shape(n).create("kind")?.write_raw(f.kind.as_slice())?;
+        g.new_dataset::<u16>().shape(n).create("material")?.write_raw(f.material.as_slice())?;
+        g.new_attr::<f64>().create("time")?.write_scalar(&f.time)?;
+        g.new_attr::<u64>().create("step")?.write_scalar(&f.step)?;
+        self.file.flush()?;
+        Ok(())
+    }
+}
+
+/// Reads frames back from a run's output directory (written by the CLI or by Python).
+pub struct OutputReader {
+    file: hdf5::File,
+    /// Spatial dimension.
+    pub dimension: usize,
+    /// The scene TOML as run.
+    pub scene: String,
+    /// Frame group names in order.
+    pub names: Vec<String>,
+    /// Directory.
+    pub dir: PathBuf,
+}
+
+/// Open the `particles.h5` of an output directory.
+pub fn read_output(dir: &Path) -> Result<OutputReader, Error> {
+    let path = dir.join("particles.h5");
+    if !path.exists() {
+        return Err(Error::Output(format!("{} does not exist", path.display())));
+    }
+    let file = hdf5::File::open(&path)?;
+    let dimension = file.attr("dimension")?.read_scalar::<u32>()? as usize;
+    let scene = file.attr("scene")?.read_scalar::<VarLenUnicode>()?.as_str().to_string();
+    let mut names = file.group("frames")?.member_names()?;
+    names.sort();
+    Ok(OutputReader { file, dimension, scene, names, dir: dir.to_path_buf() })
+}
+
+impl OutputReader {
+    /// Number of frames.
+    pub fn len(&self) -> usize {
+        self.names.len()
+    }
+    /// True when no frame was written.
+    pub fn is_empty(&self) -> bool {
+        self.names.is_empty()
+    }
+    /// Read frame `i`.
+    pub fn frame(&self, i: usize) -> Result<Frame, Error> {
+        let name = self.names.get(i).ok_or_else(|| Error::Output(format!("no frame {i} (there are {})", self.len())))?;
+        let g = self.file.group(&format!("frames/{name}"))?;
+        Ok(Frame {
+            dimension: self.dimension,
+            time: g.attr("time")?.read_scalar()?,
+            step: g.attr("step")?.read_scalar()?,
+            position: g.dataset("position")?.read_raw()?,
+            velocity: g.dataset("velocity")?.read_raw()?,
+            density: g.dataset("density")?.read_raw()?,
+            pressure: g.dataset("pressure")?.read_raw()?,
+            mass: g.dataset("mass")?.read_raw()?,
+            id: g.dataset("id")?.read_raw()?,
+            kind: g.dataset("kind")?.read_raw()?,
+            material: g.dataset("material")?.read_raw()?,
+        })
+    }
+}

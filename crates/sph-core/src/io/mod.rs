@@ -1,0 +1,93 @@
+//! Output of a run: `particles.h5` (+ `particles.xdmf` for ParaView), `diagnostics.csv`,
+//! `probes.csv`, `run.json`. Layout in `docs/output.md`.
+
+pub mod hdf5_io;
+pub mod mesh;
+mod xdmf;
+
+pub use hdf5_io::{read_output, OutputReader};
+
+use crate::error::Error;
+use crate::simulation::{RunSummary, Simulation};
+use std::fs::File;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// An output directory being written.
+pub struct Output {
+    dir: PathBuf,
+    h5: hdf5_io::FrameWriter,
+    frames: Vec<(String, f64, u64, usize)>,
+    dimension: usize,
+    diagnostics: File,
+    probes: Option<File>,
+}
+
+impl Output {
+    /// Create (or overwrite) the output files in `dir` for `sim`.
+    pub fn create(dir: &Path, sim: &Simulation) -> Result<Self, Error> {
+        std::fs::create_dir_all(dir)?;
+        let h5 = hdf5_io::FrameWriter::create(&dir.join("particles.h5"), sim.dimension(), &sim.scene_text)?;
+        let mut diagnostics = File::create(dir.join("diagnostics.csv"))?;
+        writeln!(diagnostics, "{}", crate::diagnostics::Diagnostics::CSV_HEADER)?;
+        let probes = if sim.probes.is_empty() {
+            None
+        } else {
+            let mut f = File::create(dir.join("probes.csv"))?;
+            let mut cols = vec!["time".to_string()];
+            for p in &sim.probes {
+                cols.push(format!("{}_pressure", p.name));
+                cols.push(format!("{}_density", p.name));
+                for axis in ["x", "y", "z"].iter().take(sim.dimension()) {
+                    cols.push(format!("{}_velocity_{axis}", p.name));
+                }
+            }
+            writeln!(f, "{}", cols.join(","))?;
+            Some(f)
+        };
+        Ok(Self { dir: dir.to_path_buf(), h5, frames: Vec::new(), dimension: sim.dimension(), diagnostics, probes })
+    }
+
+    /// Frames written so far.
+    pub fn frames(&self) -> usize {
+        self.frames.len()
+    }
+
+    /// The output directory.
+    pub fn dir(&self) -> &Path {
+        &self.dir
+    }
+
+    /// Append the current state as a frame, a diagnostics row and a probes row; flush all.
+    pub fn write_frame(&mut self, sim: &Simulation) -> Result<(), Error> {
+        let frame = sim.frame();
+        let name = format!("{:06}", self.frames.len());
+        self.h5.write(&name, &frame)?;
+        self.frames.push((name, frame.time, frame.step, frame.len()));
+        xdmf::write(&self.dir.join("particles.xdmf"), "particles.h5", self.dimension, &self.frames)?;
+        writeln!(self.diagnostics, "{}", sim.diagnostics().csv_row())?;
+        self.diagnostics.flush()?;
+        if let Some(f) = &mut self.probes {
+            let mut row = vec![format!("{:.9e}", sim.time())];
+            for s in sim.sample_probes() {
+                let num = |v: Option<f64>| v.map(|x| format!("{x:.9e}")).unwrap_or_else(|| "nan".into());
+                row.push(num(s.pressure));
+                row.push(num(s.density));
+                match s.velocity {
+                    Some(v) => row.extend(v.iter().map(|x| format!("{x:.9e}"))),
+                    None => row.extend((0..self.dimension).map(|_| "nan".to_string())),
+                }
+            }
+            writeln!(f, "{}", row.join(","))?;
+            f.flush()?;
+        }
+        Ok(())
+    }
+
+    /// Write `run.json`.
+    pub fn finish(&mut self, summary: &RunSummary) -> Result<(), Error> {
+        let text = serde_json::to_string_pretty(summary).map_err(|e| Error::Output(e.to_string()))?;
+        std::fs::write(self.dir.join("run.json"), text + "\n")?;
+        Ok(())
+    }
+}

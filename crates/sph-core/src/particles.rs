@@ -1,0 +1,146 @@
+//! Particle storage: structure of arrays, one entry per particle (fluid, wall and boundary alike).
+//!
+//! Particles are re-ordered by neighbour cell every step (see [`crate::grid`]); `id` is the stable
+//! label that output uses to keep frames comparable.
+
+use crate::dim::Dim;
+
+/// What a particle is. Stored as `u8` in output (`kind` dataset).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[repr(u8)]
+pub enum Kind {
+    /// A fluid particle: moves, carries density and pressure.
+    Fluid = 0,
+    /// A boundary force particle (Monaghan & Kajtar 2009): repels fluid, carries no pressure.
+    Boundary = 1,
+    /// A fixed wall particle (dynamic boundary condition, Crespo et al. 2007): evolves density and
+    /// pressure like fluid but never moves; gives no-slip walls for viscous flow.
+    Wall = 2,
+}
+
+/// Structure-of-arrays particle state.
+#[derive(Clone, Debug)]
+pub struct Particles<D: Dim> {
+    /// Position [m].
+    pub x: Vec<D::Vector>,
+    /// Velocity [m/s] (during a force evaluation: the predicted end-of-step velocity).
+    pub v: Vec<D::Vector>,
+    /// Density [kg/m³].
+    pub rho: Vec<f64>,
+    /// Pressure [Pa], from the equation of state.
+    pub p: Vec<f64>,
+    /// Mass [kg].
+    pub m: Vec<f64>,
+    /// Stable label, 0..N.
+    pub id: Vec<u64>,
+    /// Particle kind.
+    pub kind: Vec<Kind>,
+    /// Index into the scene's fluids (fluid and wall particles) or boundary groups (boundary particles).
+    pub material: Vec<u16>,
+    /// Acceleration [m/s²] from the last force evaluation.
+    pub a: Vec<D::Vector>,
+    /// Density rate [kg/m³/s] from the last force evaluation.
+    pub drho: Vec<f64>,
+    /// Half-step velocity (kick-drift-kick scratch).
+    pub v_half: Vec<D::Vector>,
+    /// Half-step density (kick-drift-kick scratch).
+    pub rho_half: Vec<f64>,
+}
+
+impl<D: Dim> Default for Particles<D> {
+    fn default() -> Self {
+        Self {
+            x: Vec::new(),
+            v: Vec::new(),
+            rho: Vec::new(),
+            p: Vec::new(),
+            m: Vec::new(),
+            id: Vec::new(),
+            kind: Vec::new(),
+            material: Vec::new(),
+            a: Vec::new(),
+            drho: Vec::new(),
+            v_half: Vec::new(),
+            rho_half: Vec::new(),
+        }
+    }
+}
+
+impl<D: Dim> Particles<D> {
+    /// Number of particles.
+    pub fn len(&self) -> usize {
+        self.x.len()
+    }
+
+    /// True when there are no particles.
+    pub fn is_empty(&self) -> bool {
+        self.x.is_empty()
+    }
+
+    /// Append one particle; `id` is its index at insertion.
+    pub fn push(&mut self, x: D::Vector, v: D::Vector, rho: f64, m: f64, kind: Kind, material: u16) {
+        self.id.push(self.x.len() as u64);
+        self.x.push(x);
+        self.v.push(v);
+        self.rho.push(rho);
+        self.p.push(0.0);
+        self.m.push(m);
+        self.kind.push(kind);
+        self.material.push(material);
+        self.a.push(D::Vector::default());
+        self.drho.push(0.0);
+        self.v_half.push(v);
+        self.rho_half.push(rho);
+    }
+
+    /// Count of particles of one kind.
+    pub fn count(&self, kind: Kind) -> usize {
+        self.kind.iter().filter(|&&k| k == kind).count()
+    }
+
+    /// Re-order every array by `order` (new index i takes old index `order[i]`). Derivatives are not
+    /// carried: they are recomputed right after a re-sort.
+    pub fn permute(&mut self, order: &[u32]) {
+        fn gather<T: Copy + Send + Sync>(src: &mut Vec<T>, order: &[u32]) {
+            let out: Vec<T> = order.iter().map(|&i| src[i as usize]).collect();
+            *src = out;
+        }
+        let (x, v, rho, m, id, kind, material, v_half, rho_half) = (
+            &mut self.x,
+            &mut self.v,
+            &mut self.rho,
+            &mut self.m,
+            &mut self.id,
+            &mut self.kind,
+            &mut self.material,
+            &mut self.v_half,
+            &mut self.rho_half,
+        );
+        rayon::scope(|s| {
+            s.spawn(|_| gather(x, order));
+            s.spawn(|_| gather(v, order));
+            s.spawn(|_| gather(v_half, order));
+            s.spawn(|_| {
+                gather(rho, order);
+                gather(rho_half, order);
+            });
+            s.spawn(|_| {
+                gather(m, order);
+                gather(id, order);
+            });
+            s.spawn(|_| {
+                gather(kind, order);
+                gather(material, order);
+            });
+        });
+    }
+
+    /// Index of each id: `slot[id] = current index`.
+    pub fn index_of_ids(&self) -> Vec<usize> {
+        let mut slot = vec![0usize; self.len()];
+        for (i, &id) in self.id.iter().enumerate() {
+            slot[id as usize] = i;
+        }
+        slot
+    }
+}

@@ -1,0 +1,141 @@
+//! The physics a scene switched on, assembled once at build time.
+//!
+//! Optional terms are `Option`s: a term the scene does not name is `None`, is never evaluated in the
+//! pair loop (the test is loop-invariant, hoisted by the branch predictor), and allocates nothing.
+
+use crate::dim::Dim;
+use crate::equations::density_diffusion::DiffusionModel;
+use crate::equations::eos::Tait;
+use crate::equations::viscosity::LaminarForm;
+use crate::kernel::KernelKind;
+use std::fmt;
+
+/// Per-fluid material constants.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Material {
+    /// Name from the scene.
+    pub name: String,
+    /// Equation of state.
+    pub eos: Tait,
+    /// Kinematic viscosity ν [m²/s] (0: inviscid).
+    pub nu: f64,
+}
+
+/// Laminar viscosity (seed eqs. 10-11), active when any fluid has ν > 0.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Viscosity {
+    /// Which formula.
+    pub form: LaminarForm,
+}
+
+/// Monaghan (1992) artificial viscosity.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ArtificialViscosity {
+    /// α (typically 0.01-0.1).
+    pub alpha: f64,
+}
+
+/// δ-SPH density diffusion.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DensityDiffusion {
+    /// Which model.
+    pub model: DiffusionModel,
+    /// δ (0.1 recommended).
+    pub delta: f64,
+}
+
+/// A group of boundary force particles sharing one strength.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BoundaryGroup {
+    /// Scene label, e.g. `boundary[0]`.
+    pub name: String,
+    /// K [m²/s²].
+    pub k: f64,
+    /// β = fluid spacing / boundary spacing.
+    pub beta: f64,
+    /// K/β^(d-1), the prefactor of the force.
+    pub strength: f64,
+}
+
+/// Everything the force loop needs besides particle state.
+#[derive(Clone, Debug)]
+pub struct Physics<D: Dim> {
+    /// Kernel.
+    pub kernel: KernelKind,
+    /// Smoothing length h [m].
+    pub h: f64,
+    /// Fluids.
+    pub materials: Vec<Material>,
+    /// Boundary force groups (material index of boundary particles).
+    pub boundary_groups: Vec<BoundaryGroup>,
+    /// Body force per unit mass [m/s²]; `None` when zero.
+    pub gravity: Option<D::Vector>,
+    /// Laminar viscosity; `None` when every ν is 0.
+    pub viscosity: Option<Viscosity>,
+    /// Artificial viscosity; `None` unless the scene names it.
+    pub artificial_viscosity: Option<ArtificialViscosity>,
+    /// Density diffusion; `None` unless the scene names it.
+    pub density_diffusion: Option<DensityDiffusion>,
+}
+
+impl<D: Dim> Physics<D> {
+    /// Support radius of the kernel.
+    pub fn support(&self) -> f64 {
+        self.kernel.support_over_h() * self.h
+    }
+
+    /// Largest sound speed among the fluids.
+    pub fn c0_max(&self) -> f64 {
+        self.materials.iter().map(|m| m.eos.c0).fold(0.0, f64::max)
+    }
+
+    /// Largest kinematic viscosity among the fluids.
+    pub fn nu_max(&self) -> f64 {
+        self.materials.iter().map(|m| m.nu).fold(0.0, f64::max)
+    }
+
+    /// The enabled terms, one per line, for `sph check` and logs.
+    pub fn terms(&self) -> Vec<String> {
+        let mut t = vec![
+            format!("kernel: {} (h = {:.6e} m, support {:.6e} m)", self.kernel.name(), self.h, self.support()),
+            "continuity: dρ/dt = Σ m_b v_ab·∇W (seed eq. 8)".to_string(),
+            format!(
+                "pressure: Tait EOS (γ = {}) + momentum eq. 7",
+                self.materials.first().map(|m| m.eos.gamma).unwrap_or(7.0)
+            ),
+        ];
+        if let Some(v) = &self.viscosity {
+            let nus: Vec<String> = self.materials.iter().map(|m| format!("{} ν={:e}", m.name, m.nu)).collect();
+            t.push(format!(
+                "viscosity: {} (seed eq. 11; {})",
+                match v.form {
+                    LaminarForm::Laminar => "laminar, r²+0.01h² form",
+                    LaminarForm::LaminarSeed => "laminar_seed, h|r| form",
+                },
+                nus.join(", ")
+            ));
+        }
+        if let Some(a) = &self.artificial_viscosity {
+            t.push(format!("artificial_viscosity: Monaghan 1992, α = {}", a.alpha));
+        }
+        if let Some(d) = &self.density_diffusion {
+            t.push(format!("density_diffusion: {:?}, δ = {}", d.model, d.delta));
+        }
+        for g in &self.boundary_groups {
+            t.push(format!("boundary_force: {} (Monaghan & Kajtar 2009, K = {:.4e} m²/s², β = {})", g.name, g.k, g.beta));
+        }
+        if let Some(g) = self.gravity {
+            t.push(format!("gravity: {:?} m/s²", D::to_vec(g)));
+        }
+        t
+    }
+}
+
+impl<D: Dim> fmt::Display for Physics<D> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        for line in self.terms() {
+            writeln!(f, "  {line}")?;
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,514 @@
+//! The one mapping from a validated [`Scene`] to a [`World`]: particles from fills and boundaries,
+//! materials, the assembled [`Physics`]. Every rejection names its TOML key and line.
+
+use super::{BoundaryCfg, BoundaryModel, FillCfg, Scene};
+use crate::boundary::geometry;
+use crate::dim::{Dim, D2, D3};
+use crate::equations::eos::Tait;
+use crate::error::SceneError;
+use crate::particles::{Kind, Particles};
+use crate::physics::{ArtificialViscosity, BoundaryGroup, DensityDiffusion, Material, Physics, Viscosity};
+use crate::simulation::{AnyWorld, Probe, Simulation};
+use crate::world::{Settings, World};
+
+/// What [`build`] returns: the ready simulation.
+pub type Built = Simulation;
+
+struct Ctx<'a> {
+    text: &'a str,
+    file: &'a str,
+}
+
+impl Ctx<'_> {
+    fn err(&self, key: &str, message: impl Into<String>) -> SceneError {
+        SceneError {
+            file: self.file.to_string(),
+            line: super::locate(self.text, key),
+            key: key.to_string(),
+            message: message.into(),
+        }
+    }
+}
+
+/// Validate `scene` (whose TOML text is `text`, read from `file`) and build the simulation.
+pub fn build(scene: Scene, text: &str, file: &str) -> Result<Simulation, SceneError> {
+    let cx = Ctx { text, file };
+    let s = &scene.simulation;
+    let world = match s.dimension {
+        2 => AnyWorld::D2(build_world::<D2>(&scene, &cx)?),
+        3 => AnyWorld::D3(build_world::<D3>(&scene, &cx)?),
+        d => return Err(cx.err("simulation.dimension", format!("must be 2 or 3, got {d}"))),
+    };
+    let probes = scene
+        .probe
+        .iter()
+        .enumerate()
+        .map(|(i, p)| Probe { name: p.name.clone().unwrap_or_else(|| format!("probe{i}")), position: p.position.clone() })
+        .collect();
+    let output_interval = s.output_interval.unwrap_or(s.end_time / 50.0);
+    Ok(Simulation::new(world, scene.clone(), text.to_string(), output_interval, probes))
+}
+
+fn positive(cx: &Ctx, key: &str, v: f64) -> Result<(), SceneError> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(cx.err(key, format!("must be a positive number, got {v}")))
+    }
+}
+
+fn vector<D: Dim>(cx: &Ctx, key: &str, v: &[f64]) -> Result<D::Vector, SceneError> {
+    if v.len() != D::N {
+        return Err(cx.err(key, format!("needs {} components (simulation.dimension = {}), got {}", D::N, D::N, v.len())));
+    }
+    if v.iter().any(|c| !c.is_finite()) {
+        return Err(cx.err(key, "components must be finite numbers"));
+    }
+    Ok(D::from_slice(v))
+}
+
+/// Region of one fill: an inside test and a bounding box.
+struct Region {
+    lo: Vec<f64>,
+    hi: Vec<f64>,
+    inside: Box<dyn Fn(&[f64]) -> bool>,
+}
+
+fn region<D: Dim>(cx: &Ctx, key: &str, f: &FillCfg) -> Result<Region, SceneError> {
+    let count = [f.box_.is_some(), f.circle.is_some(), f.sphere.is_some(), f.polygon.is_some()]
+        .iter()
+        .filter(|&&b| b)
+        .count();
+    if count != 1 {
+        return Err(cx.err(key, format!("needs exactly one shape of box, circle, sphere, polygon (found {count})")));
+    }
+    if let Some(b) = &f.box_ {
+        vector::<D>(cx, &format!("{key}.box.min"), &b.min)?;
+        vector::<D>(cx, &format!("{key}.box.max"), &b.max)?;
+        if b.min.iter().zip(&b.max).any(|(a, c)| c <= a) {
+            return Err(cx.err(&format!("{key}.box"), "max must exceed min on every axis"));
+        }
+        let (lo, hi) = (b.min.clone(), b.max.clone());
+        let (l2, h2) = (lo.clone(), hi.clone());
+        return Ok(Region { lo, hi, inside: Box::new(move |p| p.iter().enumerate().all(|(i, &c)| c >= l2[i] && c <= h2[i])) });
+    }
+    if let Some(c) = f.circle.as_ref().or(f.sphere.as_ref()) {
+        let name = if f.circle.is_some() { "circle" } else { "sphere" };
+        if (name == "circle") != (D::N == 2) {
+            return Err(cx.err(&format!("{key}.{name}"), format!("a {name} needs dimension {}", if name == "circle" { 2 } else { 3 })));
+        }
+        vector::<D>(cx, &format!("{key}.{name}.center"), &c.center)?;
+        positive(cx, &format!("{key}.{name}.radius"), c.radius)?;
+        let (center, r) = (c.center.clone(), c.radius);
+        let lo = center.iter().map(|x| x - r).collect();
+        let hi = center.iter().map(|x| x + r).collect();
+        return Ok(Region {
+            lo,
+            hi,
+            inside: Box::new(move |p| p.iter().zip(&center).map(|(a, b)| (a - b) * (a - b)).sum::<f64>() <= r * r),
+        });
+    }
+    let poly = f.polygon.clone().unwrap_or_default();
+    let pkey = format!("{key}.polygon");
+    if D::N != 2 {
+        return Err(cx.err(&pkey, "a polygon fill needs dimension 2"));
+    }
+    if poly.len() < 3 || poly.iter().any(|v| v.len() != 2) {
+        return Err(cx.err(&pkey, "needs at least 3 vertices of 2 components"));
+    }
+    let lo = vec![poly.iter().map(|v| v[0]).fold(f64::MAX, f64::min), poly.iter().map(|v| v[1]).fold(f64::MAX, f64::min)];
+    let hi = vec![poly.iter().map(|v| v[0]).fold(f64::MIN, f64::max), poly.iter().map(|v| v[1]).fold(f64::MIN, f64::max)];
+    Ok(Region { lo, hi, inside: Box::new(move |p| geometry::inside_polygon(p, &poly)) })
+}
+
+const SIDES: [[&str; 2]; 3] = [["left", "right"], ["bottom", "top"], ["back", "front"]];
+
+fn side_index(name: &str) -> Option<(usize, usize)> {
+    let alt = [["x-", "x+"], ["y-", "y+"], ["z-", "z+"]];
+    for axis in 0..3 {
+        for end in 0..2 {
+            if SIDES[axis][end] == name || alt[axis][end] == name {
+                return Some((axis, end));
+            }
+        }
+    }
+    None
+}
+
+/// Points of a boundary's geometry: force particles at spacing dx/β, or wall-particle layers.
+fn boundary_points<D: Dim>(cx: &Ctx, key: &str, b: &BoundaryCfg, dx: f64) -> Result<Vec<Vec<f64>>, SceneError> {
+    let count = [b.box_.is_some(), b.polyline.is_some(), b.circle.is_some(), b.mesh.is_some()].iter().filter(|&&x| x).count();
+    if count != 1 {
+        return Err(cx.err(key, format!("needs exactly one shape of box, polyline, circle, mesh (found {count})")));
+    }
+    let mut open = [[false; 2]; 3];
+    for (i, s) in b.open.iter().enumerate() {
+        match side_index(s) {
+            Some((axis, end)) if axis < D::N => open[axis][end] = true,
+            _ => return Err(cx.err(&format!("{key}.open[{i}]"), format!("unknown side `{s}` (use left, right, bottom, top{})", if D::N == 3 { ", back, front" } else { "" }))),
+        }
+    }
+    if b.model == BoundaryModel::DynamicParticles {
+        let Some(bx) = &b.box_ else {
+            return Err(cx.err(&format!("{key}.model"), "dynamic_particles walls are built along a box only"));
+        };
+        if b.layers == 0 {
+            return Err(cx.err(&format!("{key}.layers"), "needs at least 1 layer"));
+        }
+        vector::<D>(cx, &format!("{key}.box.min"), &bx.min)?;
+        vector::<D>(cx, &format!("{key}.box.max"), &bx.max)?;
+        let depth = b.layers as f64 * dx;
+        let mut pts = Vec::new();
+        for axis in 0..D::N {
+            for end in 0..2 {
+                if open[axis][end] {
+                    continue;
+                }
+                let mut lo = bx.min.clone();
+                let mut hi = bx.max.clone();
+                for j in 0..axis {
+                    if !open[j][0] {
+                        lo[j] -= depth;
+                    }
+                    if !open[j][1] {
+                        hi[j] += depth;
+                    }
+                }
+                if end == 0 {
+                    hi[axis] = bx.min[axis];
+                    lo[axis] = bx.min[axis] - depth;
+                } else {
+                    lo[axis] = bx.max[axis];
+                    hi[axis] = bx.max[axis] + depth;
+                }
+                pts.extend(geometry::lattice(&lo, &hi, dx));
+            }
+        }
+        return Ok(pts);
+    }
+    if b.beta < 1.0 || !b.beta.is_finite() {
+        return Err(cx.err(&format!("{key}.beta"), format!("must be ≥ 1, got {}", b.beta)));
+    }
+    let ds = dx / b.beta;
+    let pts = if let Some(bx) = &b.box_ {
+        let lo = vector::<D>(cx, &format!("{key}.box.min"), &bx.min)?;
+        let hi = vector::<D>(cx, &format!("{key}.box.max"), &bx.max)?;
+        let (lo, hi) = (D::to_vec(lo), D::to_vec(hi));
+        if lo.iter().zip(&hi).any(|(a, c)| c <= a) {
+            return Err(cx.err(&format!("{key}.box"), "max must exceed min on every axis"));
+        }
+        let mut pts = Vec::new();
+        for axis in 0..D::N {
+            for end in 0..2 {
+                if open[axis][end] {
+                    continue;
+                }
+                if D::N == 2 {
+                    let o = 1 - axis;
+                    let mut a = vec![0.0; 2];
+                    let mut c = vec![0.0; 2];
+                    a[axis] = if end == 0 { lo[axis] } else { hi[axis] };
+                    c[axis] = a[axis];
+                    a[o] = lo[o];
+                    c[o] = hi[o];
+                    pts.extend(geometry::segment(&a, &c, ds));
+                    pts.push(c);
+                } else {
+                    let mut flo = lo.clone();
+                    let mut fhi = hi.clone();
+                    flo[axis] = if end == 0 { lo[axis] } else { hi[axis] };
+                    fhi[axis] = flo[axis];
+                    // Face lattice including its edges.
+                    let n: Vec<usize> = (0..3).map(|i| (((fhi[i] - flo[i]) / ds) - 1e-9).ceil().max(0.0) as usize).collect();
+                    for i in 0..=n[0] {
+                        for j in 0..=n[1] {
+                            for k in 0..=n[2] {
+                                let idx = [i, j, k];
+                                pts.push((0..3).map(|q| if n[q] == 0 { flo[q] } else { flo[q] + (fhi[q] - flo[q]) * idx[q] as f64 / n[q] as f64 }).collect());
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        pts
+    } else if let Some(poly) = &b.polyline {
+        if D::N != 2 {
+            return Err(cx.err(&format!("{key}.polyline"), "a polyline boundary needs dimension 2 (use box or mesh in 3D)"));
+        }
+        if poly.len() < 2 || poly.iter().any(|v| v.len() != 2) {
+            return Err(cx.err(&format!("{key}.polyline"), "needs at least 2 vertices of 2 components"));
+        }
+        geometry::polyline(poly, b.closed, ds)
+    } else if let Some(c) = &b.circle {
+        if D::N != 2 {
+            return Err(cx.err(&format!("{key}.circle"), "a circle boundary needs dimension 2"));
+        }
+        vector::<D>(cx, &format!("{key}.circle.center"), &c.center)?;
+        positive(cx, &format!("{key}.circle.radius"), c.radius)?;
+        geometry::circle(&c.center, c.radius, ds)
+    } else {
+        let m = b.mesh.as_ref().expect("one shape");
+        if D::N != 3 {
+            return Err(cx.err(&format!("{key}.mesh"), "a mesh boundary needs dimension 3"));
+        }
+        let base = std::path::Path::new(cx.file).parent().unwrap_or(std::path::Path::new("."));
+        let tris = crate::io::mesh::read(&base.join(&m.file)).map_err(|e| cx.err(&format!("{key}.mesh.file"), e))?;
+        let scale = m.scale.unwrap_or(1.0);
+        let offset = match &m.offset {
+            Some(o) => D::to_vec(vector::<D>(cx, &format!("{key}.mesh.offset"), o)?),
+            None => vec![0.0; 3],
+        };
+        let tf = |p: &[f64; 3]| -> Vec<f64> { (0..3).map(|i| p[i] * scale + offset[i]).collect() };
+        tris.iter().flat_map(|t| geometry::triangle(&tf(&t[0]), &tf(&t[1]), &tf(&t[2]), ds)).collect()
+    };
+    Ok(geometry::dedup(pts, 1e-3 * ds))
+}
+
+fn build_world<D: Dim>(scene: &Scene, cx: &Ctx) -> Result<World<D>, SceneError> {
+    let s = &scene.simulation;
+    positive(cx, "simulation.dx", s.dx)?;
+    positive(cx, "simulation.end_time", s.end_time)?;
+    if let Some(o) = s.output_interval {
+        positive(cx, "simulation.output_interval", o)?;
+    }
+    if !(0.8..=3.0).contains(&s.h_over_dx) {
+        return Err(cx.err("simulation.h_over_dx", format!("must lie in [0.8, 3.0], got {}", s.h_over_dx)));
+    }
+    if !(s.cfl > 0.0 && s.cfl <= 1.0) {
+        return Err(cx.err("simulation.cfl", format!("must lie in (0, 1], got {}", s.cfl)));
+    }
+    if let Some(dt) = s.dt {
+        positive(cx, "simulation.dt", dt)?;
+    }
+    positive(cx, "simulation.max_density_error", s.max_density_error)?;
+    let gravity = match &s.gravity {
+        Some(g) => vector::<D>(cx, "simulation.gravity", g)?,
+        None => D::Vector::default(),
+    };
+    let g_mag = D::norm2(gravity).sqrt();
+    let dx = s.dx;
+    let h = s.h_over_dx * dx;
+    let support = s.kernel.support_over_h() * h;
+    let vol = dx.powi(D::N as i32);
+
+    if scene.fluid.is_empty() {
+        return Err(cx.err("fluid", "the scene has no [[fluid]]: add one with name and density"));
+    }
+    for (i, f) in scene.fluid.iter().enumerate() {
+        positive(cx, &format!("fluid[{i}].density"), f.density)?;
+        if !(f.viscosity >= 0.0 && f.viscosity.is_finite()) {
+            return Err(cx.err(&format!("fluid[{i}].viscosity"), format!("must be ≥ 0, got {}", f.viscosity)));
+        }
+        positive(cx, &format!("fluid[{i}].gamma"), f.gamma)?;
+        if scene.fluid[..i].iter().any(|o| o.name == f.name) {
+            return Err(cx.err(&format!("fluid[{i}].name"), format!("fluid `{}` is defined twice", f.name)));
+        }
+    }
+    if scene.fill.is_empty() {
+        return Err(cx.err("fill", "the scene has no [[fill]]: no fluid particles"));
+    }
+
+    // Fluid particles from the fills, later fills replacing earlier ones where they overlap.
+    struct Seed {
+        x: Vec<f64>,
+        v: Vec<f64>,
+        fluid: usize,
+        fill: usize,
+    }
+    let mut seeds: Vec<Seed> = Vec::new();
+    let mut fill_hydro = Vec::new();
+    let mut regions = Vec::new();
+    for (i, f) in scene.fill.iter().enumerate() {
+        let key = format!("fill[{i}]");
+        let fluid = match &f.fluid {
+            None => 0,
+            Some(n) => scene.fluid.iter().position(|m| &m.name == n).ok_or_else(|| {
+                cx.err(&format!("{key}.fluid"), format!("no [[fluid]] is named `{n}`"))
+            })?,
+        };
+        let v = match &f.velocity {
+            Some(v) => D::to_vec(vector::<D>(cx, &format!("{key}.velocity"), v)?),
+            None => vec![0.0; D::N],
+        };
+        let reg = region::<D>(cx, &key, f)?;
+        seeds.retain(|sd| !(reg.inside)(&sd.x));
+        let before = seeds.len();
+        for p in geometry::lattice(&reg.lo, &reg.hi, dx) {
+            if (reg.inside)(&p) {
+                seeds.push(Seed { x: p, v: v.clone(), fluid, fill: i });
+            }
+        }
+        if seeds.len() == before {
+            return Err(cx.err(&key, format!("places no particle: the shape is smaller than dx = {dx}")));
+        }
+        fill_hydro.push(f.hydrostatic.unwrap_or(g_mag > 0.0));
+        regions.push(reg);
+    }
+
+    // Height along -g, for hydrostatic starts and default speeds.
+    let up: Vec<f64> = if g_mag > 0.0 { D::to_vec(gravity).iter().map(|c| -c / g_mag).collect() } else { vec![0.0; D::N] };
+    let height = |x: &[f64]| x.iter().zip(&up).map(|(a, b)| a * b).sum::<f64>();
+    let fluid_depth = {
+        let hs: Vec<f64> = seeds.iter().map(|sd| height(&sd.x)).collect();
+        if hs.is_empty() { 0.0 } else { hs.iter().cloned().fold(f64::MIN, f64::max) - hs.iter().cloned().fold(f64::MAX, f64::min) + dx }
+    };
+
+    let mut materials = Vec::new();
+    for (i, f) in scene.fluid.iter().enumerate() {
+        let c0 = match (f.sound_speed, f.reference_speed) {
+            (Some(c), _) => {
+                positive(cx, &format!("fluid[{i}].sound_speed"), c)?;
+                c
+            }
+            (None, Some(v)) => {
+                positive(cx, &format!("fluid[{i}].reference_speed"), v)?;
+                10.0 * v
+            }
+            (None, None) if g_mag > 0.0 && fluid_depth > 0.0 => 10.0 * (2.0 * g_mag * fluid_depth).sqrt(),
+            (None, None) => {
+                return Err(cx.err(
+                    &format!("fluid[{i}].sound_speed"),
+                    "give sound_speed or reference_speed (without gravity there is no √(2gH) to derive it from)",
+                ))
+            }
+        };
+        materials.push(Material {
+            name: f.name.clone(),
+            eos: Tait { rho0: f.density, c0, gamma: f.gamma, background: f.background_pressure },
+            nu: f.viscosity,
+        });
+    }
+
+    let mut ps = Particles::<D>::default();
+    let mut tops = vec![f64::MIN; scene.fill.len()];
+    for sd in &seeds {
+        tops[sd.fill] = tops[sd.fill].max(height(&sd.x) + 0.5 * dx);
+    }
+    for sd in &seeds {
+        let eos = materials[sd.fluid].eos;
+        let rho = if fill_hydro[sd.fill] { eos.density(eos.background + eos.rho0 * g_mag * (tops[sd.fill] - height(&sd.x))) } else { eos.rho0 };
+        ps.push(D::from_slice(&sd.x), D::from_slice(&sd.v), rho, rho * vol, Kind::Fluid, sd.fluid as u16);
+    }
+
+    // Boundaries.
+    let rho0 = materials[0].eos.rho0;
+    let mut groups = Vec::new();
+    let mut bounds_lo: Vec<f64> = vec![f64::MAX; D::N];
+    let mut bounds_hi: Vec<f64> = vec![f64::MIN; D::N];
+    for (i, b) in scene.boundary.iter().enumerate() {
+        let key = format!("boundary[{i}]");
+        let pts = boundary_points::<D>(cx, &key, b, dx)?;
+        if pts.is_empty() {
+            return Err(cx.err(&key, "places no boundary particle"));
+        }
+        for p in &pts {
+            for a in 0..D::N {
+                bounds_lo[a] = bounds_lo[a].min(p[a]);
+                bounds_hi[a] = bounds_hi[a].max(p[a]);
+            }
+        }
+        match b.model {
+            BoundaryModel::ForceParticles => {
+                let k = match b.stiffness {
+                    Some(k) => {
+                        positive(cx, &format!("{key}.stiffness"), k)?;
+                        k
+                    }
+                    None => (g_mag * fluid_depth).max((materials.iter().map(|m| m.eos.c0).fold(0.0, f64::max) / 10.0).powi(2)),
+                };
+                let gi = groups.len() as u16;
+                groups.push(BoundaryGroup { name: key.clone(), k, beta: b.beta, strength: k / b.beta.powi(D::N as i32 - 1) });
+                for p in pts {
+                    ps.push(D::from_slice(&p), D::Vector::default(), rho0, rho0 * vol, Kind::Boundary, gi);
+                }
+            }
+            BoundaryModel::DynamicParticles => {
+                for p in pts {
+                    ps.push(D::from_slice(&p), D::Vector::default(), rho0, rho0 * vol, Kind::Wall, 0);
+                }
+            }
+        }
+    }
+
+    // Domain.
+    let periodic: Vec<bool> = match &s.periodic {
+        Some(p) if p.len() != D::N => {
+            return Err(cx.err("simulation.periodic", format!("needs {} flags, got {}", D::N, p.len())))
+        }
+        Some(p) => p.clone(),
+        None => vec![false; D::N],
+    };
+    let (lo, hi) = match &s.domain {
+        Some(d) => {
+            let lo = vector::<D>(cx, "simulation.domain.min", &d.min)?;
+            let hi = vector::<D>(cx, "simulation.domain.max", &d.max)?;
+            if (0..D::N).any(|i| D::get(hi, i) <= D::get(lo, i)) {
+                return Err(cx.err("simulation.domain", "max must exceed min on every axis"));
+            }
+            (lo, hi)
+        }
+        None => {
+            if periodic.iter().any(|&p| p) {
+                return Err(cx.err("simulation.periodic", "periodic axes need simulation.domain (the period)"));
+            }
+            let mut lo = D::Vector::default();
+            let mut hi = D::Vector::default();
+            for a in 0..D::N {
+                let mut l = regions.iter().map(|r| r.lo[a]).fold(bounds_lo[a], f64::min);
+                let mut u = regions.iter().map(|r| r.hi[a]).fold(bounds_hi[a], f64::max);
+                let margin = (0.5 * (u - l)).max(4.0 * h);
+                l -= margin;
+                u += margin;
+                D::set(&mut lo, a, l);
+                D::set(&mut hi, a, u);
+            }
+            (lo, hi)
+        }
+    };
+    for (i, r) in regions.iter().enumerate() {
+        for a in 0..D::N {
+            if r.lo[a] < D::get(lo, a) - 1e-12 || r.hi[a] > D::get(hi, a) + 1e-12 {
+                return Err(cx.err(&format!("fill[{i}]"), "lies (partly) outside simulation.domain"));
+            }
+        }
+    }
+    let mut per = [false; 3];
+    for a in 0..D::N {
+        per[a] = periodic[a];
+        if periodic[a] {
+            let l = D::get(hi, a) - D::get(lo, a);
+            if l < 3.0 * support {
+                return Err(cx.err("simulation.domain", format!("the periodic length on axis {a} ({l}) must be at least 3 kernel supports ({})", 3.0 * support)));
+            }
+        }
+    }
+    for (i, p) in scene.probe.iter().enumerate() {
+        vector::<D>(cx, &format!("probe[{i}].position"), &p.position)?;
+    }
+
+    let physics = Physics {
+        kernel: s.kernel,
+        h,
+        gravity: if g_mag > 0.0 { Some(gravity) } else { None },
+        viscosity: if materials.iter().any(|m| m.nu > 0.0) { Some(Viscosity { form: s.viscosity_form }) } else { None },
+        artificial_viscosity: match s.artificial_viscosity {
+            Some(a) if !(a >= 0.0 && a.is_finite()) => {
+                return Err(cx.err("simulation.artificial_viscosity", format!("α must be ≥ 0, got {a}")))
+            }
+            Some(a) if a > 0.0 => Some(ArtificialViscosity { alpha: a }),
+            _ => None,
+        },
+        density_diffusion: match &s.density_diffusion {
+            Some(d) if !(d.delta >= 0.0 && d.delta.is_finite()) => {
+                return Err(cx.err("simulation.density_diffusion.delta", format!("δ must be ≥ 0, got {}", d.delta)))
+            }
+            Some(d) if d.delta > 0.0 => Some(DensityDiffusion { model: d.model, delta: d.delta }),
+            _ => None,
+        },
+        materials,
+        boundary_groups: groups,
+    };
+    let settings = Settings { cfl: s.cfl, fixed_dt: s.dt, max_density_error: s.max_density_error, periodic: per };
+    Ok(World::new(ps, physics, settings, (lo, hi)))
+}

@@ -1,0 +1,238 @@
+//! Scene files (TOML): the serde types, with units and defaults. `docs/scenes.md` is the
+//! user-facing copy of this contract; every struct denies unknown keys.
+
+mod build;
+mod load;
+
+pub use build::{build, Built};
+pub use load::{load_file, load_str, locate};
+
+use crate::equations::density_diffusion::DiffusionModel;
+use crate::equations::viscosity::LaminarForm;
+use crate::kernel::KernelKind;
+use serde::{Deserialize, Serialize};
+
+/// A whole scene.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Scene {
+    /// Run-wide settings.
+    pub simulation: SimulationCfg,
+    /// Fluid materials (at least one).
+    #[serde(default)]
+    pub fluid: Vec<FluidCfg>,
+    /// Regions filled with fluid particles at spacing dx (later fills replace earlier ones).
+    #[serde(default)]
+    pub fill: Vec<FillCfg>,
+    /// Walls.
+    #[serde(default)]
+    pub boundary: Vec<BoundaryCfg>,
+    /// Points sampled into `probes.csv`.
+    #[serde(default)]
+    pub probe: Vec<ProbeCfg>,
+}
+
+fn d_h_over_dx() -> f64 {
+    1.3
+}
+fn d_cfl() -> f64 {
+    0.2
+}
+fn d_max_density_error() -> f64 {
+    0.1
+}
+fn d_gamma() -> f64 {
+    7.0
+}
+fn d_beta() -> f64 {
+    3.0
+}
+fn d_layers() -> usize {
+    3
+}
+fn d_delta() -> f64 {
+    0.1
+}
+
+/// `[simulation]`.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct SimulationCfg {
+    /// 2 or 3.
+    pub dimension: usize,
+    /// Initial particle spacing [m].
+    pub dx: f64,
+    /// h/dx (default 1.3).
+    #[serde(default = "d_h_over_dx")]
+    pub h_over_dx: f64,
+    /// Kernel (default `wendland_c2`).
+    #[serde(default)]
+    pub kernel: KernelKind,
+    /// Simulated time to reach [s].
+    pub end_time: f64,
+    /// Time between output frames [s] (default end_time/50).
+    pub output_interval: Option<f64>,
+    /// Acoustic CFL factor (default 0.2).
+    #[serde(default = "d_cfl")]
+    pub cfl: f64,
+    /// Fixed time step [s]; absent: adaptive.
+    pub dt: Option<f64>,
+    /// Stop after this many steps.
+    pub max_steps: Option<u64>,
+    /// Body force per unit mass [m/s²] (default zero).
+    pub gravity: Option<Vec<f64>>,
+    /// Periodic axes, one flag per dimension (default none). Needs `domain`.
+    pub periodic: Option<Vec<bool>>,
+    /// Domain box [m]; particles leaving it stop the run; periodic axes wrap at it.
+    pub domain: Option<BoxCfg>,
+    /// The guard stops the run when max |ρ/ρ₀ - 1| exceeds this (default 0.1).
+    #[serde(default = "d_max_density_error")]
+    pub max_density_error: f64,
+    /// Laminar viscosity formula (default `laminar`).
+    #[serde(default)]
+    pub viscosity_form: LaminarForm,
+    /// Monaghan artificial viscosity α (absent: off).
+    pub artificial_viscosity: Option<f64>,
+    /// δ-SPH density diffusion (absent: off).
+    pub density_diffusion: Option<DiffusionCfg>,
+}
+
+/// `simulation.density_diffusion`.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct DiffusionCfg {
+    /// `molteni2009` or `fourtakas2019`.
+    pub model: DiffusionModel,
+    /// δ (default 0.1).
+    #[serde(default = "d_delta")]
+    pub delta: f64,
+}
+
+/// `[[fluid]]`.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct FluidCfg {
+    /// Name that fills refer to.
+    pub name: String,
+    /// Rest density ρ₀ [kg/m³].
+    pub density: f64,
+    /// Kinematic viscosity ν [m²/s] (default 0).
+    #[serde(default)]
+    pub viscosity: f64,
+    /// Sound speed c₀ [m/s]; absent: 10 × reference_speed.
+    pub sound_speed: Option<f64>,
+    /// Largest expected flow speed [m/s]; absent: √(2 g H) from the fills.
+    pub reference_speed: Option<f64>,
+    /// Tait exponent γ (default 7).
+    #[serde(default = "d_gamma")]
+    pub gamma: f64,
+    /// Background pressure added to the EOS [Pa] (default 0).
+    #[serde(default)]
+    pub background_pressure: f64,
+}
+
+/// An axis-aligned box.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct BoxCfg {
+    /// Lower corner [m].
+    pub min: Vec<f64>,
+    /// Upper corner [m].
+    pub max: Vec<f64>,
+}
+
+/// A circle (2D) or sphere (3D).
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct CircleCfg {
+    /// Centre [m].
+    pub center: Vec<f64>,
+    /// Radius [m].
+    pub radius: f64,
+}
+
+/// `[[fill]]`: exactly one of `box`, `circle`, `sphere`, `polygon`.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq, Default)]
+#[serde(deny_unknown_fields)]
+pub struct FillCfg {
+    /// Fluid name (default: the first fluid).
+    pub fluid: Option<String>,
+    /// Box region.
+    #[serde(rename = "box")]
+    pub box_: Option<BoxCfg>,
+    /// Disc region (2D).
+    pub circle: Option<CircleCfg>,
+    /// Ball region (3D).
+    pub sphere: Option<CircleCfg>,
+    /// Polygon region (2D), vertices [m].
+    pub polygon: Option<Vec<Vec<f64>>>,
+    /// Initial velocity [m/s] (default zero).
+    pub velocity: Option<Vec<f64>>,
+    /// Start in hydrostatic balance (default: true when gravity is set).
+    pub hydrostatic: Option<bool>,
+}
+
+/// Boundary models.
+#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq, Eq, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum BoundaryModel {
+    /// Monaghan & Kajtar 2009 boundary force particles (default).
+    #[default]
+    ForceParticles,
+    /// Fixed wall particles in layers (dynamic boundary condition, Crespo et al. 2007): no-slip.
+    DynamicParticles,
+}
+
+/// A triangle mesh file (3D): Wavefront OBJ (`v`/`f` lines) or ASCII STL.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct MeshCfg {
+    /// Path, relative to the scene file.
+    pub file: String,
+    /// Scale factor applied to the vertices (default 1).
+    pub scale: Option<f64>,
+    /// Offset added after scaling [m].
+    pub offset: Option<Vec<f64>>,
+}
+
+/// `[[boundary]]`: exactly one of `box`, `polyline`, `circle`, `mesh`.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq, Default)]
+#[serde(deny_unknown_fields)]
+pub struct BoundaryCfg {
+    /// Boundary model (default `force_particles`).
+    #[serde(default)]
+    pub model: BoundaryModel,
+    /// Box walls (inner faces at min/max).
+    #[serde(rename = "box")]
+    pub box_: Option<BoxCfg>,
+    /// Box sides left open: `left`, `right`, `bottom`, `top` (2D) and `back`, `front` (3D, z).
+    #[serde(default)]
+    pub open: Vec<String>,
+    /// Polyline vertices [m] (2D).
+    pub polyline: Option<Vec<Vec<f64>>>,
+    /// Close the polyline (default false).
+    #[serde(default)]
+    pub closed: bool,
+    /// Circle (2D).
+    pub circle: Option<CircleCfg>,
+    /// Triangle mesh (3D).
+    pub mesh: Option<MeshCfg>,
+    /// β: fluid spacing / boundary-particle spacing (force particles; default 3).
+    #[serde(default = "d_beta")]
+    pub beta: f64,
+    /// K [m²/s²] (force particles; default max(|g|·H, (c₀/10)²), H = fluid height).
+    pub stiffness: Option<f64>,
+    /// Layers of wall particles (dynamic particles; default 3).
+    #[serde(default = "d_layers")]
+    pub layers: usize,
+}
+
+/// `[[probe]]`.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ProbeCfg {
+    /// Column label (default `probe<N>`).
+    pub name: Option<String>,
+    /// Position [m].
+    pub position: Vec<f64>,
+}

@@ -1,0 +1,340 @@
+//! A simulation of either dimension, as the CLI and the Python module see it: stepping toward
+//! output times, frames in stable id order, diagnostics, probes, and the run loop with output.
+
+use crate::diagnostics::{self, Diagnostics};
+use crate::dim::{Dim, D2, D3};
+use crate::error::{Error, StepError};
+use crate::io::Output;
+use crate::particles::Kind;
+pub use crate::probe::Probe;
+use crate::probe::{self, Sample};
+use crate::scene::Scene;
+use crate::world::World;
+
+/// A world in 2D or 3D.
+#[derive(Clone, Debug)]
+#[allow(missing_docs)]
+pub enum AnyWorld {
+    D2(World<D2>),
+    D3(World<D3>),
+}
+
+/// Call `$body` with `$w` bound to the world inside an [`AnyWorld`], whatever its dimension.
+#[macro_export]
+macro_rules! with_world {
+    ($any:expr, |$w:ident| $body:expr) => {
+        match $any {
+            $crate::simulation::AnyWorld::D2($w) => $body,
+            $crate::simulation::AnyWorld::D3($w) => $body,
+        }
+    };
+}
+
+/// Particle data of one frame, in id order (row i is particle id i).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Frame {
+    /// Spatial dimension.
+    pub dimension: usize,
+    /// Time [s].
+    pub time: f64,
+    /// Step.
+    pub step: u64,
+    /// Positions, N × D row-major.
+    pub position: Vec<f64>,
+    /// Velocities, N × D row-major.
+    pub velocity: Vec<f64>,
+    /// Densities.
+    pub density: Vec<f64>,
+    /// Pressures.
+    pub pressure: Vec<f64>,
+    /// Masses.
+    pub mass: Vec<f64>,
+    /// Ids (0..N).
+    pub id: Vec<u64>,
+    /// Kinds (0 fluid, 1 boundary force particle, 2 wall particle).
+    pub kind: Vec<u8>,
+    /// Fluid index (fluid and wall particles) or boundary group (boundary particles).
+    pub material: Vec<u16>,
+}
+
+impl Frame {
+    /// Number of particles.
+    pub fn len(&self) -> usize {
+        self.id.len()
+    }
+    /// True when empty.
+    pub fn is_empty(&self) -> bool {
+        self.id.is_empty()
+    }
+}
+
+/// Progress of a run, passed to the callback after every step.
+#[derive(Clone, Copy, Debug)]
+pub struct Progress {
+    /// Simulated time [s].
+    pub time: f64,
+    /// Target time [s].
+    pub end_time: f64,
+    /// Steps taken.
+    pub steps: u64,
+    /// Last dt [s].
+    pub dt: f64,
+    /// Particles.
+    pub particles: usize,
+}
+
+/// What a finished run reports (also `run.json`).
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct RunSummary {
+    /// `completed`, `unstable` or `interrupted`.
+    pub status: String,
+    /// Error message when not completed.
+    pub message: Option<String>,
+    /// Particles by kind.
+    pub n_fluid: usize,
+    /// Boundary force particles.
+    pub n_boundary: usize,
+    /// Wall particles.
+    pub n_wall: usize,
+    /// Steps taken in this run.
+    pub steps: u64,
+    /// Simulated time reached [s].
+    pub time: f64,
+    /// Wall-clock seconds of the stepping loop.
+    pub wall_seconds: f64,
+    /// Particles × steps / wall seconds.
+    pub particle_steps_per_second: f64,
+    /// Rayon threads.
+    pub threads: usize,
+    /// Frames written.
+    pub frames: usize,
+    /// sph-core version.
+    pub version: String,
+}
+
+/// A built scene, ready to step.
+#[derive(Clone, Debug)]
+pub struct Simulation {
+    /// The world.
+    pub world: AnyWorld,
+    /// The scene as parsed.
+    pub scene: Scene,
+    /// The scene TOML as run (overrides applied).
+    pub scene_text: String,
+    /// Frame interval [s].
+    pub output_interval: f64,
+    /// Probes.
+    pub probes: Vec<Probe>,
+    next_output: f64,
+}
+
+impl Simulation {
+    /// Wrap a built world.
+    pub fn new(world: AnyWorld, scene: Scene, scene_text: String, output_interval: f64, probes: Vec<Probe>) -> Self {
+        Self { world, scene, scene_text, output_interval, probes, next_output: 0.0 }
+    }
+
+    /// Build from TOML text.
+    pub fn from_toml_str(text: &str, file: &str, overrides: &[String]) -> Result<Self, crate::SceneError> {
+        let (scene, text) = crate::scene::load_str(text, file, overrides)?;
+        crate::scene::build(scene, &text, file)
+    }
+
+    /// Build from a TOML file.
+    pub fn from_toml_file(path: &std::path::Path, overrides: &[String]) -> Result<Self, crate::SceneError> {
+        let (scene, text) = crate::scene::load_file(path, overrides)?;
+        crate::scene::build(scene, &text, &path.display().to_string())
+    }
+
+    /// 2 or 3.
+    pub fn dimension(&self) -> usize {
+        match self.world {
+            AnyWorld::D2(_) => 2,
+            AnyWorld::D3(_) => 3,
+        }
+    }
+    /// Simulated time [s].
+    pub fn time(&self) -> f64 {
+        with_world!(&self.world, |w| w.time)
+    }
+    /// Steps taken.
+    pub fn steps(&self) -> u64 {
+        with_world!(&self.world, |w| w.steps)
+    }
+    /// The time step the next step will take (before clipping to an output time) [s].
+    pub fn dt(&self) -> f64 {
+        with_world!(&self.world, |w| w.next_dt().0)
+    }
+    /// Number of particles (all kinds).
+    pub fn n_particles(&self) -> usize {
+        with_world!(&self.world, |w| w.len())
+    }
+    /// Count of one kind.
+    pub fn count(&self, kind: Kind) -> usize {
+        with_world!(&self.world, |w| w.particles.count(kind))
+    }
+    /// End time of the scene [s].
+    pub fn end_time(&self) -> f64 {
+        self.scene.simulation.end_time
+    }
+    /// Next output time [s].
+    pub fn next_output(&self) -> f64 {
+        self.next_output
+    }
+
+    /// Take one step, landing exactly on `t_stop` if it is within reach.
+    pub fn step_toward(&mut self, t_stop: f64) -> Result<f64, StepError> {
+        with_world!(&mut self.world, |w| w.step(t_stop))
+    }
+
+    /// Diagnostics of the current state.
+    pub fn diagnostics(&self) -> Diagnostics {
+        with_world!(&self.world, |w| diagnostics::measure(w))
+    }
+
+    /// Samples at the probes.
+    pub fn sample_probes(&self) -> Vec<Sample> {
+        fn at<D: Dim>(w: &World<D>, probes: &[Probe]) -> Vec<Sample> {
+            probes.iter().map(|p| probe::sample(w, D::from_slice(&p.position))).collect()
+        }
+        with_world!(&self.world, |w| at(w, &self.probes))
+    }
+
+    /// The current state in id order.
+    pub fn frame(&self) -> Frame {
+        fn get<D: Dim>(w: &World<D>) -> Frame {
+            let ps = &w.particles;
+            let slot = ps.index_of_ids();
+            let n = ps.len();
+            let mut f = Frame { dimension: D::N, time: w.time, step: w.steps, ..Default::default() };
+            f.position.reserve(n * D::N);
+            f.velocity.reserve(n * D::N);
+            for &i in &slot {
+                for k in 0..D::N {
+                    f.position.push(D::get(ps.x[i], k));
+                    f.velocity.push(D::get(ps.v[i], k));
+                }
+                f.density.push(ps.rho[i]);
+                f.pressure.push(ps.p[i]);
+                f.mass.push(ps.m[i]);
+                f.id.push(ps.id[i]);
+                f.kind.push(ps.kind[i] as u8);
+                f.material.push(ps.material[i]);
+            }
+            f
+        }
+        with_world!(&self.world, |w| get(w))
+    }
+
+    /// Overwrite positions or velocities of fluid particles (id order, N × D row-major); other
+    /// kinds must keep their values. Validates shape and finiteness; re-evaluates forces.
+    pub fn set_fluid_state(&mut self, position: Option<&[f64]>, velocity: Option<&[f64]>) -> Result<(), String> {
+        fn set<D: Dim>(w: &mut World<D>, position: Option<&[f64]>, velocity: Option<&[f64]>) -> Result<(), String> {
+            let n = w.len();
+            let slot = w.particles.index_of_ids();
+            for (name, data) in [("positions", position), ("velocities", velocity)] {
+                let Some(d) = data else { continue };
+                if d.len() != n * D::N {
+                    return Err(format!("{name} must have shape ({n}, {}), got {} values", D::N, d.len()));
+                }
+                if let Some(k) = d.iter().position(|v| !v.is_finite()) {
+                    return Err(format!("{name} row {} is not finite", k / D::N));
+                }
+                for (id, &i) in slot.iter().enumerate() {
+                    let row = D::from_slice(&d[id * D::N..(id + 1) * D::N]);
+                    let cur = if name == "positions" { w.particles.x[i] } else { w.particles.v[i] };
+                    if w.particles.kind[i] != Kind::Fluid && row != cur {
+                        return Err(format!("{name}: particle {id} is not a fluid particle and cannot be changed"));
+                    }
+                }
+            }
+            for (id, &i) in slot.iter().enumerate() {
+                if let Some(d) = position {
+                    w.particles.x[i] = D::from_slice(&d[id * D::N..(id + 1) * D::N]);
+                }
+                if let Some(d) = velocity {
+                    w.particles.v[i] = D::from_slice(&d[id * D::N..(id + 1) * D::N]);
+                }
+            }
+            w.refresh();
+            Ok(())
+        }
+        with_world!(&mut self.world, |w| set(w, position, velocity))
+    }
+
+    /// Run until `until` (default: the scene's end time), writing frames to `out` at every output
+    /// interval. `on_step` is called after each step; returning `false` stops the run cleanly
+    /// (between steps) with [`Error::Interrupted`].
+    pub fn run(
+        &mut self,
+        until: Option<f64>,
+        mut out: Option<&mut Output>,
+        on_step: &mut dyn FnMut(&Progress) -> bool,
+    ) -> Result<RunSummary, Error> {
+        let end = until.unwrap_or(self.end_time());
+        let max_steps = self.scene.simulation.max_steps;
+        let start = std::time::Instant::now();
+        let steps0 = self.steps();
+        let work0 = with_world!(&self.world, |w| w.particle_steps);
+        if let Some(o) = out.as_deref_mut() {
+            if o.frames() == 0 {
+                o.write_frame(self)?;
+            }
+        }
+        while self.next_output <= self.time() + 1e-12 * self.output_interval.max(1.0) {
+            self.next_output += self.output_interval;
+        }
+        let mut outcome: Result<(), Error> = Ok(());
+        while self.time() < end * (1.0 - 1e-12) {
+            if max_steps.is_some_and(|m| self.steps() >= m) {
+                break;
+            }
+            let target = self.next_output.min(end);
+            if let Err(e) = self.step_toward(target) {
+                outcome = Err(e.into());
+                break;
+            }
+            if self.time() >= self.next_output * (1.0 - 1e-12) {
+                if let Some(o) = out.as_deref_mut() {
+                    o.write_frame(self)?;
+                }
+                self.next_output += self.output_interval;
+            }
+            let p = Progress {
+                time: self.time(),
+                end_time: end,
+                steps: self.steps(),
+                dt: with_world!(&self.world, |w| w.dt),
+                particles: self.n_particles(),
+            };
+            if !on_step(&p) {
+                outcome = Err(Error::Interrupted);
+                break;
+            }
+        }
+        let wall = start.elapsed().as_secs_f64();
+        let work = with_world!(&self.world, |w| w.particle_steps) - work0;
+        let summary = RunSummary {
+            status: match &outcome {
+                Ok(()) => "completed".into(),
+                Err(Error::Interrupted) => "interrupted".into(),
+                Err(_) => "unstable".into(),
+            },
+            message: outcome.as_ref().err().map(|e| e.to_string()),
+            n_fluid: self.count(Kind::Fluid),
+            n_boundary: self.count(Kind::Boundary),
+            n_wall: self.count(Kind::Wall),
+            steps: self.steps() - steps0,
+            time: self.time(),
+            wall_seconds: wall,
+            particle_steps_per_second: if wall > 0.0 { work as f64 / wall } else { 0.0 },
+            threads: rayon::current_num_threads(),
+            frames: out.as_ref().map(|o| o.frames()).unwrap_or(0),
+            version: env!("CARGO_PKG_VERSION").to_string(),
+        };
+        if let Some(o) = out.as_deref_mut() {
+            o.finish(&summary)?;
+        }
+        outcome.map(|_| summary)
+    }
+}

@@ -1,0 +1,320 @@
+//! The simulation state and its time step: kick-drift-kick leapfrog (velocity Verlet) with one
+//! force evaluation per step, adaptive dt, and the stability guard.
+//!
+//! Step n → n+1 (Monaghan 2005 §7; velocity-dependent terms use the predicted velocity):
+//! v½ = vⁿ + ½dt aⁿ, ρ½ = ρⁿ + ½dt Dⁿ; xⁿ⁺¹ = xⁿ + dt v½; predict v* = v½ + ½dt aⁿ, ρ* = ρ½ + ½dt Dⁿ;
+//! evaluate aⁿ⁺¹, Dⁿ⁺¹ at (xⁿ⁺¹, v*, ρ*); vⁿ⁺¹ = v½ + ½dt aⁿ⁺¹, ρⁿ⁺¹ = ρ½ + ½dt Dⁿ⁺¹.
+//! For conservative forces this is the symplectic velocity Verlet scheme: second order, time
+//! reversible, and every pair force is antisymmetric, so linear momentum is conserved exactly.
+
+use crate::dim::Dim;
+use crate::error::StepError;
+use crate::forces;
+use crate::grid::{Grid, Periodic};
+use crate::particles::{Kind, Particles};
+use crate::physics::Physics;
+use crate::with_kernel;
+use rayon::prelude::*;
+
+/// Run settings that are not physics.
+#[derive(Clone, Debug)]
+pub struct Settings {
+    /// Acoustic CFL factor: dt ≤ cfl · h/(c + |v|max).
+    pub cfl: f64,
+    /// Fixed time step (disables the adaptive limits), if given.
+    pub fixed_dt: Option<f64>,
+    /// The guard stops the run when max |ρ/ρ₀ - 1| exceeds this.
+    pub max_density_error: f64,
+    /// Periodic axes.
+    pub periodic: [bool; 3],
+}
+
+/// Which limit set the last time step.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DtLimit {
+    /// Acoustic CFL condition.
+    Acoustic,
+    /// Viscous diffusion condition 0.125 h²/ν.
+    Viscous,
+    /// Force condition 0.25 √(h/|a|).
+    Force,
+    /// Fixed by the scene.
+    Fixed,
+    /// Shortened to land on an output time or the end time.
+    Output,
+}
+
+/// Maxima gathered in the last kick, used for the next dt and the guard.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Extremes {
+    /// Largest fluid speed [m/s].
+    pub v_max: f64,
+    /// Largest fluid acceleration [m/s²].
+    pub a_max: f64,
+    /// Largest |ρ/ρ₀ - 1| over fluid particles.
+    pub density_error: f64,
+}
+
+/// A running simulation in D dimensions.
+#[derive(Clone, Debug)]
+pub struct World<D: Dim> {
+    /// Particle state (sorted by cell).
+    pub particles: Particles<D>,
+    /// Assembled physics.
+    pub physics: Physics<D>,
+    /// Settings.
+    pub settings: Settings,
+    /// Domain box: particles outside it stop the run; periodic axes wrap at it.
+    pub domain: (D::Vector, D::Vector),
+    /// Minimum-image helper.
+    pub periodic: Periodic<D>,
+    /// Neighbour grid of the current order.
+    pub grid: Grid,
+    /// Simulated time [s].
+    pub time: f64,
+    /// Steps taken.
+    pub steps: u64,
+    /// Last time step [s].
+    pub dt: f64,
+    /// Which limit set it.
+    pub dt_limit: DtLimit,
+    /// Maxima of the current state.
+    pub extremes: Extremes,
+    /// Particle-steps of fluid/wall force work done, for throughput reports.
+    pub particle_steps: u64,
+}
+
+impl<D: Dim> World<D> {
+    /// Build a world from particles and physics; sorts particles and evaluates the first forces.
+    pub fn new(particles: Particles<D>, physics: Physics<D>, settings: Settings, domain: (D::Vector, D::Vector)) -> Self {
+        let mut period = D::Vector::default();
+        for i in 0..D::N {
+            if settings.periodic[i] {
+                D::set(&mut period, i, D::get(domain.1, i) - D::get(domain.0, i));
+            }
+        }
+        let periodic = Periodic { period, any: settings.periodic.iter().any(|&p| p) };
+        let mut w = World {
+            particles,
+            physics,
+            settings,
+            domain,
+            periodic,
+            grid: Grid::default(),
+            time: 0.0,
+            steps: 0,
+            dt: 0.0,
+            dt_limit: DtLimit::Acoustic,
+            extremes: Extremes::default(),
+            particle_steps: 0,
+        };
+        w.sort_and_evaluate();
+        w.extremes = w.measure();
+        w.dt = w.next_dt().0;
+        w
+    }
+
+    /// Number of particles of every kind.
+    pub fn len(&self) -> usize {
+        self.particles.len()
+    }
+
+    /// True when the world has no particles.
+    pub fn is_empty(&self) -> bool {
+        self.particles.is_empty()
+    }
+
+    /// Re-sort and re-evaluate forces after the state was changed from outside.
+    pub fn refresh(&mut self) {
+        self.wrap_periodic();
+        self.sort_and_evaluate();
+        self.extremes = self.measure();
+    }
+
+    fn sort_and_evaluate(&mut self) {
+        let support = self.physics.support();
+        let (grid, order) =
+            Grid::build::<D>(&self.particles.x, support, self.settings.periodic, self.domain.0, self.domain.1);
+        self.particles.permute(&order);
+        self.grid = grid;
+        let h = self.physics.h;
+        let (ps, grid, per, phys) = (&mut self.particles, &self.grid, &self.periodic, &self.physics);
+        with_kernel!(phys.kernel, h, D::N, |k| forces::evaluate(k, ps, grid, per, phys));
+    }
+
+    /// Maxima over the fluid of the current state.
+    pub fn measure(&self) -> Extremes {
+        let ps = &self.particles;
+        let mats = &self.physics.materials;
+        (0..ps.len())
+            .into_par_iter()
+            .with_min_len(4096)
+            .filter(|&i| ps.kind[i] == Kind::Fluid)
+            .map(|i| Extremes {
+                v_max: D::norm2(ps.v[i]).sqrt(),
+                a_max: D::norm2(ps.a[i]).sqrt(),
+                density_error: (ps.rho[i] / mats[ps.material[i] as usize].eos.rho0 - 1.0).abs(),
+            })
+            .reduce(Extremes::default, |a, b| Extremes {
+                v_max: a.v_max.max(b.v_max),
+                a_max: a.a_max.max(b.a_max),
+                density_error: a.density_error.max(b.density_error),
+            })
+    }
+
+    /// The time step the current state allows, and which limit set it.
+    pub fn next_dt(&self) -> (f64, DtLimit) {
+        if let Some(dt) = self.settings.fixed_dt {
+            return (dt, DtLimit::Fixed);
+        }
+        let h = self.physics.h;
+        let e = self.extremes;
+        let c = self.physics.c0_max() * (1.0 + e.density_error).powi(3);
+        let mut dt = self.settings.cfl * h / (c + e.v_max);
+        let mut limit = DtLimit::Acoustic;
+        let nu = self.physics.nu_max();
+        if self.physics.viscosity.is_some() && nu > 0.0 && 0.125 * h * h / nu < dt {
+            dt = 0.125 * h * h / nu;
+            limit = DtLimit::Viscous;
+        }
+        if e.a_max > 0.0 && 0.25 * (h / e.a_max).sqrt() < dt {
+            dt = 0.25 * (h / e.a_max).sqrt();
+            limit = DtLimit::Force;
+        }
+        (dt, limit)
+    }
+
+    /// Advance one step, no further than `t_stop`. Returns the step taken.
+    pub fn step(&mut self, t_stop: f64) -> Result<f64, StepError> {
+        let (mut dt, mut limit) = self.next_dt();
+        let remaining = t_stop - self.time;
+        if remaining > 0.0 && dt >= remaining * (1.0 - 1e-9) {
+            dt = remaining;
+            limit = DtLimit::Output;
+        } else if remaining > 0.0 && dt > 0.5 * remaining {
+            // Two nearly equal steps instead of a full one and a sliver.
+            dt = 0.5 * remaining;
+            limit = DtLimit::Output;
+        }
+        let half = 0.5 * dt;
+        {
+            let ps = &mut self.particles;
+            let Particles { x, v, rho, kind, a, drho, v_half, rho_half, .. } = ps;
+            let (kind, a, drho) = (&*kind, &*a, &*drho);
+            x.par_iter_mut()
+                .zip(v.par_iter_mut())
+                .zip(v_half.par_iter_mut())
+                .zip(rho.par_iter_mut().zip(rho_half.par_iter_mut()))
+                .enumerate()
+                .with_min_len(1024)
+                .for_each(|(i, (((x, v), vh), (rho, rh)))| match kind[i] {
+                    Kind::Fluid => {
+                        *vh = *v + a[i] * half;
+                        *x += *vh * dt;
+                        *v = *vh + a[i] * half;
+                        *rh = *rho + drho[i] * half;
+                        *rho = *rh + drho[i] * half;
+                    }
+                    Kind::Wall => {
+                        *rh = *rho + drho[i] * half;
+                        *rho = *rh + drho[i] * half;
+                    }
+                    Kind::Boundary => {}
+                });
+        }
+        self.wrap_periodic();
+        self.sort_and_evaluate();
+        {
+            let ps = &mut self.particles;
+            let Particles { v, rho, kind, a, drho, v_half, rho_half, .. } = ps;
+            let (kind, a, drho, v_half, rho_half) = (&*kind, &*a, &*drho, &*v_half, &*rho_half);
+            v.par_iter_mut().zip(rho.par_iter_mut()).enumerate().with_min_len(1024).for_each(|(i, (v, rho))| {
+                match kind[i] {
+                    Kind::Fluid => {
+                        *v = v_half[i] + a[i] * half;
+                        *rho = rho_half[i] + drho[i] * half;
+                    }
+                    Kind::Wall => *rho = rho_half[i] + drho[i] * half,
+                    Kind::Boundary => {}
+                }
+            });
+        }
+        self.time += dt;
+        self.steps += 1;
+        self.dt = dt;
+        self.dt_limit = limit;
+        self.particle_steps += self.particles.len() as u64;
+        self.guard()?;
+        Ok(dt)
+    }
+
+    fn wrap_periodic(&mut self) {
+        if !self.periodic.any {
+            return;
+        }
+        let (lo, hi) = self.domain;
+        let periodic = self.settings.periodic;
+        self.particles.x.par_iter_mut().for_each(|x| {
+            for i in 0..D::N {
+                if periodic[i] {
+                    let (a, b) = (D::get(lo, i), D::get(hi, i));
+                    let l = b - a;
+                    let mut c = D::get(*x, i);
+                    if c < a || c >= b {
+                        c -= l * ((c - a) / l).floor();
+                        D::set(x, i, c);
+                    }
+                }
+            }
+        });
+    }
+
+    /// The stability guard: non-finite state, particles outside the domain, density error.
+    fn guard(&mut self) -> Result<(), StepError> {
+        self.extremes = self.measure();
+        let (lo, hi) = self.domain;
+        let ps = &self.particles;
+        let mats = &self.physics.materials;
+        let limit = self.settings.max_density_error;
+        let periodic = self.settings.periodic;
+        let outside = |x: D::Vector| {
+            (0..D::N).any(|i| !periodic[i] && (D::get(x, i) < D::get(lo, i) || D::get(x, i) > D::get(hi, i)))
+        };
+        let check = |i: usize| -> Option<(&'static str, String)> {
+            if ps.kind[i] != Kind::Fluid {
+                return None;
+            }
+            let err = (ps.rho[i] / mats[ps.material[i] as usize].eos.rho0 - 1.0).abs();
+            if !D::is_finite(ps.x[i]) {
+                Some(("position", format!("{:?}", D::to_vec(ps.x[i]))))
+            } else if !D::is_finite(ps.v[i]) || !D::is_finite(ps.a[i]) {
+                Some(("velocity", format!("{:?}", D::to_vec(ps.v[i]))))
+            } else if !ps.rho[i].is_finite() {
+                Some(("density", format!("{}", ps.rho[i])))
+            } else if outside(ps.x[i]) {
+                Some(("outside_domain", format!("{:?}", D::to_vec(ps.x[i]))))
+            } else if err > limit {
+                Some(("density_error", format!("{err:.4}")))
+            } else {
+                None
+            }
+        };
+        match (0..ps.len()).into_par_iter().with_min_len(4096).find_first(|&i| check(i).is_some()) {
+            None => Ok(()),
+            Some(i) => {
+                let (q, v) = check(i).unwrap_or(("unknown", String::new()));
+                Err(self.fail(i, q, v))
+            }
+        }
+    }
+
+    fn fail(&self, i: usize, quantity: &str, value: String) -> StepError {
+        StepError {
+            step: self.steps,
+            time: self.time,
+            particle: self.particles.id[i],
+            quantity: quantity.to_string(),
+            value,
+        }
+    }
+}
