@@ -42,7 +42,6 @@ pub fn evaluate<D: Dim, K: Kernel>(k: K, ps: &mut Particles<D>, grid: &Grid, per
     let inv_h = 1.0 / h;
     let s2 = k.support() * k.support();
     let eps2 = 1e-12 * h * h;
-    let k_dim = 2.0 * (D::N as f64 + 2.0);
     let visc = phys.viscosity;
     let art = phys.artificial_viscosity;
     let diff = phys.density_diffusion;
@@ -51,6 +50,11 @@ pub fn evaluate<D: Dim, K: Kernel>(k: K, ps: &mut Particles<D>, grid: &Grid, per
         _ => None,
     };
     let gravity = phys.gravity.unwrap_or_default();
+    // No-slip walls (Adami, Hu & Adams 2012, JCP 231, 7057): in the viscous term a wall particle
+    // carries 2 v_wall - ṽ, ṽ the Shepard average of the fluid velocity around it, so the velocity
+    // profile is mirrored through the wall surface. Built only for scenes with walls and viscosity.
+    let wall_v: Option<Vec<D::Vector>> =
+        (visc.is_some() && ps.kind.contains(&Kind::Wall)).then(|| wall_velocity(&k, ps, grid, per));
 
     let Particles { x, v, rho, p, m, kind, material, a, drho, .. } = ps;
     let (x, v, rho, p, m, kind, material) = (&*x, &*v, &*rho, &*p, &*m, &*kind, &*material);
@@ -100,9 +104,12 @@ pub fn evaluate<D: Dim, K: Kernel>(k: K, ps: &mut Particles<D>, grid: &Grid, per
                     if visc.is_some() || art.is_some() {
                         let vr = D::dot(v_ij, r_ij);
                         if let Some(vs) = visc {
-                            let nu_j = if kind[j] == Kind::Wall { mat_i.nu } else { mats[material[j] as usize].nu };
+                            let (nu_j, vr) = match (&wall_v, kind[j]) {
+                                (Some(wv), Kind::Wall) => (mat_i.nu, D::dot(vi - wv[j], r_ij)),
+                                _ => (mats[material[j] as usize].nu, vr),
+                            };
                             let nr = viscosity::mixed_nu_over_rho(mat_i.nu, rhoi, nu_j, rhoj);
-                            pi_ij += viscosity::laminar(vs.form, k_dim, nr, vr, r, r2, h);
+                            pi_ij += viscosity::laminar(vs.form, vs.c, nr, vr, r, r2, h);
                         }
                         if let Some(av) = art {
                             let c_mean = 0.5 * (mat_i.c0 + mats[material[j] as usize].c0);
@@ -116,4 +123,31 @@ pub fn evaluate<D: Dim, K: Kernel>(k: K, ps: &mut Particles<D>, grid: &Grid, per
         *ai = if fluid_i { acc + gravity } else { D::Vector::default() };
         *di = dr;
     });
+}
+
+/// Velocity of each wall particle for the viscous term: 2 v_wall - ṽ (zero for other kinds).
+fn wall_velocity<D: Dim, K: Kernel>(k: &K, ps: &Particles<D>, grid: &Grid, per: &Periodic<D>) -> Vec<D::Vector> {
+    let (x, v, m, rho, kind) = (&ps.x, &ps.v, &ps.m, &ps.rho, &ps.kind);
+    (0..ps.len())
+        .into_par_iter()
+        .with_min_len(1024)
+        .map(|i| {
+            if kind[i] != Kind::Wall {
+                return D::Vector::default();
+            }
+            let mut sw = 0.0;
+            let mut sv = D::Vector::default();
+            grid.for_each_range::<D>(grid.coords[i], |range| {
+                for j in range {
+                    if kind[j] == Kind::Fluid {
+                        let w = k.w(D::norm2(per.wrap(x[i] - x[j])).sqrt()) * m[j] / rho[j];
+                        sw += w;
+                        sv += v[j] * w;
+                    }
+                }
+            });
+            let mean = if sw > 0.0 { sv * (1.0 / sw) } else { D::Vector::default() };
+            v[i] * 2.0 - mean
+        })
+        .collect()
 }

@@ -26,6 +26,8 @@ pub struct Material {
 pub struct Viscosity {
     /// Which formula.
     pub form: LaminarForm,
+    /// Its constant C (2(d+2) for `laminar_r2`; calibrated to the kernel for `laminar`).
+    pub c: f64,
 }
 
 /// Monaghan (1992) artificial viscosity.
@@ -55,6 +57,8 @@ pub struct BoundaryGroup {
     pub beta: f64,
     /// K/β^(d-1), the prefactor of the force.
     pub strength: f64,
+    /// Set-back of the particles behind the wall line [m].
+    pub offset: f64,
 }
 
 /// Everything the force loop needs besides particle state.
@@ -107,11 +111,12 @@ impl<D: Dim> Physics<D> {
         if let Some(v) = &self.viscosity {
             let nus: Vec<String> = self.materials.iter().map(|m| format!("{} ν={:e}", m.name, m.nu)).collect();
             t.push(format!(
-                "viscosity: {} (seed eq. 11; {})",
+                "viscosity: {} (seed eq. 11, C = {:.4}; {})",
                 match v.form {
-                    LaminarForm::Laminar => "laminar, r²+0.01h² form",
-                    LaminarForm::LaminarSeed => "laminar_seed, h|r| form",
+                    LaminarForm::Laminar => "laminar, h|r| form",
+                    LaminarForm::LaminarR2 => "laminar_r2, r²+0.01h² form",
                 },
+                v.c,
                 nus.join(", ")
             ));
         }
@@ -122,7 +127,7 @@ impl<D: Dim> Physics<D> {
             t.push(format!("density_diffusion: {:?}, δ = {}", d.model, d.delta));
         }
         for g in &self.boundary_groups {
-            t.push(format!("boundary_force: {} (Monaghan & Kajtar 2009, K = {:.4e} m²/s², β = {})", g.name, g.k, g.beta));
+            t.push(format!("boundary_force: {} (Monaghan & Kajtar 2009, K = {:.4e} m²/s², β = {}, set back {:.3e} m)", g.name, g.k, g.beta, g.offset));
         }
         if let Some(g) = self.gravity {
             t.push(format!("gravity: {:?} m/s²", D::to_vec(g)));

@@ -16,6 +16,9 @@ use crate::physics::Physics;
 use crate::with_kernel;
 use rayon::prelude::*;
 
+/// Viscous step factor: dt ≤ VISCOUS_DT h²/(2(d+2) ν), i.e. 0.044 h²/ν in 2D, 0.035 h²/ν in 3D.
+pub const VISCOUS_DT: f64 = 0.35;
+
 /// Run settings that are not physics.
 #[derive(Clone, Debug)]
 pub struct Settings {
@@ -34,7 +37,7 @@ pub struct Settings {
 pub enum DtLimit {
     /// Acoustic CFL condition.
     Acoustic,
-    /// Viscous diffusion condition 0.125 h²/ν.
+    /// Viscous diffusion condition (see [`VISCOUS_DT`]).
     Viscous,
     /// Force condition 0.25 √(h/|a|).
     Force,
@@ -173,8 +176,12 @@ impl<D: Dim> World<D> {
         let mut dt = self.settings.cfl * h / (c + e.v_max);
         let mut limit = DtLimit::Acoustic;
         let nu = self.physics.nu_max();
-        if self.physics.viscosity.is_some() && nu > 0.0 && 0.125 * h * h / nu < dt {
-            dt = 0.125 * h * h / nu;
+        // The r²+0.01h² laminar operator has the prefactor 2(d+2) on the projected velocity, so its
+        // stiffest mode is ~4x that of Morris' operator: 0.125 h²/ν (Morris 1997) is unstable for it.
+        // Measured on the Poiseuille case (2D): stable at 0.047 h²/ν, unstable at 0.0625 h²/ν.
+        let dt_visc = VISCOUS_DT * h * h / (2.0 * (D::N as f64 + 2.0) * nu);
+        if self.physics.viscosity.is_some() && nu > 0.0 && dt_visc < dt {
+            dt = dt_visc;
             limit = DtLimit::Viscous;
         }
         if e.a_max > 0.0 && 0.25 * (h / e.a_max).sqrt() < dt {

@@ -26,6 +26,37 @@ pub fn boundary_force(strength: f64, r2: f64, r: f64, inv_h: f64, m_a: f64, m_k:
     strength * phi(r * inv_h) / r2 * (2.0 * m_k / (m_a + m_k))
 }
 
+/// Acceleration normal to a flat wall of boundary particles (spacing `ds`, a line in 2D, a square
+/// lattice in 3D) on a particle at distance `y`, with `strength = K/β^(d-1)` and equal masses.
+pub fn wall_acceleration(strength: f64, y: f64, h: f64, ds: f64, dim: usize) -> f64 {
+    let n = (2.0 * h / ds).ceil() as i64 + 1;
+    let mut sum = 0.0;
+    let range = if dim == 2 { 0..=0 } else { -n..=n };
+    for j in range {
+        for i in -n..=n {
+            let s2 = (i as f64 * ds).powi(2) + (j as f64 * ds).powi(2);
+            let r2 = y * y + s2;
+            sum += strength * y * phi(r2.sqrt() / h) / r2;
+        }
+    }
+    sum
+}
+
+/// Distance from a flat wall at which the wall's acceleration equals `target` (bisection in
+/// (0.01h, 2h)): the stand-off at which resting fluid settles on boundary force particles.
+pub fn equilibrium_distance(strength: f64, target: f64, h: f64, ds: f64, dim: usize) -> f64 {
+    let (mut lo, mut hi) = (0.01 * h, 2.0 * h);
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if wall_acceleration(strength, mid, h, ds, dim) > target {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

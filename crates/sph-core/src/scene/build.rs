@@ -136,7 +136,7 @@ fn side_index(name: &str) -> Option<(usize, usize)> {
 }
 
 /// Points of a boundary's geometry: force particles at spacing dx/β, or wall-particle layers.
-fn boundary_points<D: Dim>(cx: &Ctx, key: &str, b: &BoundaryCfg, dx: f64) -> Result<Vec<Vec<f64>>, SceneError> {
+fn boundary_points<D: Dim>(cx: &Ctx, key: &str, b: &BoundaryCfg, dx: f64, offset: f64) -> Result<Vec<Vec<f64>>, SceneError> {
     let count = [b.box_.is_some(), b.polyline.is_some(), b.circle.is_some(), b.mesh.is_some()].iter().filter(|&&x| x).count();
     if count != 1 {
         return Err(cx.err(key, format!("needs exactly one shape of box, polyline, circle, mesh (found {count})")));
@@ -193,9 +193,13 @@ fn boundary_points<D: Dim>(cx: &Ctx, key: &str, b: &BoundaryCfg, dx: f64) -> Res
     let pts = if let Some(bx) = &b.box_ {
         let lo = vector::<D>(cx, &format!("{key}.box.min"), &bx.min)?;
         let hi = vector::<D>(cx, &format!("{key}.box.max"), &bx.max)?;
-        let (lo, hi) = (D::to_vec(lo), D::to_vec(hi));
+        let (mut lo, mut hi) = (D::to_vec(lo), D::to_vec(hi));
         if lo.iter().zip(&hi).any(|(a, c)| c <= a) {
             return Err(cx.err(&format!("{key}.box"), "max must exceed min on every axis"));
+        }
+        for a in 0..D::N {
+            lo[a] -= offset;
+            hi[a] += offset;
         }
         let mut pts = Vec::new();
         for axis in 0..D::N {
@@ -246,7 +250,10 @@ fn boundary_points<D: Dim>(cx: &Ctx, key: &str, b: &BoundaryCfg, dx: f64) -> Res
         }
         vector::<D>(cx, &format!("{key}.circle.center"), &c.center)?;
         positive(cx, &format!("{key}.circle.radius"), c.radius)?;
-        geometry::circle(&c.center, c.radius, ds)
+        if offset >= c.radius {
+            return Err(cx.err(&format!("{key}.offset"), "must be smaller than the circle radius"));
+        }
+        geometry::circle(&c.center, c.radius - offset, ds)
     } else {
         let m = b.mesh.as_ref().expect("one shape");
         if D::N != 3 {
@@ -313,6 +320,7 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx) -> Result<World<D>, SceneError> 
     struct Seed {
         x: Vec<f64>,
         v: Vec<f64>,
+        p: Option<f64>,
         fluid: usize,
         fill: usize,
     }
@@ -327,16 +335,32 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx) -> Result<World<D>, SceneError> 
                 cx.err(&format!("{key}.fluid"), format!("no [[fluid]] is named `{n}`"))
             })?,
         };
-        let v = match &f.velocity {
-            Some(v) => D::to_vec(vector::<D>(cx, &format!("{key}.velocity"), v)?),
-            None => vec![0.0; D::N],
+        let vel: Vec<Box<dyn Fn(&[f64]) -> f64>> = match &f.velocity {
+            Some(v) if v.len() != D::N => {
+                return Err(cx.err(&format!("{key}.velocity"), format!("needs {} components, got {}", D::N, v.len())))
+            }
+            Some(v) => v
+                .iter()
+                .enumerate()
+                .map(|(k, c)| c.compile().map_err(|e| cx.err(&format!("{key}.velocity[{k}]"), e)))
+                .collect::<Result<_, _>>()?,
+            None => (0..D::N).map(|_| Box::new(|_: &[f64]| 0.0) as Box<dyn Fn(&[f64]) -> f64>).collect(),
+        };
+        let pressure = match &f.pressure {
+            Some(p) => Some(p.compile().map_err(|e| cx.err(&format!("{key}.pressure"), e))?),
+            None => None,
         };
         let reg = region::<D>(cx, &key, f)?;
         seeds.retain(|sd| !(reg.inside)(&sd.x));
         let before = seeds.len();
         for p in geometry::lattice(&reg.lo, &reg.hi, dx) {
             if (reg.inside)(&p) {
-                seeds.push(Seed { x: p, v: v.clone(), fluid, fill: i });
+                let v: Vec<f64> = vel.iter().map(|c| c(&p)).collect();
+                let pr = pressure.as_ref().map(|c| c(&p));
+                if v.iter().chain(pr.iter()).any(|c| !c.is_finite()) {
+                    return Err(cx.err(&format!("{key}.velocity"), format!("is not finite at {p:?}")));
+                }
+                seeds.push(Seed { x: p, v, p: pr, fluid, fill: i });
             }
         }
         if seeds.len() == before {
@@ -387,7 +411,9 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx) -> Result<World<D>, SceneError> 
     }
     for sd in &seeds {
         let eos = materials[sd.fluid].eos;
-        let rho = if fill_hydro[sd.fill] { eos.density(eos.background + eos.rho0 * g_mag * (tops[sd.fill] - height(&sd.x))) } else { eos.rho0 };
+        let rho = if let Some(p) = sd.p {
+            eos.density(p)
+        } else if fill_hydro[sd.fill] { eos.density(eos.background + eos.rho0 * g_mag * (tops[sd.fill] - height(&sd.x))) } else { eos.rho0 };
         ps.push(D::from_slice(&sd.x), D::from_slice(&sd.v), rho, rho * vol, Kind::Fluid, sd.fluid as u16);
     }
 
@@ -398,7 +424,32 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx) -> Result<World<D>, SceneError> 
     let mut bounds_hi: Vec<f64> = vec![f64::MIN; D::N];
     for (i, b) in scene.boundary.iter().enumerate() {
         let key = format!("boundary[{i}]");
-        let pts = boundary_points::<D>(cx, &key, b, dx)?;
+        let c0_max = materials.iter().map(|m| m.eos.c0).fold(0.0, f64::max);
+        let k = match b.stiffness {
+            Some(k) => {
+                positive(cx, &format!("{key}.stiffness"), k)?;
+                k
+            }
+            None => (g_mag * fluid_depth).max((c0_max / 10.0).powi(2)),
+        };
+        let strength = k / b.beta.powi(D::N as i32 - 1);
+        let offset = match (b.model, b.offset) {
+            (BoundaryModel::DynamicParticles, _) => 0.0,
+            (_, Some(o)) => {
+                if !(o >= 0.0 && o.is_finite()) {
+                    return Err(cx.err(&format!("{key}.offset"), format!("must be ≥ 0, got {o}")));
+                }
+                o
+            }
+            (_, None) if b.box_.is_some() || b.circle.is_some() => {
+                // Resting fluid presses on the wall with P ≈ ρ g D: the first row needs g·D/dx.
+                let load = if g_mag * fluid_depth > 0.0 { g_mag * fluid_depth } else { k };
+                let gap = crate::boundary::force_particles::equilibrium_distance(strength, load / dx, h, dx / b.beta.max(1.0), D::N);
+                (gap - 0.5 * dx).max(0.0)
+            }
+            _ => 0.0,
+        };
+        let pts = boundary_points::<D>(cx, &key, b, dx, offset)?;
         if pts.is_empty() {
             return Err(cx.err(&key, "places no boundary particle"));
         }
@@ -410,15 +461,8 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx) -> Result<World<D>, SceneError> 
         }
         match b.model {
             BoundaryModel::ForceParticles => {
-                let k = match b.stiffness {
-                    Some(k) => {
-                        positive(cx, &format!("{key}.stiffness"), k)?;
-                        k
-                    }
-                    None => (g_mag * fluid_depth).max((materials.iter().map(|m| m.eos.c0).fold(0.0, f64::max) / 10.0).powi(2)),
-                };
                 let gi = groups.len() as u16;
-                groups.push(BoundaryGroup { name: key.clone(), k, beta: b.beta, strength: k / b.beta.powi(D::N as i32 - 1) });
+                groups.push(BoundaryGroup { name: key.clone(), k, beta: b.beta, strength, offset });
                 for p in pts {
                     ps.push(D::from_slice(&p), D::Vector::default(), rho0, rho0 * vol, Kind::Boundary, gi);
                 }
@@ -491,7 +535,11 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx) -> Result<World<D>, SceneError> 
         kernel: s.kernel,
         h,
         gravity: if g_mag > 0.0 { Some(gravity) } else { None },
-        viscosity: if materials.iter().any(|m| m.nu > 0.0) { Some(Viscosity { form: s.viscosity_form }) } else { None },
+        viscosity: if materials.iter().any(|m| m.nu > 0.0) {
+            Some(Viscosity { form: s.viscosity_form, c: crate::equations::viscosity::constant(s.viscosity_form, s.kernel, D::N) })
+        } else {
+            None
+        },
         artificial_viscosity: match s.artificial_viscosity {
             Some(a) if !(a >= 0.0 && a.is_finite()) => {
                 return Err(cx.err("simulation.artificial_viscosity", format!("α must be ≥ 0, got {a}")))

@@ -166,10 +166,70 @@ pub struct FillCfg {
     pub sphere: Option<CircleCfg>,
     /// Polygon region (2D), vertices [m].
     pub polygon: Option<Vec<Vec<f64>>>,
-    /// Initial velocity [m/s] (default zero).
-    pub velocity: Option<Vec<f64>>,
+    /// Initial velocity [m/s] (default zero): per component a number or an expression in x, y, z
+    /// (and `pi`), e.g. `["-cos(2*pi*x)*sin(2*pi*y)", "sin(2*pi*x)*cos(2*pi*y)"]`.
+    pub velocity: Option<Vec<Value>>,
+    /// Initial pressure [Pa] (number or expression); the density follows from the EOS. Overrides
+    /// `hydrostatic`.
+    pub pressure: Option<Value>,
     /// Start in hydrostatic balance (default: true when gravity is set).
     pub hydrostatic: Option<bool>,
+}
+
+/// A number, or an expression of position `x`, `y`, `z` (constants `pi`, `e`).
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(untagged)]
+pub enum Value {
+    /// A constant.
+    Number(f64),
+    /// An expression, e.g. `"0.5*sin(2*pi*x)"`.
+    Expr(String),
+}
+
+impl Value {
+    /// Compile into a function of position; errors carry the parser's message.
+    pub fn compile(&self) -> Result<Box<dyn Fn(&[f64]) -> f64>, String> {
+        use exmex::Express;
+        match self {
+            Value::Number(v) => {
+                let v = *v;
+                Ok(Box::new(move |_| v))
+            }
+            Value::Expr(s) => {
+                // `pi` and `e` as whole words become exmex's PI and E.
+                let mut text = String::new();
+                let mut word = String::new();
+                for c in s.chars().chain(std::iter::once(' ')) {
+                    if c.is_alphanumeric() || c == '_' || (c == '.' && word.is_empty()) {
+                        word.push(c);
+                        continue;
+                    }
+                    text += match word.as_str() {
+                        "pi" => "PI",
+                        "e" => "E",
+                        w => w,
+                    };
+                    word.clear();
+                    text.push(c);
+                }
+                let ex = exmex::parse::<f64>(&text).map_err(|e| format!("cannot parse `{s}`: {e}"))?;
+                let names: Vec<String> = ex.var_names().iter().map(|n| n.to_string()).collect();
+                let mut slots = Vec::new();
+                for n in &names {
+                    match n.as_str() {
+                        "x" => slots.push(0),
+                        "y" => slots.push(1),
+                        "z" => slots.push(2),
+                        other => return Err(format!("unknown variable `{other}` in `{s}` (use x, y, z, pi)")),
+                    }
+                }
+                Ok(Box::new(move |p: &[f64]| {
+                    let args: Vec<f64> = slots.iter().map(|&k| p.get(k).copied().unwrap_or(0.0)).collect();
+                    ex.eval(&args).unwrap_or(f64::NAN)
+                }))
+            }
+        }
+    }
 }
 
 /// Boundary models.
@@ -222,6 +282,11 @@ pub struct BoundaryCfg {
     pub beta: f64,
     /// K [m²/s²] (force particles; default max(|g|·H, (c₀/10)²), H = fluid height).
     pub stiffness: Option<f64>,
+    /// Force particles: distance [m] by which they are set back behind the wall line (outward for
+    /// boxes, inward for circles), so that resting fluid, which stands off boundary force particles,
+    /// fills the box up to its wall. Default: the computed equilibrium stand-off minus dx/2 (boxes and
+    /// circles); 0 for polylines and meshes.
+    pub offset: Option<f64>,
     /// Layers of wall particles (dynamic particles; default 3).
     #[serde(default = "d_layers")]
     pub layers: usize,

@@ -1,0 +1,75 @@
+//! Helpers shared by the end-to-end tests: load a case from `cases/` with overrides, run it to given
+//! times, read reference data from `../shared/reference` (or `validation/reference` as fallback).
+#![allow(dead_code)]
+
+use sph_core::{Frame, Simulation};
+use std::path::PathBuf;
+
+/// Repository root.
+pub fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// Build `cases/<name>.toml` with `--set`-style overrides.
+pub fn case(name: &str, overrides: &[&str]) -> Simulation {
+    let path = root().join("cases").join(format!("{name}.toml"));
+    let o: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
+    Simulation::from_toml_file(&path, &o).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// Build a scene from TOML text.
+pub fn scene(text: &str, overrides: &[&str]) -> Simulation {
+    let o: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
+    Simulation::from_toml_str(text, "<test>", &o).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// Advance to time `t` exactly (landing on it), panicking on instability.
+pub fn advance(sim: &mut Simulation, t: f64) {
+    while sim.time() < t * (1.0 - 1e-12) {
+        sim.step_toward(t).unwrap_or_else(|e| panic!("{e}"));
+    }
+}
+
+/// Run to each time in `times` and return the frames there.
+pub fn frames_at(sim: &mut Simulation, times: &[f64]) -> Vec<Frame> {
+    times
+        .iter()
+        .map(|&t| {
+            advance(sim, t);
+            sim.frame()
+        })
+        .collect()
+}
+
+/// Rows of a reference CSV (comment lines start with '#', first non-comment line is the header).
+pub fn reference_csv(name: &str) -> Vec<Vec<String>> {
+    let candidates = [root().join("../shared/reference").join(name), root().join("validation/reference").join(name)];
+    let path = candidates.iter().find(|p| p.exists()).unwrap_or_else(|| panic!("reference {name} not found"));
+    std::fs::read_to_string(path)
+        .unwrap()
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.trim().is_empty())
+        .skip(1)
+        .map(|l| l.split(',').map(|s| s.trim().to_string()).collect())
+        .collect()
+}
+
+/// Fluid particle positions of a frame as (x, y[, z]) rows.
+pub fn fluid_positions(f: &Frame) -> Vec<&[f64]> {
+    let d = f.dimension;
+    (0..f.len()).filter(|&i| f.kind[i] == 0).map(|i| &f.position[i * d..(i + 1) * d]).collect()
+}
+
+/// Linear interpolation in a sorted table.
+pub fn interp(xs: &[f64], ys: &[f64], x: f64) -> f64 {
+    if x <= xs[0] {
+        return ys[0];
+    }
+    for k in 1..xs.len() {
+        if x <= xs[k] {
+            let t = (x - xs[k - 1]) / (xs[k] - xs[k - 1]);
+            return ys[k - 1] + t * (ys[k] - ys[k - 1]);
+        }
+    }
+    *ys.last().unwrap()
+}
