@@ -151,3 +151,45 @@ fn wall_velocity<D: Dim, K: Kernel>(k: &K, ps: &Particles<D>, grid: &Grid, per: 
         })
         .collect()
 }
+
+/// Particle shifting displacement of every fluid particle for a step `dt` (zero for other kinds and
+/// at free surfaces). Uses the current grid, so call it right after a force evaluation.
+pub fn shifting<D: Dim, K: Kernel>(k: K, ps: &Particles<D>, grid: &Grid, per: &Periodic<D>, coefficient: f64, dx: f64, h: f64, dt: f64) -> Vec<D::Vector> {
+    use crate::equations::shifting::{surface_threshold, tensile_factor};
+    let w_dx = k.w(dx);
+    let threshold = surface_threshold(D::N);
+    let (x, v, m, rho, kind) = (&ps.x, &ps.v, &ps.m, &ps.rho, &ps.kind);
+    let s2 = k.support() * k.support();
+    (0..ps.len())
+        .into_par_iter()
+        .with_min_len(1024)
+        .map(|i| {
+            if kind[i] != Kind::Fluid {
+                return D::Vector::default();
+            }
+            let mut grad_c = D::Vector::default();
+            let mut div_r = 0.0;
+            grid.for_each_range::<D>(grid.coords[i], |range| {
+                for j in range {
+                    if j == i || kind[j] == Kind::Boundary {
+                        continue;
+                    }
+                    let r_ij = per.wrap(x[i] - x[j]);
+                    let r2 = D::norm2(r_ij);
+                    if r2 >= s2 || r2 == 0.0 {
+                        continue;
+                    }
+                    let r = r2.sqrt();
+                    let vol = m[j] / rho[j];
+                    let grad = r_ij * k.fac(r);
+                    grad_c += grad * (vol * tensile_factor(k.w(r), w_dx));
+                    div_r -= vol * D::dot(r_ij, grad);
+                }
+            });
+            if div_r < threshold {
+                return D::Vector::default();
+            }
+            grad_c * (-coefficient * h * D::norm2(v[i]).sqrt() * dt)
+        })
+        .collect()
+}

@@ -46,6 +46,13 @@ pub struct DensityDiffusion {
     pub delta: f64,
 }
 
+/// Particle shifting (Lind et al. 2012).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Shifting {
+    /// A (1-6, 2 recommended).
+    pub coefficient: f64,
+}
+
 /// A group of boundary force particles sharing one strength.
 #[derive(Clone, Debug, PartialEq)]
 pub struct BoundaryGroup {
@@ -80,6 +87,10 @@ pub struct Physics<D: Dim> {
     pub artificial_viscosity: Option<ArtificialViscosity>,
     /// Density diffusion; `None` unless the scene names it.
     pub density_diffusion: Option<DensityDiffusion>,
+    /// Particle shifting; `None` unless the scene names it.
+    pub shifting: Option<Shifting>,
+    /// Initial particle spacing [m].
+    pub dx: f64,
 }
 
 impl<D: Dim> Physics<D> {
@@ -125,6 +136,9 @@ impl<D: Dim> Physics<D> {
         }
         if let Some(d) = &self.density_diffusion {
             t.push(format!("density_diffusion: {:?}, δ = {}", d.model, d.delta));
+        }
+        if let Some(sh) = &self.shifting {
+            t.push(format!("shifting: Lind 2012 / Skillen 2013, A = {}", sh.coefficient));
         }
         for g in &self.boundary_groups {
             t.push(format!("boundary_force: {} (Monaghan & Kajtar 2009, K = {:.4e} m²/s², β = {}, set back {:.3e} m)", g.name, g.k, g.beta, g.offset));

@@ -246,6 +246,13 @@ impl<D: Dim> World<D> {
                 }
             });
         }
+        if let Some(sh) = self.physics.shifting {
+            let (ps, grid, per, phys) = (&self.particles, &self.grid, &self.periodic, &self.physics);
+            let h = phys.h;
+            let shift = with_kernel!(phys.kernel, h, D::N, |k| forces::shifting(k, ps, grid, per, sh.coefficient, phys.dx, h, dt));
+            self.particles.x.par_iter_mut().zip(shift.par_iter()).for_each(|(x, s)| *x += *s);
+            self.wrap_periodic();
+        }
         self.time += dt;
         self.steps += 1;
         self.dt = dt;

@@ -6,4 +6,5 @@ pub mod continuity;
 pub mod density_diffusion;
 pub mod eos;
 pub mod momentum;
+pub mod shifting;
 pub mod viscosity;

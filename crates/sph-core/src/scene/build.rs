@@ -554,6 +554,14 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx) -> Result<World<D>, SceneError> 
             Some(d) if d.delta > 0.0 => Some(DensityDiffusion { model: d.model, delta: d.delta }),
             _ => None,
         },
+        shifting: match &s.shifting {
+            Some(c) if !(c.coefficient >= 0.0 && c.coefficient.is_finite()) => {
+                return Err(cx.err("simulation.shifting.coefficient", format!("must be ≥ 0, got {}", c.coefficient)))
+            }
+            Some(c) if c.coefficient > 0.0 => Some(crate::physics::Shifting { coefficient: c.coefficient }),
+            _ => None,
+        },
+        dx,
         materials,
         boundary_groups: groups,
     };

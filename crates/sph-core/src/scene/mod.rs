@@ -95,6 +95,21 @@ pub struct SimulationCfg {
     pub artificial_viscosity: Option<f64>,
     /// δ-SPH density diffusion (absent: off).
     pub density_diffusion: Option<DiffusionCfg>,
+    /// Particle shifting (absent: off).
+    pub shifting: Option<ShiftingCfg>,
+}
+
+fn d_shift() -> f64 {
+    2.0
+}
+
+/// `simulation.shifting`: Lind et al. 2012 Fickian particle shifting.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ShiftingCfg {
+    /// A in δr = -A h |v| dt ∇C (default 2).
+    #[serde(default = "d_shift")]
+    pub coefficient: f64,
 }
 
 /// `simulation.density_diffusion`.
