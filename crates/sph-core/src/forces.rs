@@ -21,11 +21,27 @@ struct Mat {
     rho0: f64,
 }
 
-/// Evaluate pressure from the EOS, then accelerations `a` and density rates `drho` for all fluid
-/// and wall particles (boundary force particles get zero).
-pub fn evaluate<D: Dim, K: Kernel>(k: K, ps: &mut Particles<D>, grid: &Grid, per: &Periodic<D>, phys: &Physics<D>) {
+/// Which sums a pass evaluates.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Pass {
+    /// Pressure from the EOS, accelerations and density rates.
+    Full,
+    /// Density rates only (continuity and density diffusion): the end-of-step drift of ρ.
+    Continuity,
+}
+
+/// Evaluate accelerations `a` and density rates `drho` of all fluid and wall particles (boundary
+/// force particles get zero). A [`Pass::Continuity`] pass leaves `a` and `p` untouched.
+pub fn evaluate<D: Dim, K: Kernel>(k: K, ps: &mut Particles<D>, grid: &Grid, per: &Periodic<D>, phys: &Physics<D>, pass: Pass) {
+    match pass {
+        Pass::Full => evaluate_impl::<D, K, true>(k, ps, grid, per, phys),
+        Pass::Continuity => evaluate_impl::<D, K, false>(k, ps, grid, per, phys),
+    }
+}
+
+fn evaluate_impl<D: Dim, K: Kernel, const FULL: bool>(k: K, ps: &mut Particles<D>, grid: &Grid, per: &Periodic<D>, phys: &Physics<D>) {
     // Equation of state.
-    {
+    if FULL {
         let mats = &phys.materials;
         let (p, rho, kind, material) = (&mut ps.p, &ps.rho, &ps.kind, &ps.material);
         p.par_iter_mut().enumerate().with_min_len(1024).for_each(|(i, p)| {
@@ -54,18 +70,20 @@ pub fn evaluate<D: Dim, K: Kernel>(k: K, ps: &mut Particles<D>, grid: &Grid, per
     // carries 2 v_wall - ṽ, ṽ the Shepard average of the fluid velocity around it, so the velocity
     // profile is mirrored through the wall surface. Built only for scenes with walls and viscosity.
     let wall_v: Option<Vec<D::Vector>> =
-        (visc.is_some() && ps.kind.contains(&Kind::Wall)).then(|| wall_velocity(&k, ps, grid, per));
+        (FULL && visc.is_some() && ps.kind.contains(&Kind::Wall)).then(|| wall_velocity(&k, ps, grid, per));
 
     let Particles { x, v, rho, p, m, kind, material, a, drho, .. } = ps;
     let (x, v, rho, p, m, kind, material) = (&*x, &*v, &*rho, &*p, &*m, &*kind, &*material);
     a.par_iter_mut().zip(drho.par_iter_mut()).enumerate().with_min_len(256).for_each(|(i, (ai, di))| {
         let kind_i = kind[i];
         if kind_i == Kind::Boundary {
-            *ai = D::Vector::default();
+            if FULL {
+                *ai = D::Vector::default();
+            }
             *di = 0.0;
             return;
         }
-        let fluid_i = kind_i == Kind::Fluid;
+        let fluid_i = FULL && kind_i == Kind::Fluid;
         let (xi, vi, rhoi, mi) = (x[i], v[i], rho[i], m[i]);
         let mat_i = mats[material[i] as usize];
         let pr_i = p[i] / (rhoi * rhoi);
@@ -80,7 +98,7 @@ pub fn evaluate<D: Dim, K: Kernel>(k: K, ps: &mut Particles<D>, grid: &Grid, per
                 }
                 let r = r2.sqrt();
                 if kind[j] == Kind::Boundary {
-                    if fluid_i {
+                    if FULL && fluid_i {
                         let f = boundary_force(strength[material[j] as usize], r2, r, inv_h, mi, m[j]);
                         acc += r_ij * f;
                     }
@@ -120,7 +138,9 @@ pub fn evaluate<D: Dim, K: Kernel>(k: K, ps: &mut Particles<D>, grid: &Grid, per
                 }
             }
         });
-        *ai = if fluid_i { acc + gravity } else { D::Vector::default() };
+        if FULL {
+            *ai = if fluid_i { acc + gravity } else { D::Vector::default() };
+        }
         *di = dr;
     });
 }

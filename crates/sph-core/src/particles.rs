@@ -41,10 +41,9 @@ pub struct Particles<D: Dim> {
     pub a: Vec<D::Vector>,
     /// Density rate [kg/m³/s] from the last force evaluation.
     pub drho: Vec<f64>,
-    /// Half-step velocity (kick-drift-kick scratch).
-    pub v_half: Vec<D::Vector>,
-    /// Half-step density (kick-drift-kick scratch).
-    pub rho_half: Vec<f64>,
+    /// Velocity at the start of the step (drift-kick-drift scratch; `v` then holds the prediction
+    /// used by velocity-dependent terms).
+    pub v_start: Vec<D::Vector>,
 }
 
 impl<D: Dim> Default for Particles<D> {
@@ -60,8 +59,7 @@ impl<D: Dim> Default for Particles<D> {
             material: Vec::new(),
             a: Vec::new(),
             drho: Vec::new(),
-            v_half: Vec::new(),
-            rho_half: Vec::new(),
+            v_start: Vec::new(),
         }
     }
 }
@@ -89,8 +87,7 @@ impl<D: Dim> Particles<D> {
         self.material.push(material);
         self.a.push(D::Vector::default());
         self.drho.push(0.0);
-        self.v_half.push(v);
-        self.rho_half.push(rho);
+        self.v_start.push(v);
     }
 
     /// Count of particles of one kind.
@@ -98,14 +95,14 @@ impl<D: Dim> Particles<D> {
         self.kind.iter().filter(|&&k| k == kind).count()
     }
 
-    /// Re-order every array by `order` (new index i takes old index `order[i]`). Derivatives are not
+    /// Re-order every array by `order` (new index i takes old index `order[i]`). Accelerations are not
     /// carried: they are recomputed right after a re-sort.
     pub fn permute(&mut self, order: &[u32]) {
         fn gather<T: Copy + Send + Sync>(src: &mut Vec<T>, order: &[u32]) {
             let out: Vec<T> = order.iter().map(|&i| src[i as usize]).collect();
             *src = out;
         }
-        let (x, v, rho, m, id, kind, material, v_half, rho_half) = (
+        let (x, v, rho, m, id, kind, material, v_start) = (
             &mut self.x,
             &mut self.v,
             &mut self.rho,
@@ -113,17 +110,13 @@ impl<D: Dim> Particles<D> {
             &mut self.id,
             &mut self.kind,
             &mut self.material,
-            &mut self.v_half,
-            &mut self.rho_half,
+            &mut self.v_start,
         );
         rayon::scope(|s| {
             s.spawn(|_| gather(x, order));
             s.spawn(|_| gather(v, order));
-            s.spawn(|_| gather(v_half, order));
-            s.spawn(|_| {
-                gather(rho, order);
-                gather(rho_half, order);
-            });
+            s.spawn(|_| gather(v_start, order));
+            s.spawn(|_| gather(rho, order));
             s.spawn(|_| {
                 gather(m, order);
                 gather(id, order);

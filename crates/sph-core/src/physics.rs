@@ -89,6 +89,8 @@ pub struct Physics<D: Dim> {
     pub density_diffusion: Option<DensityDiffusion>,
     /// Particle shifting; `None` unless the scene names it.
     pub shifting: Option<Shifting>,
+    /// Initial relaxation (end time, e-folding time) [s]; `None` unless the scene names it.
+    pub damping: Option<(f64, f64)>,
     /// Initial particle spacing [m].
     pub dx: f64,
 }
@@ -139,6 +141,9 @@ impl<D: Dim> Physics<D> {
         }
         if let Some(sh) = &self.shifting {
             t.push(format!("shifting: Lind 2012 / Skillen 2013, A = {}", sh.coefficient));
+        }
+        if let Some((until, tau)) = self.damping {
+            t.push(format!("damping: velocities relax with time scale {tau} s until t = {until} s"));
         }
         for g in &self.boundary_groups {
             t.push(format!("boundary_force: {} (Monaghan & Kajtar 2009, K = {:.4e} m²/s², β = {}, set back {:.3e} m)", g.name, g.k, g.beta, g.offset));

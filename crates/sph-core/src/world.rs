@@ -1,11 +1,14 @@
-//! The simulation state and its time step: kick-drift-kick leapfrog (velocity Verlet) with one
-//! force evaluation per step, adaptive dt, and the stability guard.
+//! The simulation state and its time step: drift-kick-drift (position Verlet, Kajtar & Monaghan
+//! 2008), adaptive dt, and the stability guard.
 //!
-//! Step n → n+1 (Monaghan 2005 §7; velocity-dependent terms use the predicted velocity):
-//! v½ = vⁿ + ½dt aⁿ, ρ½ = ρⁿ + ½dt Dⁿ; xⁿ⁺¹ = xⁿ + dt v½; predict v* = v½ + ½dt aⁿ, ρ* = ρ½ + ½dt Dⁿ;
-//! evaluate aⁿ⁺¹, Dⁿ⁺¹ at (xⁿ⁺¹, v*, ρ*); vⁿ⁺¹ = v½ + ½dt aⁿ⁺¹, ρⁿ⁺¹ = ρ½ + ½dt Dⁿ⁺¹.
-//! For conservative forces this is the symplectic velocity Verlet scheme: second order, time
-//! reversible, and every pair force is antisymmetric, so linear momentum is conserved exactly.
+//! Step n → n+1, with density drifting like a position (D = dρ/dt from the continuity equation):
+//! x½ = xⁿ + ½dt vⁿ, ρ½ = ρⁿ + ½dt D(xⁿ, vⁿ); a½ = a(x½, ρ½, v*) with v* = vⁿ + ½dt aⁿ⁻½ for the
+//! velocity-dependent terms; vⁿ⁺¹ = vⁿ + dt a½; xⁿ⁺¹ = x½ + ½dt vⁿ⁺¹, ρⁿ⁺¹ = ρ½ + ½dt D(xⁿ⁺¹, vⁿ⁺¹).
+//! The (x, v) and (ρ, v) pairs are each Störmer-Verlet: second order and time reversible without
+//! dissipation. (Kicking ρ and v together from one evaluation is Heun's method for the acoustic
+//! oscillator, which amplifies every sound wave; this splitting does not.) Each step costs one full
+//! force pass and one continuity-only pass. Every pair force is antisymmetric, so linear momentum
+//! is conserved to round-off.
 
 use crate::dim::Dim;
 use crate::error::StepError;
@@ -142,7 +145,7 @@ impl<D: Dim> World<D> {
         self.grid = grid;
         let h = self.physics.h;
         let (ps, grid, per, phys) = (&mut self.particles, &self.grid, &self.periodic, &self.physics);
-        with_kernel!(phys.kernel, h, D::N, |k| forces::evaluate(k, ps, grid, per, phys));
+        with_kernel!(phys.kernel, h, D::N, |k| forces::evaluate(k, ps, grid, per, phys, forces::Pass::Full));
     }
 
     /// Maxima over the fluid of the current state.
@@ -205,44 +208,54 @@ impl<D: Dim> World<D> {
         }
         let half = 0.5 * dt;
         {
-            let ps = &mut self.particles;
-            let Particles { x, v, rho, kind, a, drho, v_half, rho_half, .. } = ps;
+            // First drift; keep vⁿ and predict v½ for the velocity-dependent terms.
+            let Particles { x, v, rho, kind, a, drho, v_start, .. } = &mut self.particles;
             let (kind, a, drho) = (&*kind, &*a, &*drho);
             x.par_iter_mut()
                 .zip(v.par_iter_mut())
-                .zip(v_half.par_iter_mut())
-                .zip(rho.par_iter_mut().zip(rho_half.par_iter_mut()))
+                .zip(v_start.par_iter_mut())
+                .zip(rho.par_iter_mut())
                 .enumerate()
                 .with_min_len(1024)
-                .for_each(|(i, (((x, v), vh), (rho, rh)))| match kind[i] {
+                .for_each(|(i, (((x, v), v0), rho))| match kind[i] {
                     Kind::Fluid => {
-                        *vh = *v + a[i] * half;
-                        *x += *vh * dt;
-                        *v = *vh + a[i] * half;
-                        *rh = *rho + drho[i] * half;
-                        *rho = *rh + drho[i] * half;
+                        *v0 = *v;
+                        *x += *v * half;
+                        *v += a[i] * half;
+                        *rho += drho[i] * half;
                     }
-                    Kind::Wall => {
-                        *rh = *rho + drho[i] * half;
-                        *rho = *rh + drho[i] * half;
-                    }
+                    Kind::Wall => *rho += drho[i] * half,
                     Kind::Boundary => {}
                 });
         }
         self.wrap_periodic();
         self.sort_and_evaluate();
         {
-            let ps = &mut self.particles;
-            let Particles { v, rho, kind, a, drho, v_half, rho_half, .. } = ps;
-            let (kind, a, drho, v_half, rho_half) = (&*kind, &*a, &*drho, &*v_half, &*rho_half);
-            v.par_iter_mut().zip(rho.par_iter_mut()).enumerate().with_min_len(1024).for_each(|(i, (v, rho))| {
-                match kind[i] {
-                    Kind::Fluid => {
-                        *v = v_half[i] + a[i] * half;
-                        *rho = rho_half[i] + drho[i] * half;
-                    }
-                    Kind::Wall => *rho = rho_half[i] + drho[i] * half,
-                    Kind::Boundary => {}
+            // Kick (with the optional initial relaxation) and second drift of positions.
+            let damp = match self.physics.damping {
+                Some((until, tau)) if self.time < until => (-dt / tau).exp(),
+                _ => 1.0,
+            };
+            let Particles { x, v, kind, a, v_start, .. } = &mut self.particles;
+            let (kind, a, v_start) = (&*kind, &*a, &*v_start);
+            x.par_iter_mut().zip(v.par_iter_mut()).enumerate().with_min_len(1024).for_each(|(i, (x, v))| {
+                if kind[i] == Kind::Fluid {
+                    *v = (v_start[i] + a[i] * dt) * damp;
+                    *x += *v * half;
+                }
+            });
+        }
+        self.wrap_periodic();
+        {
+            // Second drift of density with D(xⁿ⁺¹, vⁿ⁺¹).
+            let h = self.physics.h;
+            let (ps, grid, per, phys) = (&mut self.particles, &self.grid, &self.periodic, &self.physics);
+            with_kernel!(phys.kernel, h, D::N, |k| forces::evaluate(k, ps, grid, per, phys, forces::Pass::Continuity));
+            let Particles { rho, kind, drho, .. } = &mut self.particles;
+            let (kind, drho) = (&*kind, &*drho);
+            rho.par_iter_mut().enumerate().with_min_len(1024).for_each(|(i, rho)| {
+                if kind[i] != Kind::Boundary {
+                    *rho += drho[i] * half;
                 }
             });
         }

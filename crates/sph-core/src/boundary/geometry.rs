@@ -144,7 +144,7 @@ mod tests {
         let p = polyline(&[vec![0.0, 0.0], vec![1.0, 0.0], vec![1.0, 1.0]], false, 0.1);
         assert_eq!(p.len(), 21);
         let t = dedup([triangle(&[0., 0., 0.], &[1., 0., 0.], &[0., 1., 0.], 0.25), triangle(&[1., 0., 0.], &[1., 1., 0.], &[0., 1., 0.], 0.25)].concat(), 1e-6);
-        assert_eq!(t.len(), 25);
+        assert_eq!(t.len(), 49); // the diagonal (√2) sets the spacing: a 7 × 7 grid
         assert!(inside_polygon(&[0.5, 0.5], &[vec![0., 0.], vec![1., 0.], vec![1., 1.], vec![0., 1.]]));
         assert!(!inside_polygon(&[1.5, 0.5], &[vec![0., 0.], vec![1., 0.], vec![1., 1.], vec![0., 1.]]));
     }

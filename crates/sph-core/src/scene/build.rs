@@ -561,6 +561,15 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx) -> Result<World<D>, SceneError> 
             Some(c) if c.coefficient > 0.0 => Some(crate::physics::Shifting { coefficient: c.coefficient }),
             _ => None,
         },
+        damping: match &s.damping {
+            Some(d) => {
+                positive(cx, "simulation.damping.until", d.until)?;
+                let tau = d.time_scale.unwrap_or(d.until / 10.0);
+                positive(cx, "simulation.damping.time_scale", tau)?;
+                Some((d.until, tau))
+            }
+            None => None,
+        },
         dx,
         materials,
         boundary_groups: groups,

@@ -188,9 +188,9 @@ box = { min = [0.0, 0.0], max = [0.1, 0.1] }
         let (s, text) = load_str(SCENE, "t.toml", &["simulation.end_time=0.5".into(), "fluid[0].density=900".into()]).unwrap();
         assert_eq!(s.simulation.end_time, 0.5);
         assert_eq!(s.fluid[0].density, 900.0);
-        assert_eq!(locate(&text, "fluid[0].density"), Some(10));
+        assert_eq!(locate(&text, "fluid[0].density"), Some(9));
         assert_eq!(locate(&text, "simulation.dx"), Some(4));
-        assert_eq!(locate(&text, "fill[0].box.min"), Some(14));
+        assert_eq!(locate(&text, "fill[0].box.min"), Some(13));
     }
 
     #[test]
@@ -201,7 +201,7 @@ box = { min = [0.0, 0.0], max = [0.1, 0.1] }
         assert!(e.key.contains("foo"), "{e}");
         let bad = SCENE.replace("density = 1000.0", "density = \"heavy\"");
         let e = load_str(&bad, "t.toml", &[]).unwrap_err();
-        assert_eq!(e.line, Some(10), "{e}");
+        assert_eq!(e.line, Some(9), "{e}");
         assert_eq!(e.key, "fluid[0].density", "{e}");
     }
 }

@@ -97,6 +97,18 @@ pub struct SimulationCfg {
     pub density_diffusion: Option<DiffusionCfg>,
     /// Particle shifting (absent: off).
     pub shifting: Option<ShiftingCfg>,
+    /// Initial relaxation: velocities decay as exp(-t/time_scale) until `until` (absent: off).
+    pub damping: Option<DampingCfg>,
+}
+
+/// `simulation.damping`: an initial relaxation phase (e.g. to settle a tank before measuring).
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct DampingCfg {
+    /// End of the relaxation [s].
+    pub until: f64,
+    /// Velocity e-folding time [s] (default until/10).
+    pub time_scale: Option<f64>,
 }
 
 fn d_shift() -> f64 {

@@ -1,0 +1,26 @@
+//! Taylor-Green vortex at Re = 100: the kinetic energy must decay at the exact rate -16π²/Re
+//! (= -1.579 per unit time) within 10% over the first time unit (least-squares fit of ln KE).
+//!
+//! Tolerance: the 10%. Measured: +1.8% with particle shifting (A = 20, h/dx = 1.5, 50²).
+
+mod common;
+use common::*;
+use std::f64::consts::PI;
+
+#[test]
+fn kinetic_energy_decays_at_the_exact_rate() {
+    let mut sim = case("taylor_green_2d", &[]);
+    let (mut ts, mut ls) = (Vec::new(), Vec::new());
+    for k in 0..=10 {
+        let t = 0.1 * k as f64;
+        advance(&mut sim, t);
+        ts.push(t);
+        ls.push(sim.diagnostics().kinetic.ln());
+    }
+    let n = ts.len() as f64;
+    let (mt, ml) = (ts.iter().sum::<f64>() / n, ls.iter().sum::<f64>() / n);
+    let slope = ts.iter().zip(&ls).map(|(t, l)| (t - mt) * (l - ml)).sum::<f64>() / ts.iter().map(|t| (t - mt).powi(2)).sum::<f64>();
+    let exact = -16.0 * PI * PI / 100.0;
+    println!("decay rate {slope:.4} (exact {exact:.4}): {:+.1}%", 100.0 * (slope / exact - 1.0));
+    assert!((slope / exact - 1.0).abs() < 0.10, "decay rate {slope} vs {exact}");
+}
