@@ -21,6 +21,26 @@ pub fn lattice(lo: &[f64], hi: &[f64], dx: f64) -> Vec<Vec<f64>> {
     out
 }
 
+/// A hexagonal lattice filling the 2D box [lo, hi) with the same area per point as a square
+/// lattice of spacing `dx`: spacing s = dx·√(2/√3) along rows, rows s√3/2 apart, odd rows offset by s/2.
+pub fn hexagonal_lattice(lo: &[f64], hi: &[f64], dx: f64) -> Vec<Vec<f64>> {
+    let s = dx * (2.0 / 3f64.sqrt()).sqrt();
+    let dy = s * 3f64.sqrt() / 2.0;
+    let ny = (((hi[1] - lo[1]) / dy) + 1e-9).floor() as usize;
+    let nx = (((hi[0] - lo[0]) / s) + 1e-9).floor() as usize;
+    let mut out = Vec::with_capacity(nx * ny);
+    for j in 0..ny {
+        let off = if j % 2 == 1 { 0.5 * s } else { 0.0 };
+        for i in 0..nx {
+            let x = lo[0] + (i as f64 + 0.25) * s + off;
+            if x < hi[0] {
+                out.push(vec![x, lo[1] + (j as f64 + 0.5) * dy]);
+            }
+        }
+    }
+    out
+}
+
 /// Points along the segment a→b at spacing ≤ `ds`, including a, excluding b.
 pub fn segment(a: &[f64], b: &[f64], ds: f64) -> Vec<Vec<f64>> {
     let len = a.iter().zip(b).map(|(p, q)| (q - p) * (q - p)).sum::<f64>().sqrt();

@@ -353,7 +353,12 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx) -> Result<World<D>, SceneError> 
         let reg = region::<D>(cx, &key, f)?;
         seeds.retain(|sd| !(reg.inside)(&sd.x));
         let before = seeds.len();
-        for p in geometry::lattice(&reg.lo, &reg.hi, dx) {
+        let points = match f.lattice {
+            super::Lattice::Square => geometry::lattice(&reg.lo, &reg.hi, dx),
+            super::Lattice::Hexagonal if D::N == 2 => geometry::hexagonal_lattice(&reg.lo, &reg.hi, dx),
+            super::Lattice::Hexagonal => return Err(cx.err(&format!("{key}.lattice"), "a hexagonal lattice needs dimension 2")),
+        };
+        for p in points {
             if (reg.inside)(&p) {
                 let v: Vec<f64> = vel.iter().map(|c| c(&p)).collect();
                 let pr = pressure.as_ref().map(|c| c(&p));

@@ -201,6 +201,21 @@ pub struct FillCfg {
     pub pressure: Option<Value>,
     /// Start in hydrostatic balance (default: true when gravity is set).
     pub hydrostatic: Option<bool>,
+    /// Particle arrangement: `square` (default) or `hexagonal` (2D; same area per particle). A
+    /// hexagonal packing is the stable arrangement of particles under pressure.
+    #[serde(default)]
+    pub lattice: Lattice,
+}
+
+/// Fill arrangement.
+#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq, Eq, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Lattice {
+    /// Square (cubic in 3D) lattice of spacing dx.
+    #[default]
+    Square,
+    /// Hexagonal lattice (2D only).
+    Hexagonal,
 }
 
 /// A number, or an expression of position `x`, `y`, `z` (constants `pi`, `e`).

@@ -1,0 +1,139 @@
+//! The `sph` command end to end: a run writes every output file and renders; broken scenes exit
+//! with code 2 and a message naming file, line and key, writing nothing; an unstable run exits with
+//! code 3, names step, time and particle, and keeps the frames written so far.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+const GOOD: &str = r#"[simulation]
+dimension = 2
+dx = 0.02
+end_time = 0.05
+output_interval = 0.01
+gravity = [0.0, -9.81]
+
+[[fluid]]
+name = "water"
+density = 1000.0
+
+[[fill]]
+box = { min = [0.0, 0.0], max = [0.2, 0.2] }
+
+[[boundary]]
+box = { min = [0.0, 0.0], max = [0.4, 0.4] }
+open = ["top"]
+
+[[probe]]
+position = [0.1, 0.05]
+"#;
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("sph-cli-test-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn sph(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_sph")).args(args).output().expect("run sph");
+    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stdout).into(), String::from_utf8_lossy(&out.stderr).into())
+}
+
+fn write(dir: &Path, name: &str, text: &str) -> String {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p.display().to_string()
+}
+
+#[test]
+fn run_writes_all_outputs_and_render_draws_them() {
+    let dir = tmp("run");
+    let scene = write(&dir, "tank.toml", GOOD);
+    let out = dir.join("out");
+    let (code, _, err) = sph(&["run", &scene, "--out", out.to_str().unwrap(), "--set", "simulation.end_time=0.03", "--threads", "1"]);
+    assert_eq!(code, 0, "{err}");
+    for f in ["particles.h5", "particles.xdmf", "diagnostics.csv", "probes.csv", "run.json"] {
+        assert!(out.join(f).exists(), "{f} missing");
+    }
+    let diag = std::fs::read_to_string(out.join("diagnostics.csv")).unwrap();
+    assert_eq!(diag.lines().count(), 1 + 4, "header + frames at t = 0, 0.01, 0.02, 0.03");
+    let run: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("run.json")).unwrap()).unwrap();
+    assert_eq!(run["status"], "completed");
+    assert_eq!(run["threads"], 1);
+    assert!(run["particle_steps_per_second"].as_f64().unwrap() > 0.0);
+    let (code, stdout, err) = sph(&["render", out.to_str().unwrap(), "--all", "--field", "pressure"]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(stdout.lines().count(), 4);
+    let png = std::fs::read(out.join("pressure_000003.png")).unwrap();
+    assert_eq!(&png[1..4], b"PNG");
+    let (code, stdout, _) = sph(&["check", &scene]);
+    assert_eq!(code, 0);
+    for needle in ["particles:", "first dt:", "continuity", "boundary_force", "gravity"] {
+        assert!(stdout.contains(needle), "check output lacks {needle}:\n{stdout}");
+    }
+    assert!(!stdout.contains("viscosity:"), "a scene without viscosity lists no viscosity term:\n{stdout}");
+}
+
+#[test]
+fn broken_scenes_exit_2_naming_file_line_and_key() {
+    let dir = tmp("bad");
+    // (what is changed, replacement, key that the message must name, line that it must name)
+    let cases: &[(&str, &str, &str, Option<usize>)] = &[
+        ("dx = 0.02", "dx = 0.02\nspeed = 3", "speed", Some(4)),
+        ("density = 1000.0", "density = \"heavy\"", "fluid[0].density", Some(10)),
+        ("density = 1000.0", "density = -5.0", "fluid[0].density", Some(10)),
+        ("dx = 0.02", "dx = 0.0", "simulation.dx", Some(3)),
+        ("dimension = 2", "dimension = 2\nh_over_dx = 9.0", "simulation.h_over_dx", Some(3)),
+        ("gravity = [0.0, -9.81]", "gravity = [0.0, -9.81, 0.0]", "simulation.gravity", Some(6)),
+        ("dimension = 2", "dimension = 4", "simulation.dimension", Some(2)),
+        ("dimension = 2", "dimension = 2\nkernel = \"sinc\"", "simulation.kernel", Some(3)),
+        ("max = [0.2, 0.2] }", "max = [0.2, 0.2] }\nfluid = \"oil\"", "fill[0].fluid", Some(14)),
+        ("gravity = [0.0, -9.81]", "gravity = [0.0, -9.81]\ndomain = { min = [0.0, 0.0], max = [0.1, 0.1] }", "fill[0]", Some(13)),
+        ("[[fluid]]\nname = \"water\"\ndensity = 1000.0\n", "", "fluid", None),
+        ("open = [\"top\"]", "open = [\"lid\"]", "boundary[0].open[0]", Some(17)),
+    ];
+    for (k, (from, to, key, line)) in cases.iter().enumerate() {
+        assert!(GOOD.contains(from), "case {k}: pattern not found");
+        let scene = write(&dir, &format!("bad{k}.toml"), &GOOD.replacen(from, to, 1));
+        let out = dir.join(format!("out{k}"));
+        for cmd in ["check", "run"] {
+            let args: Vec<&str> = if cmd == "run" { vec!["run", &scene, "--out", out.to_str().unwrap()] } else { vec!["check", &scene] };
+            let (code, _, err) = sph(&args);
+            assert_eq!(code, 2, "case {k} ({cmd}): exit code {code}, stderr: {err}");
+            assert!(err.contains(key), "case {k}: message does not name `{key}`: {err}");
+            if let Some(l) = line {
+                assert!(err.contains(&format!("bad{k}.toml:{l}:")), "case {k}: message does not name line {l}: {err}");
+            }
+            assert!(!err.contains("panicked"), "case {k}: {err}");
+        }
+        assert!(!out.exists(), "case {k}: output was written for a broken scene");
+    }
+    let (code, _, err) = sph(&["check", "/nonexistent/scene.toml"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("/nonexistent/scene.toml"), "{err}");
+    let good = write(&dir, "good.toml", GOOD);
+    let (code, _, err) = sph(&["check", &good, "--set", "simulation.dx"]);
+    assert_eq!(code, 2, "{err}");
+    let (code, _, err) = sph(&["check", &good, "--set", "fluid[3].density=1"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("fluid"), "{err}");
+}
+
+#[test]
+fn unstable_run_exits_3_and_keeps_frames() {
+    let dir = tmp("unstable");
+    // Far too low a sound speed: the column compresses beyond the 10% density-error guard.
+    let scene = write(&dir, "soft.toml", &GOOD.replace("density = 1000.0", "density = 1000.0\nsound_speed = 1.0").replace("end_time = 0.05", "end_time = 1.0"));
+    let out = dir.join("out");
+    let (code, _, err) = sph(&["run", &scene, "--out", out.to_str().unwrap(), "--quiet"]);
+    assert_eq!(code, 3, "{err}");
+    for needle in ["unstable at step", "t = ", "particle", "density_error"] {
+        assert!(err.contains(needle), "message lacks `{needle}`: {err}");
+    }
+    let diag = std::fs::read_to_string(out.join("diagnostics.csv")).unwrap();
+    assert!(diag.lines().count() >= 2, "frames before the failure are kept");
+    let run = std::fs::read_to_string(out.join("run.json")).unwrap();
+    assert!(run.contains("\"unstable\""), "{run}");
+    let reader = std::process::Command::new(env!("CARGO_BIN_EXE_sph")).args(["render", out.to_str().unwrap()]).output().unwrap();
+    assert!(reader.status.success(), "the frames written before the failure can be read back");
+}
