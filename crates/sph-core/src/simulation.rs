@@ -108,6 +108,8 @@ pub struct RunSummary {
     pub threads: usize,
     /// Frames written.
     pub frames: usize,
+    /// Peak resident memory of the process [bytes] (Linux; 0 elsewhere).
+    pub peak_rss_bytes: u64,
     /// sph-core version.
     pub version: String,
 }
@@ -330,6 +332,7 @@ impl Simulation {
             particle_steps_per_second: if wall > 0.0 { work as f64 / wall } else { 0.0 },
             threads: rayon::current_num_threads(),
             frames: out.as_ref().map(|o| o.frames()).unwrap_or(0),
+            peak_rss_bytes: peak_rss_bytes(),
             version: env!("CARGO_PKG_VERSION").to_string(),
         };
         if let Some(o) = out.as_deref_mut() {
@@ -337,4 +340,17 @@ impl Simulation {
         }
         outcome.map(|_| summary)
     }
+}
+
+/// Peak resident set size of this process (VmHWM in /proc/self/status), or 0 where unavailable.
+pub fn peak_rss_bytes() -> u64 {
+    std::fs::read_to_string("/proc/self/status")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("VmHWM:"))
+                .and_then(|l| l.split_whitespace().nth(1).and_then(|kb| kb.parse::<u64>().ok()))
+        })
+        .map(|kb| kb * 1024)
+        .unwrap_or(0)
 }
