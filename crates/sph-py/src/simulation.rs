@@ -1,0 +1,514 @@
+//! `Simulation`: a built scene, stepped from Python. Stepping runs with the GIL released, in
+//! chunks of about `CHUNK` wall time; between chunks the binding re-attaches to update the
+//! progress bar and to check for signals (Ctrl-C), so an interrupt lands between two steps.
+
+use crate::convert::{self, json_to_py};
+use crate::errors::{core_error, instability_error, scene_error, OutputError};
+use crate::frame::PyFrame;
+use numpy::{PyArray1, PyArray2, PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+use sph_core::{Error, Kind, Output, RunSummary, Simulation};
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+/// Wall time stepped without the GIL before the binding looks at the progress bar and signals.
+const CHUNK: Duration = Duration::from_millis(100);
+
+/// A scene built and ready to step (the engine of `sph run`, driven from Python).
+///
+/// Build one with `Simulation.from_toml(path)`, `Simulation.from_toml_str(text)` or
+/// `Simulation.from_scene(scene)`. Particle arrays (`positions`, `velocities`, ...) are in id order
+/// (row i is particle id i). They are read-only NumPy arrays taken from a snapshot of the state
+/// that is made at most once per step, on first access, and shared by all attributes until the
+/// state changes: reading them repeatedly does not copy. Arrays you hold stay valid (they are
+/// snapshots) after the simulation moves on; take `.copy()` to get a writable array.
+#[pyclass(name = "Simulation", module = "sph_rs")]
+pub struct PySimulation {
+    sim: Simulation,
+    /// The state as arrays, made on first access after a change.
+    cache: Option<Py<PyFrame>>,
+    /// Open output directories (absolute path → writer), so that frames append.
+    outputs: HashMap<PathBuf, Output>,
+}
+
+fn absolute(p: &Path) -> PyResult<PathBuf> {
+    std::path::absolute(p).map_err(|e| OutputError::new_err(format!("{}: {e}", p.display())))
+}
+
+impl PySimulation {
+    fn new(sim: Simulation) -> Self {
+        Self { sim, cache: None, outputs: HashMap::new() }
+    }
+
+    /// The cached frame of the current state, made if the state changed.
+    fn snapshot(&mut self, py: Python<'_>) -> PyResult<Py<PyFrame>> {
+        if let Some(f) = &self.cache {
+            return Ok(f.clone_ref(py));
+        }
+        let frame = PyFrame::from_frame(py, self.sim.frame())?;
+        let f = Py::new(py, frame)?;
+        self.cache = Some(f.clone_ref(py));
+        Ok(f)
+    }
+
+    /// The writer for `dir`, created (files overwritten) on first use.
+    fn output_key(&mut self, py: Python<'_>, dir: &Path) -> PyResult<PathBuf> {
+        let key = absolute(dir)?;
+        if !self.outputs.contains_key(&key) {
+            let o = Output::create(&key, &self.sim).map_err(|e| {
+                OutputError::new_err(format!("cannot create output in {}: {}", dir.display(), core_error(py, &e).value(py)))
+            })?;
+            self.outputs.insert(key.clone(), o);
+        }
+        Ok(key)
+    }
+
+    /// Validate and set fluid positions or velocities from any array-like.
+    fn set_state(&mut self, name: &str, value: &Bound<'_, PyAny>) -> PyResult<()> {
+        let py = value.py();
+        let np = py.import("numpy")?;
+        let kw = PyDict::new(py);
+        kw.set_item("dtype", "float64")?;
+        let arr = np.call_method("ascontiguousarray", (value,), Some(&kw)).map_err(|e| {
+            PyValueError::new_err(format!("{name} must be an array of floats convertible to float64: {}", e.value(py)))
+        })?;
+        let arr = arr.cast_into::<PyArrayDyn<f64>>().map_err(|_| PyValueError::new_err(format!("{name} must be a float64 array")))?;
+        let (n, d) = (self.sim.n_particles(), self.sim.dimension());
+        if arr.shape() != [n, d] {
+            return Err(PyValueError::new_err(format!("{name} must have shape ({n}, {d}), got {:?}", arr.shape())));
+        }
+        let ro = arr.readonly();
+        let data = ro.as_slice().map_err(|e| PyValueError::new_err(format!("{name}: {e}")))?;
+        let r = if name == "positions" {
+            self.sim.set_fluid_state(Some(data), None)
+        } else {
+            self.sim.set_fluid_state(None, Some(data))
+        };
+        self.cache = None;
+        r.map_err(PyValueError::new_err)
+    }
+
+    fn summary_dict<'py>(py: Python<'py>, s: &RunSummary) -> PyResult<Bound<'py, PyAny>> {
+        let v = serde_json::to_value(s).map_err(|e| OutputError::new_err(e.to_string()))?;
+        json_to_py(py, &v, false)
+    }
+}
+
+/// A tqdm progress bar over simulated time (tqdm.auto: a widget in notebooks, text in terminals).
+struct Bar<'py> {
+    bar: Bound<'py, PyAny>,
+    shown: f64,
+}
+
+impl<'py> Bar<'py> {
+    fn new(py: Python<'py>, from: f64, to: f64) -> PyResult<Self> {
+        let kw = PyDict::new(py);
+        kw.set_item("total", (to - from).max(0.0))?;
+        kw.set_item("unit", "s")?;
+        kw.set_item("desc", "sph")?;
+        kw.set_item("disable", false)?;
+        kw.set_item("dynamic_ncols", true)?;
+        kw.set_item("bar_format", "{desc}: {percentage:3.0f}%|{bar}| t = {n:.4g}/{total:.4g} s [{elapsed}<{remaining}{postfix}]")?;
+        // tqdm.auto picks the notebook widget inside Jupyter; without ipywidgets that fails, so
+        // fall back to the plain text bar.
+        let bar = match py.import("tqdm.auto").and_then(|m| m.getattr("tqdm")?.call((), Some(&kw))) {
+            Ok(b) => b,
+            Err(_) => py.import("tqdm")?.getattr("tqdm")?.call((), Some(&kw))?,
+        };
+        Ok(Self { bar, shown: from })
+    }
+
+    fn update(&mut self, p: &sph_core::Progress, rate: f64) -> PyResult<()> {
+        let kw = PyDict::new(self.bar.py());
+        kw.set_item("refresh", false)?;
+        self.bar.call_method(
+            "set_postfix_str",
+            (format!("step {}, dt {:.2e} s, {:.2} M particle-steps/s", p.steps, p.dt, rate / 1e6),),
+            Some(&kw),
+        )?;
+        let dt = p.time - self.shown;
+        if dt > 0.0 {
+            self.bar.call_method1("update", (dt,))?;
+            self.shown = p.time;
+        }
+        Ok(())
+    }
+
+    fn close(&self) {
+        let _ = self.bar.call_method0("close");
+    }
+}
+
+#[pymethods]
+impl PySimulation {
+    /// Build a simulation from a scene file (TOML; see docs/scenes.md), as `sph run` does.
+    ///
+    /// `overrides` changes keys before the scene is built: a dict of dotted keys to Python
+    /// values, e.g. `{"simulation.end_time": 0.5, "fluid[0].density": 900.0}`, or a list of
+    /// `"KEY=VALUE"` strings with TOML values, as the CLI's `--set`. Raises `SceneError` (with
+    /// `file`, `line` and `key`) for a scene that cannot be run.
+    #[staticmethod]
+    #[pyo3(signature = (path, overrides=None))]
+    fn from_toml(py: Python<'_>, path: PathBuf, overrides: Option<&Bound<'_, PyAny>>) -> PyResult<Self> {
+        let set = convert::overrides(overrides)?;
+        let r = py.detach(|| Simulation::from_toml_file(&path, &set));
+        r.map(Self::new).map_err(|e| scene_error(py, &e))
+    }
+
+    /// Build a simulation from scene TOML text. `file` names the scene in error messages and is
+    /// the base for relative paths in it (mesh files). `overrides` as for `from_toml`.
+    #[staticmethod]
+    #[pyo3(signature = (text, overrides=None, file="<string>"))]
+    fn from_toml_str(py: Python<'_>, text: &str, overrides: Option<&Bound<'_, PyAny>>, file: &str) -> PyResult<Self> {
+        let set = convert::overrides(overrides)?;
+        let r = py.detach(|| Simulation::from_toml_str(text, file, &set));
+        r.map(Self::new).map_err(|e| scene_error(py, &e))
+    }
+
+    /// Build a simulation from a `sph_rs.Scene` made in Python (or any object with a `to_toml()`
+    /// method). Same as `from_toml_str(scene.to_toml(), overrides, file)`.
+    #[staticmethod]
+    #[pyo3(signature = (scene, overrides=None, file="<scene>"))]
+    fn from_scene(py: Python<'_>, scene: &Bound<'_, PyAny>, overrides: Option<&Bound<'_, PyAny>>, file: &str) -> PyResult<Self> {
+        let text: String = scene.call_method0("to_toml")?.extract()?;
+        Self::from_toml_str(py, &text, overrides, file)
+    }
+
+    /// Take `n` time steps (adaptive dt, not clipped to output times), with the GIL released.
+    /// Raises `InstabilityError` if a step goes unstable (the simulation stays at that step), and
+    /// `KeyboardInterrupt` on Ctrl-C, between two steps, leaving the simulation usable.
+    #[pyo3(signature = (n=1))]
+    fn step(&mut self, py: Python<'_>, n: u64) -> PyResult<()> {
+        let mut left = n;
+        while left > 0 {
+            let sim = &mut self.sim;
+            let (done, r) = py.detach(|| {
+                let start = Instant::now();
+                let mut k = 0;
+                while k < left {
+                    if let Err(e) = sim.step_toward(f64::INFINITY) {
+                        return (k, Err(e));
+                    }
+                    k += 1;
+                    if start.elapsed() > CHUNK {
+                        break;
+                    }
+                }
+                (k, Ok(()))
+            });
+            if done > 0 {
+                self.cache = None;
+            }
+            left -= done;
+            r.map_err(|e| instability_error(py, &e))?;
+            py.check_signals()?;
+        }
+        Ok(())
+    }
+
+    /// Run until `until` (default: the scene's `simulation.end_time`), as `sph run` does, and
+    /// return the run summary (the content of `run.json`: status, steps, time, wall_seconds,
+    /// particle_steps_per_second, ...).
+    ///
+    /// Steps land on the scene's output times. With `out` (a directory), frames are written
+    /// there at every `output_interval` in the CLI's format (particles.h5, particles.xdmf,
+    /// diagnostics.csv, probes.csv, run.json); the directory stays open on this simulation, so a
+    /// later `run` or `write_frame` to it appends. `progress=True` shows a tqdm bar. Stepping
+    /// releases the GIL. Ctrl-C stops cleanly between two steps (run.json says "interrupted")
+    /// and raises `KeyboardInterrupt`; the simulation stays usable. An unstable run raises
+    /// `InstabilityError` after writing run.json ("unstable"); frames so far are kept.
+    #[pyo3(signature = (until=None, progress=true, out=None))]
+    fn run<'py>(&mut self, py: Python<'py>, until: Option<f64>, progress: bool, out: Option<PathBuf>) -> PyResult<Bound<'py, PyAny>> {
+        let end = until.unwrap_or(self.sim.end_time());
+        let key = match &out {
+            Some(d) => Some(self.output_key(py, d)?),
+            None => None,
+        };
+        let mut bar = if progress { Some(Bar::new(py, self.sim.time(), end)?) } else { None };
+        let start = Instant::now();
+        let steps0 = self.sim.steps();
+        let work0 = sph_core::with_world!(&self.sim.world, |w| w.particle_steps);
+        let outcome: Result<(), PyErr> = loop {
+            let sim = &mut self.sim;
+            let output = key.as_ref().and_then(|k| self.outputs.get_mut(k));
+            let r = py.detach(|| {
+                let t = Instant::now();
+                sim.run(Some(end), output, &mut |_| t.elapsed() < CHUNK)
+            });
+            self.cache = None;
+            match r {
+                Ok(_) => break Ok(()),
+                Err(Error::Interrupted) => {
+                    if let Some(b) = &mut bar {
+                        let p = sph_core::Progress {
+                            time: self.sim.time(),
+                            end_time: end,
+                            steps: self.sim.steps(),
+                            dt: sph_core::with_world!(&self.sim.world, |w| w.dt),
+                            particles: self.sim.n_particles(),
+                        };
+                        let work = sph_core::with_world!(&self.sim.world, |w| w.particle_steps) - work0;
+                        if let Err(e) = b.update(&p, work as f64 / start.elapsed().as_secs_f64().max(1e-9)) {
+                            break Err(e);
+                        }
+                    }
+                    if let Err(e) = py.check_signals() {
+                        break Err(e);
+                    }
+                }
+                Err(e) => break Err(core_error(py, &e)),
+            }
+        };
+        if let Some(b) = &mut bar {
+            if outcome.is_ok() {
+                let p = sph_core::Progress {
+                    time: self.sim.time(),
+                    end_time: end,
+                    steps: self.sim.steps(),
+                    dt: sph_core::with_world!(&self.sim.world, |w| w.dt),
+                    particles: self.sim.n_particles(),
+                };
+                let work = sph_core::with_world!(&self.sim.world, |w| w.particle_steps) - work0;
+                let _ = b.update(&p, work as f64 / start.elapsed().as_secs_f64().max(1e-9));
+            }
+            b.close();
+        }
+        // One summary for the whole call (the chunks each wrote their own run.json). The core
+        // fills the fields it owns (particle counts, threads, memory, version) in a zero-step
+        // run; the totals over the chunks replace the per-run ones.
+        let wall = start.elapsed().as_secs_f64();
+        let work = sph_core::with_world!(&self.sim.world, |w| w.particle_steps) - work0;
+        let now = self.sim.time();
+        let mut summary = self.sim.run(Some(now), None, &mut |_| true).map_err(|e| core_error(py, &e))?;
+        summary.status = match &outcome {
+            Ok(()) => "completed".into(),
+            Err(e) if e.is_instance_of::<crate::errors::InstabilityError>(py) => "unstable".into(),
+            Err(e) if e.is_instance_of::<pyo3::exceptions::PyKeyboardInterrupt>(py) => "interrupted".into(),
+            Err(_) => "failed".into(),
+        };
+        summary.message = outcome.as_ref().err().map(|e| e.value(py).to_string());
+        summary.steps = self.sim.steps() - steps0;
+        summary.wall_seconds = wall;
+        summary.particle_steps_per_second = if wall > 0.0 { work as f64 / wall } else { 0.0 };
+        summary.frames = key.as_ref().and_then(|k| self.outputs.get(k)).map(|o| o.frames()).unwrap_or(0);
+        if let Some(o) = key.as_ref().and_then(|k| self.outputs.get_mut(k)) {
+            let r = o.finish(&summary);
+            if outcome.is_ok() {
+                r.map_err(|e| core_error(py, &e))?;
+            }
+        }
+        outcome?;
+        Self::summary_dict(py, &summary)
+    }
+
+    /// Append the current state as a frame to the output directory `out_dir` (particles.h5 and
+    /// .xdmf, a diagnostics.csv row, a probes.csv row), in the CLI's format. The first call for a
+    /// directory creates its files (overwriting a previous run there); later calls, and
+    /// `run(out=...)` with the same directory, append. Returns the index of the frame written.
+    fn write_frame(&mut self, py: Python<'_>, out_dir: PathBuf) -> PyResult<usize> {
+        let key = self.output_key(py, &out_dir)?;
+        let o = self.outputs.get_mut(&key).expect("just created");
+        o.write_frame(&self.sim).map_err(|e| core_error(py, &e))?;
+        Ok(o.frames() - 1)
+    }
+
+    /// Close the output directory `out_dir` (all open ones when None): its files are flushed and
+    /// released, and a later write to it starts a new output there. Returns how many were closed.
+    #[pyo3(signature = (out_dir=None))]
+    fn close_output(&mut self, out_dir: Option<PathBuf>) -> PyResult<usize> {
+        match out_dir {
+            None => {
+                let n = self.outputs.len();
+                self.outputs.clear();
+                Ok(n)
+            }
+            Some(d) => Ok(self.outputs.remove(&absolute(&d)?).map(|_| 1).unwrap_or(0)),
+        }
+    }
+
+    /// Open output directories (absolute paths), in no particular order.
+    #[getter]
+    fn outputs(&self) -> Vec<PathBuf> {
+        self.outputs.keys().cloned().collect()
+    }
+
+    /// Diagnostics of the current state as a dict with the columns of diagnostics.csv: step, time,
+    /// dt, n_fluid, kinetic, potential, internal, total, momentum_x, momentum_y, momentum_z,
+    /// max_speed, max_density_error (SI units; energies per metre in 2D).
+    fn diagnostics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let d = self.sim.diagnostics();
+        let v = serde_json::to_value(&d).map_err(|e| OutputError::new_err(e.to_string()))?;
+        json_to_py(py, &v, true)
+    }
+
+    /// Samples at the scene's probes: a dict probe name → {"pressure", "density", "velocity"}
+    /// (Shepard-interpolated over fluid particles; None where no fluid particle is within reach).
+    fn sample_probes<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let out = PyDict::new(py);
+        for (p, s) in self.sim.probes.iter().zip(self.sim.sample_probes()) {
+            let d = PyDict::new(py);
+            d.set_item("pressure", s.pressure)?;
+            d.set_item("density", s.density)?;
+            d.set_item("velocity", s.velocity)?;
+            out.set_item(&p.name, d)?;
+        }
+        Ok(out)
+    }
+
+    /// The current state as a `Frame` (the same read-only arrays as the attributes).
+    fn frame(&mut self, py: Python<'_>) -> PyResult<Py<PyFrame>> {
+        self.snapshot(py)
+    }
+
+    /// Positions [m]: read-only float64 array (N, D), id order, from the per-step snapshot (no copy
+    /// per access). Assigning an (N, D) array moves fluid particles (other rows must be
+    /// unchanged); it is validated (shape, float64, finite) and raises ValueError otherwise.
+    #[getter]
+    fn get_positions(&mut self, py: Python<'_>) -> PyResult<Py<PyArray2<f64>>> {
+        Ok(self.snapshot(py)?.get().positions.clone_ref(py))
+    }
+
+    #[setter]
+    fn set_positions(&mut self, value: &Bound<'_, PyAny>) -> PyResult<()> {
+        self.set_state("positions", value)
+    }
+
+    /// Velocities [m/s]: read-only float64 array (N, D), id order, from the per-step snapshot (no
+    /// copy per access). Assigning an (N, D) array sets fluid velocities (other rows must be
+    /// unchanged); it is validated (shape, float64, finite) and raises ValueError otherwise.
+    #[getter]
+    fn get_velocities(&mut self, py: Python<'_>) -> PyResult<Py<PyArray2<f64>>> {
+        Ok(self.snapshot(py)?.get().velocities.clone_ref(py))
+    }
+
+    #[setter]
+    fn set_velocities(&mut self, value: &Bound<'_, PyAny>) -> PyResult<()> {
+        self.set_state("velocities", value)
+    }
+
+    /// Densities [kg/m³]: read-only float64 array (N,), id order, per-step snapshot.
+    #[getter]
+    fn densities(&mut self, py: Python<'_>) -> PyResult<Py<PyArray1<f64>>> {
+        Ok(self.snapshot(py)?.get().densities.clone_ref(py))
+    }
+
+    /// Pressures [Pa]: read-only float64 array (N,), id order, per-step snapshot.
+    #[getter]
+    fn pressures(&mut self, py: Python<'_>) -> PyResult<Py<PyArray1<f64>>> {
+        Ok(self.snapshot(py)?.get().pressures.clone_ref(py))
+    }
+
+    /// Masses [kg] (per metre in 2D): read-only float64 array (N,), id order, per-step snapshot.
+    #[getter]
+    fn masses(&mut self, py: Python<'_>) -> PyResult<Py<PyArray1<f64>>> {
+        Ok(self.snapshot(py)?.get().masses.clone_ref(py))
+    }
+
+    /// Stable particle ids: read-only uint64 array (N,) (0..N: row i is id i).
+    #[getter]
+    fn ids(&mut self, py: Python<'_>) -> PyResult<Py<PyArray1<u64>>> {
+        Ok(self.snapshot(py)?.get().ids.clone_ref(py))
+    }
+
+    /// Particle kinds: read-only uint8 array (N,): 0 fluid (`sph_rs.FLUID`), 1 boundary force
+    /// particle (`sph_rs.BOUNDARY`), 2 wall particle (`sph_rs.WALL`).
+    #[getter]
+    fn kinds(&mut self, py: Python<'_>) -> PyResult<Py<PyArray1<u8>>> {
+        Ok(self.snapshot(py)?.get().kinds.clone_ref(py))
+    }
+
+    /// Materials: read-only uint16 array (N,): fluid index (fluid and wall particles, order of
+    /// the scene's [[fluid]] tables) or boundary group (boundary force particles).
+    #[getter]
+    fn materials(&mut self, py: Python<'_>) -> PyResult<Py<PyArray1<u16>>> {
+        Ok(self.snapshot(py)?.get().materials.clone_ref(py))
+    }
+
+    /// Simulated time [s].
+    #[getter]
+    fn time(&self) -> f64 {
+        self.sim.time()
+    }
+
+    /// Steps taken.
+    #[getter]
+    fn steps(&self) -> u64 {
+        self.sim.steps()
+    }
+
+    /// The time step the next step will take (before clipping to an output time) [s].
+    #[getter]
+    fn dt(&self) -> f64 {
+        self.sim.dt()
+    }
+
+    /// Number of particles N (all kinds).
+    #[getter]
+    fn n_particles(&self) -> usize {
+        self.sim.n_particles()
+    }
+
+    /// Number of fluid particles.
+    #[getter]
+    fn n_fluid(&self) -> usize {
+        self.sim.count(Kind::Fluid)
+    }
+
+    /// Spatial dimension D (2 or 3).
+    #[getter]
+    fn dimension(&self) -> usize {
+        self.sim.dimension()
+    }
+
+    /// The scene's `simulation.end_time` [s] (the default target of `run`).
+    #[getter]
+    fn end_time(&self) -> f64 {
+        self.sim.end_time()
+    }
+
+    /// Time between output frames [s].
+    #[getter]
+    fn output_interval(&self) -> f64 {
+        self.sim.output_interval
+    }
+
+    /// The scene TOML as run (overrides applied): save it to rerun the scene with `sph run`.
+    #[getter]
+    fn scene_toml(&self) -> String {
+        self.sim.scene_text.clone()
+    }
+
+    /// Names of the scene's probes, in order.
+    #[getter]
+    fn probe_names<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
+        PyList::new(py, self.sim.probes.iter().map(|p| p.name.clone()))
+    }
+
+    /// An independent copy of the simulation state (no open outputs).
+    fn copy(&self) -> Self {
+        Self::new(self.sim.clone())
+    }
+
+    fn __copy__(&self) -> Self {
+        self.copy()
+    }
+
+    fn __deepcopy__(&self, _memo: &Bound<'_, PyAny>) -> Self {
+        self.copy()
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Simulation(dimension={}, particles={} ({} fluid), time={:.6e} s, steps={}, end_time={} s)",
+            self.sim.dimension(),
+            self.sim.n_particles(),
+            self.sim.count(Kind::Fluid),
+            self.sim.time(),
+            self.sim.steps(),
+            self.sim.end_time()
+        )
+    }
+}
