@@ -92,8 +92,9 @@ impl PySimulation {
     }
 
     fn summary_dict<'py>(py: Python<'py>, s: &RunSummary) -> PyResult<Bound<'py, PyAny>> {
-        let v = serde_json::to_value(s).map_err(|e| OutputError::new_err(e.to_string()))?;
-        json_to_py(py, &v, false)
+        // Through JSON text, so that the keys keep the order of run.json.
+        let text = serde_json::to_string(s).map_err(|e| OutputError::new_err(e.to_string()))?;
+        py.import("json")?.call_method1("loads", (text,))
     }
 }
 
@@ -341,7 +342,20 @@ impl PySimulation {
     fn diagnostics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let d = self.sim.diagnostics();
         let v = serde_json::to_value(&d).map_err(|e| OutputError::new_err(e.to_string()))?;
-        json_to_py(py, &v, true)
+        let all = json_to_py(py, &v, true)?.cast_into::<PyDict>()?;
+        // In the column order of diagnostics.csv, then anything the header lacks.
+        let out = PyDict::new(py);
+        for col in sph_core::diagnostics::Diagnostics::CSV_HEADER.split(',') {
+            if let Some(x) = all.get_item(col)? {
+                out.set_item(col, x)?;
+            }
+        }
+        for (k, x) in all.iter() {
+            if !out.contains(&k)? {
+                out.set_item(k, x)?;
+            }
+        }
+        Ok(out.into_any())
     }
 
     /// Samples at the scene's probes: a dict probe name → {"pressure", "density", "velocity"}

@@ -1,0 +1,177 @@
+"""Type stubs for the extension module ``sph_rs._sph_rs`` (public names are re-exported by ``sph_rs``)."""
+
+import os
+from collections.abc import Iterator, Mapping, Sequence
+from typing import Any, Final, Protocol
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: Final[str]
+
+FLUID: Final[int]
+"""Kind code of fluid particles (0)."""
+BOUNDARY: Final[int]
+"""Kind code of boundary force particles (1)."""
+WALL: Final[int]
+"""Kind code of wall particles (2)."""
+
+_Path = str | os.PathLike[str]
+_Overrides = Mapping[str, Any] | Sequence[str] | None
+
+class _HasToml(Protocol):
+    def to_toml(self) -> str: ...
+
+class SphError(Exception):
+    """Base class of the errors raised by sph_rs."""
+
+class SceneError(SphError):
+    """A scene that cannot be run; the message is the CLI's ``file:line: key: message``."""
+
+    file: str
+    line: int | None
+    key: str
+    message: str
+
+class InstabilityError(SphError):
+    """A run that went unstable: the guard stopped it between steps."""
+
+    step: int
+    time: float
+    particle: int
+    quantity: str
+    value: str
+
+class OutputError(SphError):
+    """Output could not be written or read."""
+
+class Frame:
+    """Particle data of one instant in id order; read-only arrays owned by the frame."""
+
+    @property
+    def dimension(self) -> int: ...
+    @property
+    def time(self) -> float: ...
+    @property
+    def step(self) -> int: ...
+    @property
+    def positions(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def velocities(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def densities(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def pressures(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def masses(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def ids(self) -> npt.NDArray[np.uint64]: ...
+    @property
+    def kinds(self) -> npt.NDArray[np.uint8]: ...
+    @property
+    def materials(self) -> npt.NDArray[np.uint16]: ...
+    @property
+    def n_particles(self) -> int: ...
+    def __len__(self) -> int: ...
+
+class OutputReader:
+    """Frames of a run's output directory (particles.h5), written by the CLI or by Python."""
+
+    def __len__(self) -> int: ...
+    def __getitem__(self, i: int) -> Frame: ...
+    def __iter__(self) -> Iterator[Frame]: ...
+    def frame(self, i: int) -> Frame:
+        """Frame ``i`` read from disk (negative: from the end)."""
+    @property
+    def dimension(self) -> int: ...
+    @property
+    def scene(self) -> str: ...
+    @property
+    def dir(self) -> str: ...
+    @property
+    def names(self) -> list[str]: ...
+
+class FrameIter:
+    """Iterator over the frames of an OutputReader."""
+
+    def __iter__(self) -> FrameIter: ...
+    def __next__(self) -> Frame: ...
+
+def read_output(dir: _Path) -> OutputReader:
+    """Open the output directory of a run (the folder holding particles.h5)."""
+
+class Simulation:
+    """A scene built and ready to step (the engine of ``sph run``, driven from Python)."""
+
+    @staticmethod
+    def from_toml(path: _Path, overrides: _Overrides = None) -> Simulation:
+        """Build from a scene file; raises SceneError for a scene that cannot be run."""
+    @staticmethod
+    def from_toml_str(text: str, overrides: _Overrides = None, file: str = "<string>") -> Simulation:
+        """Build from scene TOML text."""
+    @staticmethod
+    def from_scene(scene: _HasToml, overrides: _Overrides = None, file: str = "<scene>") -> Simulation:
+        """Build from a ``sph_rs.Scene`` (or any object with ``to_toml()``)."""
+    def step(self, n: int = 1) -> None:
+        """Take ``n`` time steps with the GIL released."""
+    def run(self, until: float | None = None, progress: bool = True, out: _Path | None = None) -> dict[str, Any]:
+        """Run to ``until`` (default: the scene's end time); returns the run.json summary."""
+    def write_frame(self, out_dir: _Path) -> int:
+        """Append the current state as a frame to ``out_dir``; returns its index."""
+    def close_output(self, out_dir: _Path | None = None) -> int:
+        """Close one (or every) open output directory."""
+    @property
+    def outputs(self) -> list[str]: ...
+    def diagnostics(self) -> dict[str, float | int]:
+        """Diagnostics with the columns of diagnostics.csv."""
+    def sample_probes(self) -> dict[str, dict[str, Any]]:
+        """Samples at the scene's probes."""
+    def frame(self) -> Frame:
+        """The current state as a Frame."""
+    @property
+    def positions(self) -> npt.NDArray[np.float64]: ...
+    @positions.setter
+    def positions(self, value: npt.ArrayLike) -> None: ...
+    @property
+    def velocities(self) -> npt.NDArray[np.float64]: ...
+    @velocities.setter
+    def velocities(self, value: npt.ArrayLike) -> None: ...
+    @property
+    def densities(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def pressures(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def masses(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def ids(self) -> npt.NDArray[np.uint64]: ...
+    @property
+    def kinds(self) -> npt.NDArray[np.uint8]: ...
+    @property
+    def materials(self) -> npt.NDArray[np.uint16]: ...
+    @property
+    def time(self) -> float: ...
+    @property
+    def steps(self) -> int: ...
+    @property
+    def dt(self) -> float: ...
+    @property
+    def n_particles(self) -> int: ...
+    @property
+    def n_fluid(self) -> int: ...
+    @property
+    def dimension(self) -> int: ...
+    @property
+    def end_time(self) -> float: ...
+    @property
+    def output_interval(self) -> float: ...
+    @property
+    def scene_toml(self) -> str: ...
+    @property
+    def probe_names(self) -> list[str]: ...
+    def copy(self) -> Simulation:
+        """An independent copy of the state (no open outputs)."""
+    def __copy__(self) -> Simulation: ...
+    def __deepcopy__(self, memo: Any) -> Simulation: ...
+
+def _toml_value(value: Any) -> str: ...
+def _toml_key(key: str) -> str: ...

@@ -1,0 +1,236 @@
+"""A scene builder: the tables and keys of a TOML scene file (docs/scenes.md), made in Python.
+
+A `Scene` holds the same structure as the TOML file: a ``[simulation]`` table and lists of
+``[[fluid]]``, ``[[fill]]``, ``[[boundary]]`` and ``[[probe]]`` tables. ``to_toml()`` writes it as
+TOML that the CLI (``sph run file.toml``) and ``Simulation.from_toml`` read unchanged; the engine
+validates it when the simulation is built (unknown or bad keys raise ``SceneError``). No defaults
+are filled in here: a key left out takes the engine's default, as in a file.
+"""
+
+from __future__ import annotations
+
+import os
+import tomllib
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from ._sph_rs import _toml_key, _toml_value
+
+if TYPE_CHECKING:
+    from ._sph_rs import Simulation
+
+__all__ = ["Scene"]
+
+# Top-level tables, in the order they are written.
+_ARRAYS = ("fluid", "fill", "boundary", "probe")
+
+
+def _plain(v: Any) -> Any:
+    """Nested lists, dicts and scalars: NumPy arrays and scalars become Python values."""
+    if hasattr(v, "tolist") and hasattr(v, "dtype"):
+        return v.tolist()
+    if isinstance(v, Mapping):
+        return {str(k): _plain(x) for k, x in v.items()}
+    if isinstance(v, (list, tuple)):
+        return [_plain(x) for x in v]
+    return v
+
+
+def _box(v: Any) -> dict[str, Any]:
+    """A box as ``{"min": [...], "max": [...]}`` from that dict or a ``(min, max)`` pair."""
+    if isinstance(v, Mapping):
+        return _plain(v)
+    lo, hi = v
+    return {"min": _plain(lo), "max": _plain(hi)}
+
+
+def _ball(v: Any) -> dict[str, Any]:
+    """A circle or sphere as ``{"center": [...], "radius": r}`` from that dict or a ``(center, radius)`` pair."""
+    if isinstance(v, Mapping):
+        return _plain(v)
+    center, radius = v
+    return {"center": _plain(center), "radius": _plain(radius)}
+
+
+def _table(lines: list[str], table: Mapping[str, Any]) -> None:
+    for k, v in table.items():
+        if v is None:
+            continue
+        lines.append(f"{_toml_key(k)} = {_toml_value(v)}")
+
+
+class Scene:
+    """A scene made in Python, with the structure of a TOML scene file.
+
+    ``Scene(dimension=2, dx=0.01, end_time=1.0, gravity=[0.0, -9.81], ...)`` sets the
+    ``[simulation]`` table (any key of docs/scenes.md as a keyword); ``add_fluid``, ``add_fill``,
+    ``add_boundary`` and ``add_probe`` append the other tables and return the scene, so calls
+    chain. The tables are plain dicts and lists in ``simulation``, ``fluid``, ``fill``,
+    ``boundary`` and ``probe``, free to edit. ``to_toml()`` / ``save(path)`` write the TOML file;
+    ``Simulation.from_scene(scene)`` (or ``scene.build()``) builds it.
+    """
+
+    def __init__(self, dimension: int, dx: float, end_time: float, **simulation: Any) -> None:
+        """Set ``[simulation]``: ``dimension`` (2 or 3), ``dx`` [m], ``end_time`` [s] and any other key."""
+        self.simulation: dict[str, Any] = {"dimension": dimension, "dx": dx, "end_time": end_time}
+        self.simulation.update(_plain(simulation))
+        self.fluid: list[dict[str, Any]] = []
+        self.fill: list[dict[str, Any]] = []
+        self.boundary: list[dict[str, Any]] = []
+        self.probe: list[dict[str, Any]] = []
+
+    def set(self, **simulation: Any) -> Scene:
+        """Set or replace keys of ``[simulation]`` (a value of None removes the key)."""
+        for k, v in simulation.items():
+            if v is None:
+                self.simulation.pop(k, None)
+            else:
+                self.simulation[k] = _plain(v)
+        return self
+
+    def add_fluid(self, name: str, density: float, **keys: Any) -> Scene:
+        """Append a ``[[fluid]]`` material: ``name``, rest ``density`` [kg/m³], and optional keys
+        ``viscosity`` [m²/s], ``sound_speed`` or ``reference_speed`` [m/s], ``gamma``,
+        ``background_pressure`` [Pa]."""
+        self.fluid.append({"name": name, "density": density, **_plain(keys)})
+        return self
+
+    def add_fill(
+        self,
+        *,
+        fluid: str | None = None,
+        box: Any = None,
+        circle: Any = None,
+        sphere: Any = None,
+        polygon: Any = None,
+        **keys: Any,
+    ) -> Scene:
+        """Append a ``[[fill]]`` region of fluid particles at spacing dx: exactly one of ``box``
+        (``(min, max)`` or a dict), ``circle`` / ``sphere`` (``(center, radius)`` or a dict) or
+        ``polygon`` (vertices); ``fluid`` names the material (default: the first). Other keys:
+        ``velocity``, ``pressure`` (numbers or expressions in x, y, z), ``hydrostatic``, ``lattice``."""
+        t: dict[str, Any] = {}
+        if fluid is not None:
+            t["fluid"] = fluid
+        if box is not None:
+            t["box"] = _box(box)
+        if circle is not None:
+            t["circle"] = _ball(circle)
+        if sphere is not None:
+            t["sphere"] = _ball(sphere)
+        if polygon is not None:
+            t["polygon"] = _plain(polygon)
+        t.update(_plain(keys))
+        self.fill.append(t)
+        return self
+
+    def add_boundary(
+        self,
+        *,
+        model: str | None = None,
+        box: Any = None,
+        polyline: Any = None,
+        circle: Any = None,
+        mesh: Any = None,
+        open: Sequence[str] | None = None,
+        **keys: Any,
+    ) -> Scene:
+        """Append a ``[[boundary]]`` wall: exactly one of ``box`` (``(min, max)`` or a dict; inner
+        faces at min/max), ``polyline`` (vertices, 2D), ``circle`` (``(center, radius)``, 2D) or
+        ``mesh`` (a dict with ``file``, 3D); ``model`` is ``"force_particles"`` (default) or
+        ``"dynamic_particles"``; ``open`` lists box sides left open (e.g. ``["top"]``). Other keys:
+        ``closed``, ``beta``, ``stiffness``, ``offset``, ``layers``."""
+        t: dict[str, Any] = {}
+        if model is not None:
+            t["model"] = model
+        if box is not None:
+            t["box"] = _box(box)
+        if open is not None:
+            t["open"] = list(open)
+        if polyline is not None:
+            t["polyline"] = _plain(polyline)
+        if circle is not None:
+            t["circle"] = _ball(circle)
+        if mesh is not None:
+            t["mesh"] = {"file": os.fspath(mesh)} if isinstance(mesh, (str, os.PathLike)) else _plain(mesh)
+        t.update(_plain(keys))
+        self.boundary.append(t)
+        return self
+
+    def add_probe(self, position: Sequence[float], name: str | None = None) -> Scene:
+        """Append a ``[[probe]]``: a point [m] sampled into probes.csv (column label ``name``,
+        default ``probe<N>``)."""
+        t: dict[str, Any] = {}
+        if name is not None:
+            t["name"] = name
+        t["position"] = _plain(position)
+        self.probe.append(t)
+        return self
+
+    def to_dict(self) -> dict[str, Any]:
+        """The scene as nested dicts and lists, the structure of the TOML file (a copy)."""
+        d: dict[str, Any] = {"simulation": _plain(self.simulation)}
+        for name in _ARRAYS:
+            items = getattr(self, name)
+            if items:
+                d[name] = [_plain(t) for t in items]
+        return d
+
+    @classmethod
+    def from_dict(cls, d: Mapping[str, Any]) -> Scene:
+        """A scene from the nested dict structure of a TOML file (as ``tomllib.loads`` gives it)."""
+        d = _plain(d)
+        sim = dict(d.get("simulation", {}))
+        missing = [k for k in ("dimension", "dx", "end_time") if k not in sim]
+        if missing:
+            raise ValueError(f"[simulation] needs {', '.join(missing)}")
+        s = cls(sim.pop("dimension"), sim.pop("dx"), sim.pop("end_time"), **sim)
+        for name in _ARRAYS:
+            setattr(s, name, [dict(t) for t in d.get(name, [])])
+        extra = [k for k in d if k != "simulation" and k not in _ARRAYS]
+        if extra:
+            raise ValueError(f"unknown top-level table(s): {', '.join(extra)} (expected simulation, {', '.join(_ARRAYS)})")
+        return s
+
+    @classmethod
+    def from_toml(cls, text: str) -> Scene:
+        """A scene from TOML text (comments are not kept)."""
+        return cls.from_dict(tomllib.loads(text))
+
+    @classmethod
+    def load(cls, path: str | os.PathLike[str]) -> Scene:
+        """A scene from a TOML file (comments are not kept)."""
+        return cls.from_toml(Path(path).read_text(encoding="utf-8"))
+
+    def to_toml(self) -> str:
+        """The scene as TOML text, readable by ``sph run`` and ``Simulation.from_toml_str``."""
+        lines = ["# Scene written by sph_rs.Scene.", "[simulation]"]
+        _table(lines, self.simulation)
+        for name in _ARRAYS:
+            for t in getattr(self, name):
+                lines += ["", f"[[{name}]]"]
+                _table(lines, t)
+        return "\n".join(lines) + "\n"
+
+    def save(self, path: str | os.PathLike[str]) -> Path:
+        """Write ``to_toml()`` to ``path`` (parent folders are created); returns the path."""
+        p = Path(path)
+        p.parent.mkdir(parents=True, exist_ok=True)
+        p.write_text(self.to_toml(), encoding="utf-8")
+        return p
+
+    def build(self, overrides: Mapping[str, Any] | Sequence[str] | None = None) -> Simulation:
+        """Build the simulation: ``Simulation.from_scene(self, overrides)``."""
+        from ._sph_rs import Simulation
+
+        return Simulation.from_scene(self, overrides)
+
+    def __eq__(self, other: object) -> bool:
+        """Scenes are equal when their dict structures are."""
+        return isinstance(other, Scene) and self.to_dict() == other.to_dict()
+
+    def __repr__(self) -> str:
+        """A one-line summary."""
+        counts = ", ".join(f"{len(getattr(self, n))} {n}" for n in _ARRAYS)
+        return f"Scene(dimension={self.simulation.get('dimension')}, dx={self.simulation.get('dx')}, {counts})"
