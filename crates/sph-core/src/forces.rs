@@ -24,24 +24,82 @@ struct Mat {
 /// Which sums a pass evaluates.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Pass {
-    /// Pressure from the EOS, accelerations and density rates.
-    Full,
-    /// Density rates only (continuity and density diffusion): the end-of-step drift of ρ.
+    /// Pressure from the EOS and accelerations (pressure, viscosity, boundary force, gravity).
+    Forces,
+    /// Density rates (continuity and density diffusion).
     Continuity,
 }
 
-/// Evaluate accelerations `a` and density rates `drho` of all fluid and wall particles (boundary
-/// force particles get zero). A [`Pass::Continuity`] pass leaves `a` and `p` untouched.
+/// Evaluate one pass for all fluid and wall particles: [`Pass::Forces`] writes `p` and `a`,
+/// [`Pass::Continuity`] writes `drho`. Boundary force particles get zero.
 pub fn evaluate<D: Dim, K: Kernel>(k: K, ps: &mut Particles<D>, grid: &Grid, per: &Periodic<D>, phys: &Physics<D>, pass: Pass) {
     match pass {
-        Pass::Full => evaluate_impl::<D, K, true>(k, ps, grid, per, phys),
-        Pass::Continuity => evaluate_impl::<D, K, false>(k, ps, grid, per, phys),
+        // Specialised on "no periodic axis", so the minimum-image test leaves the candidate loop.
+        Pass::Forces if per.any => forces::<D, K, true>(k, ps, grid, per, phys),
+        Pass::Forces => forces::<D, K, false>(k, ps, grid, per, phys),
+        Pass::Continuity if per.any => continuity_pass::<D, K, true>(k, ps, grid, per, phys),
+        Pass::Continuity => continuity_pass::<D, K, false>(k, ps, grid, per, phys),
     }
 }
 
-fn evaluate_impl<D: Dim, K: Kernel, const FULL: bool>(k: K, ps: &mut Particles<D>, grid: &Grid, per: &Periodic<D>, phys: &Physics<D>) {
-    // Equation of state.
-    if FULL {
+/// dρ/dt of every fluid and wall particle: continuity (seed eq. 8) plus optional density diffusion.
+fn continuity_pass<D: Dim, K: Kernel, const PERIODIC: bool>(k: K, ps: &mut Particles<D>, grid: &Grid, per: &Periodic<D>, phys: &Physics<D>) {
+    let mats: Vec<Mat> = phys.materials.iter().map(|m| Mat { nu: m.nu, c0: m.eos.c0, rho0: m.eos.rho0 }).collect();
+    let h = phys.h;
+    let s2 = k.support() * k.support();
+    let eps2 = 1e-12 * h * h;
+    let eta2 = 0.01 * h * h;
+    let diff = phys.density_diffusion;
+    let hydro = match (diff, phys.gravity) {
+        (Some(d), Some(g)) if d.model == density_diffusion::DiffusionModel::Fourtakas2019 => Some(g),
+        _ => None,
+    };
+    let vol: Vec<f64> = if diff.is_some() { ps.m.par_iter().zip(ps.rho.par_iter()).map(|(m, r)| m / r).collect() } else { Vec::new() };
+    let Particles { x, v, rho, m, kind, material, drho, .. } = ps;
+    let (x, v, rho, m, kind, material): (&[D::Vector], &[D::Vector], &[f64], &[f64], &[Kind], &[u16]) =
+        (x, v, rho, m, kind, material);
+    let vol: &[f64] = &vol;
+    drho.par_iter_mut().enumerate().with_min_len(256).for_each(|(i, di)| {
+        if kind[i] == Kind::Boundary {
+            *di = 0.0;
+            return;
+        }
+        let (xi, vi, rhoi) = (x[i], v[i], rho[i]);
+        let mat_i = mats[material[i] as usize];
+        let diff_scale = diff.map(|d| d.delta * h * mat_i.c0).unwrap_or(0.0);
+        let g_over_c2 = hydro.map(|g| g * (mat_i.rho0 / (mat_i.c0 * mat_i.c0)));
+        let mut dr = 0.0;
+        grid.for_each_range::<D>(grid.coords[i], |range| {
+            let (xs, ks, vs, ms, rs) = (&x[range.clone()], &kind[range.clone()], &v[range.clone()], &m[range.clone()], &rho[range.clone()]);
+            for (o, (&xj, &kj)) in xs.iter().zip(ks).enumerate() {
+                if kj == Kind::Boundary {
+                    continue;
+                }
+                let r_ij = if PERIODIC { per.wrap(xi - xj) } else { xi - xj };
+                let r2 = D::norm2(r_ij);
+                if r2 >= s2 || r2 < eps2 {
+                    continue;
+                }
+                let fac = k.fac(r2.sqrt());
+                dr += continuity::<D>(ms[o], vi - vs[o], r_ij * fac);
+                if diff.is_some() {
+                    let j = range.start + o;
+                    let mut drho_ij = rhoi - rs[o];
+                    if let Some(g) = g_over_c2 {
+                        // Fourtakas 2019: remove the hydrostatic density difference ρ₀ g·r_ij / c₀².
+                        drho_ij -= D::dot(g, r_ij);
+                    }
+                    dr += diff_scale * density_diffusion::molteni(vol[j], drho_ij, fac, r2, eta2);
+                }
+            }
+        });
+        *di = dr;
+    });
+}
+
+/// Pressure from the EOS, then the acceleration of every fluid particle (momentum eq. 7/9/12).
+fn forces<D: Dim, K: Kernel, const PERIODIC: bool>(k: K, ps: &mut Particles<D>, grid: &Grid, per: &Periodic<D>, phys: &Physics<D>) {
+    {
         let mats = &phys.materials;
         let (p, rho, kind, material) = (&mut ps.p, &ps.rho, &ps.kind, &ps.material);
         p.par_iter_mut().enumerate().with_min_len(1024).for_each(|(i, p)| {
@@ -51,8 +109,9 @@ fn evaluate_impl<D: Dim, K: Kernel, const FULL: bool>(k: K, ps: &mut Particles<D
             };
         });
     }
-    let mats: Vec<Mat> =
-        phys.materials.iter().map(|m| Mat { nu: m.nu, c0: m.eos.c0, rho0: m.eos.rho0 }).collect();
+    // P/ρ² per particle, so the pair loop does no division for the pressure term.
+    let pr2: Vec<f64> = ps.p.par_iter().zip(ps.rho.par_iter()).map(|(p, r)| p / (r * r)).collect();
+    let mats: Vec<Mat> = phys.materials.iter().map(|m| Mat { nu: m.nu, c0: m.eos.c0, rho0: m.eos.rho0 }).collect();
     let strength: Vec<f64> = phys.boundary_groups.iter().map(|g| g.strength).collect();
     let h = phys.h;
     let inv_h = 1.0 / h;
@@ -60,88 +119,62 @@ fn evaluate_impl<D: Dim, K: Kernel, const FULL: bool>(k: K, ps: &mut Particles<D
     let eps2 = 1e-12 * h * h;
     let visc = phys.viscosity;
     let art = phys.artificial_viscosity;
-    let diff = phys.density_diffusion;
-    let hydro = match (diff, phys.gravity) {
-        (Some(d), Some(g)) if d.model == density_diffusion::DiffusionModel::Fourtakas2019 => Some(g),
-        _ => None,
-    };
     let gravity = phys.gravity.unwrap_or_default();
     // No-slip walls (Adami, Hu & Adams 2012, JCP 231, 7057): in the viscous term a wall particle
     // carries 2 v_wall - ṽ, ṽ the Shepard average of the fluid velocity around it, so the velocity
     // profile is mirrored through the wall surface. Built only for scenes with walls and viscosity.
     let wall_v: Option<Vec<D::Vector>> =
-        (FULL && visc.is_some() && ps.kind.contains(&Kind::Wall)).then(|| wall_velocity(&k, ps, grid, per));
+        (visc.is_some() && ps.kind.contains(&Kind::Wall)).then(|| wall_velocity(&k, ps, grid, per));
 
-    let Particles { x, v, rho, p, m, kind, material, a, drho, .. } = ps;
-    let (x, v, rho, p, m, kind, material) = (&*x, &*v, &*rho, &*p, &*m, &*kind, &*material);
-    a.par_iter_mut().zip(drho.par_iter_mut()).enumerate().with_min_len(256).for_each(|(i, (ai, di))| {
-        let kind_i = kind[i];
-        if kind_i == Kind::Boundary {
-            if FULL {
-                *ai = D::Vector::default();
-            }
-            *di = 0.0;
+    let Particles { x, v, rho, m, kind, material, a, .. } = ps;
+    let (x, v, rho, m, kind, material): (&[D::Vector], &[D::Vector], &[f64], &[f64], &[Kind], &[u16]) =
+        (x, v, rho, m, kind, material);
+    let pr2: &[f64] = &pr2;
+    a.par_iter_mut().enumerate().with_min_len(256).for_each(|(i, ai)| {
+        if kind[i] != Kind::Fluid {
+            *ai = D::Vector::default();
             return;
         }
-        let fluid_i = FULL && kind_i == Kind::Fluid;
         let (xi, vi, rhoi, mi) = (x[i], v[i], rho[i], m[i]);
         let mat_i = mats[material[i] as usize];
-        let pr_i = p[i] / (rhoi * rhoi);
+        let pr_i = pr2[i];
         let mut acc = D::Vector::default();
-        let mut dr = 0.0;
         grid.for_each_range::<D>(grid.coords[i], |range| {
-            for j in range {
-                let r_ij = per.wrap(xi - x[j]);
+            let xs = &x[range.clone()];
+            for (o, &xj) in xs.iter().enumerate() {
+                let r_ij = if PERIODIC { per.wrap(xi - xj) } else { xi - xj };
                 let r2 = D::norm2(r_ij);
                 if r2 >= s2 || r2 < eps2 {
                     continue;
                 }
+                let j = range.start + o;
                 let r = r2.sqrt();
                 if kind[j] == Kind::Boundary {
-                    if FULL && fluid_i {
-                        let f = boundary_force(strength[material[j] as usize], r2, r, inv_h, mi, m[j]);
-                        acc += r_ij * f;
-                    }
+                    acc += r_ij * boundary_force(strength[material[j] as usize], r2, r, inv_h, mi, m[j]);
                     continue;
                 }
-                let fac = k.fac(r);
-                let grad = r_ij * fac;
-                let (vj, rhoj, mj) = (v[j], rho[j], m[j]);
-                let v_ij = vi - vj;
-                dr += continuity::<D>(mj, v_ij, grad);
-                if let Some(dd) = diff {
-                    let mut drho_ij = rhoi - rhoj;
-                    if let Some(g) = hydro {
-                        // Fourtakas 2019: remove the hydrostatic density difference ρ₀ g·r_ij / c₀².
-                        drho_ij -= mat_i.rho0 * D::dot(g, r_ij) / (mat_i.c0 * mat_i.c0);
+                let mut pi_ij = pressure_factor(pr_i, pr2[j]);
+                if visc.is_some() || art.is_some() {
+                    let rhoj = rho[j];
+                    let v_ij = vi - v[j];
+                    let vr = D::dot(v_ij, r_ij);
+                    if let Some(vs) = visc {
+                        let (nu_j, vr) = match (&wall_v, kind[j]) {
+                            (Some(wv), Kind::Wall) => (mat_i.nu, D::dot(vi - wv[j], r_ij)),
+                            _ => (mats[material[j] as usize].nu, vr),
+                        };
+                        let nr = viscosity::mixed_nu_over_rho(mat_i.nu, rhoi, nu_j, rhoj);
+                        pi_ij += viscosity::laminar(vs.form, vs.c, nr, vr, r, r2, h);
                     }
-                    dr += dd.delta * h * mat_i.c0 * density_diffusion::molteni(mj, rhoj, drho_ij, fac, r2, h);
-                }
-                if fluid_i {
-                    let mut pi_ij = pressure_factor(pr_i, p[j] / (rhoj * rhoj));
-                    if visc.is_some() || art.is_some() {
-                        let vr = D::dot(v_ij, r_ij);
-                        if let Some(vs) = visc {
-                            let (nu_j, vr) = match (&wall_v, kind[j]) {
-                                (Some(wv), Kind::Wall) => (mat_i.nu, D::dot(vi - wv[j], r_ij)),
-                                _ => (mats[material[j] as usize].nu, vr),
-                            };
-                            let nr = viscosity::mixed_nu_over_rho(mat_i.nu, rhoi, nu_j, rhoj);
-                            pi_ij += viscosity::laminar(vs.form, vs.c, nr, vr, r, r2, h);
-                        }
-                        if let Some(av) = art {
-                            let c_mean = 0.5 * (mat_i.c0 + mats[material[j] as usize].c0);
-                            pi_ij += viscosity::artificial(av.alpha, c_mean, 0.5 * (rhoi + rhoj), vr, r2, h);
-                        }
+                    if let Some(av) = art {
+                        let c_mean = 0.5 * (mat_i.c0 + mats[material[j] as usize].c0);
+                        pi_ij += viscosity::artificial(av.alpha, c_mean, 0.5 * (rhoi + rhoj), vr, r2, h);
                     }
-                    acc -= grad * (mj * pi_ij);
                 }
+                acc -= r_ij * (k.fac(r) * m[j] * pi_ij);
             }
         });
-        if FULL {
-            *ai = if fluid_i { acc + gravity } else { D::Vector::default() };
-        }
-        *di = dr;
+        *ai = acc + gravity;
     });
 }
 

@@ -1,7 +1,10 @@
-//! Uniform cell grid for neighbour search (cell size ≥ kernel support), rebuilt every step.
+//! Uniform cell grid for neighbour search, rebuilt every step.
 //!
-//! Particles are counting-sorted by cell (x fastest), so the three cells ix-1..ix+1 of one row are one
-//! contiguous index range: a neighbour query visits 3 ranges in 2D and 9 in 3D, reading particles
+//! Cells are half a kernel support wide and a query reaches two cells each way (5 × 5 cells in 2D):
+//! that tests 25h² of area for the π(2h)² = 12.6h² support circle, against 36h² for 3 × 3 cells of a
+//! full support, so 30% fewer wasted candidates. (A periodic axis shorter than 5 half-cells falls
+//! back to full-support cells.) Particles are counting-sorted by cell (x fastest), so the cells of one
+//! row form one contiguous index range: a query visits 5 ranges in 2D and 25 in 3D, reading particles
 //! that sit next to each other in memory. Periodic axes wrap cell indices and use the minimum image.
 
 use crate::dim::Dim;
@@ -50,6 +53,8 @@ pub struct Grid {
     pub n: [usize; 3],
     /// Which axes wrap.
     pub periodic: [bool; 3],
+    /// Cells a query reaches on each side (2 with half-support cells, 1 with full-support cells).
+    pub reach: usize,
     /// Prefix sums of the cell counts (length cells + 1).
     pub start: Vec<u32>,
     /// Cell coordinates of each sorted particle.
@@ -93,17 +98,21 @@ impl Grid {
                 || (D::from_slice(&[f64::MAX; 3]), D::from_slice(&[f64::MIN; 3])),
                 |(a, b), (c, d)| (D::min(a, c), D::max(b, d)),
             );
-        let mut g = Grid { periodic, n: [1; 3], cell: [support; 3], ..Default::default() };
+        // Half-support cells unless a periodic axis is too short for a reach of two cells.
+        let short = (0..D::N).any(|i| periodic[i] && (D::get(hi, i) - D::get(lo, i)) < 5.0 * 0.5 * support);
+        let reach = if short { 1 } else { 2 };
+        let size = support / reach as f64;
+        let mut g = Grid { periodic, reach, n: [1; 3], cell: [size; 3], ..Default::default() };
         for i in 0..D::N {
             if periodic[i] {
                 D::set(&mut bmin, i, D::get(lo, i));
                 D::set(&mut bmax, i, D::get(hi, i));
                 let l = D::get(hi, i) - D::get(lo, i);
-                g.n[i] = ((l / support).floor() as usize).max(1);
+                g.n[i] = ((l / size).floor() as usize).max(1);
                 g.cell[i] = l / g.n[i] as f64;
             } else {
                 let l = (D::get(bmax, i) - D::get(bmin, i)).max(0.0);
-                g.n[i] = (l / support).floor() as usize + 1;
+                g.n[i] = (l / size).floor() as usize + 1;
             }
             g.origin[i] = D::get(bmin, i);
         }
@@ -129,61 +138,64 @@ impl Grid {
         (g, order)
     }
 
+    /// The cells along one axis that a query from cell `ci` reaches: either one contiguous span
+    /// `[lo, hi]` or (periodic wrap) a list of single cells. Never repeats a cell.
+    #[inline(always)]
+    fn axis_cells(&self, axis: usize, ci: u32) -> ([i64; 5], usize, bool) {
+        let n = self.n[axis] as i64;
+        let (c, r) = (ci as i64, self.reach as i64);
+        if n == 1 {
+            ([0; 5], 1, false)
+        } else if !self.periodic[axis] || (c >= r && c + r < n) {
+            ([(c - r).max(0), (c + r).min(n - 1), 0, 0, 0], 2, true)
+        } else if n >= 2 * r + 1 {
+            let mut out = [0i64; 5];
+            for (k, o) in (-r..=r).enumerate() {
+                out[k] = (c + o).rem_euclid(n);
+            }
+            (out, (2 * r + 1) as usize, false)
+        } else {
+            let mut out = [0i64; 5];
+            for (k, o) in out.iter_mut().enumerate().take(n as usize) {
+                *o = k as i64;
+            }
+            (out, n as usize, false)
+        }
+    }
+
     /// Call `f` with each index range of sorted particles that may lie within one support of a point
     /// in cell `c`. Ranges never repeat a particle.
     #[inline(always)]
     pub fn for_each_range<D: Dim>(&self, c: [u32; 3], mut f: impl FnMut(Range<usize>)) {
-        let span = |axis: usize, ci: u32| -> ([i64; 3], usize) {
-            let n = self.n[axis] as i64;
-            let ci = ci as i64;
-            if n == 1 {
-                ([0, 0, 0], 1)
-            } else if self.periodic[axis] && n >= 3 && (ci == 0 || ci == n - 1) {
-                ([(ci - 1).rem_euclid(n), ci, (ci + 1) % n], 3)
-            } else if self.periodic[axis] && n >= 3 {
-                ([ci - 1, ci + 1, 0], usize::MAX)
-            } else if self.periodic[axis] {
-                ([0, 1, 0], n as usize)
-            } else {
-                let lo = (ci - 1).max(0);
-                let hi = (ci + 1).min(n - 1);
-                ([lo, hi, 0], usize::MAX) // a contiguous [lo, hi] span
-            }
-        };
-        let (xs, xk) = span(0, c[0]);
-        let (ys, yk) = span(1, c[1]);
-        let (zs, zk) = if D::N == 3 { span(2, c[2]) } else { ([0, 0, 0], 1) };
-        let list = |s: [i64; 3], k: usize| -> ([i64; 3], usize) {
-            if k == usize::MAX {
-                // contiguous span on a non-x axis: expand into a list
-                let mut out = [0i64; 3];
+        let expand = |(cells, k, span): ([i64; 5], usize, bool)| -> ([i64; 5], usize) {
+            if span {
+                let mut out = [0i64; 5];
                 let mut m = 0;
-                let mut v = s[0];
-                while v <= s[1] {
+                for v in cells[0]..=cells[1] {
                     out[m] = v;
                     m += 1;
-                    v += 1;
                 }
                 (out, m)
             } else {
-                (s, k)
+                (cells, k)
             }
         };
-        let (ys, yk) = list(ys, yk);
-        let (zs, zk) = list(zs, zk);
+        let x = self.axis_cells(0, c[0]);
+        let (ys, yk) = expand(self.axis_cells(1, c[1]));
+        let (zs, zk) = if D::N == 3 { expand(self.axis_cells(2, c[2])) } else { ([0; 5], 1) };
         for &z in &zs[..zk] {
             for &y in &ys[..yk] {
                 let row = self.n[0] * (y as usize + self.n[1] * z as usize);
-                if xk == usize::MAX {
-                    let a = self.start[row + xs[0] as usize] as usize;
-                    let b = self.start[row + xs[1] as usize + 1] as usize;
+                if x.2 {
+                    let a = self.start[row + x.0[0] as usize] as usize;
+                    let b = self.start[row + x.0[1] as usize + 1] as usize;
                     if b > a {
                         f(a..b);
                     }
                 } else {
-                    for &x in &xs[..xk] {
-                        let a = self.start[row + x as usize] as usize;
-                        let b = self.start[row + x as usize + 1] as usize;
+                    for &xc in &x.0[..x.1] {
+                        let a = self.start[row + xc as usize] as usize;
+                        let b = self.start[row + xc as usize + 1] as usize;
                         if b > a {
                             f(a..b);
                         }

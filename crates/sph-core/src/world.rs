@@ -115,6 +115,7 @@ impl<D: Dim> World<D> {
             particle_steps: 0,
         };
         w.sort_and_evaluate();
+        w.continuity();
         w.extremes = w.measure();
         w.dt = w.next_dt().0;
         w
@@ -134,7 +135,15 @@ impl<D: Dim> World<D> {
     pub fn refresh(&mut self) {
         self.wrap_periodic();
         self.sort_and_evaluate();
+        self.continuity();
         self.extremes = self.measure();
+    }
+
+    /// dρ/dt at the current state.
+    fn continuity(&mut self) {
+        let h = self.physics.h;
+        let (ps, grid, per, phys) = (&mut self.particles, &self.grid, &self.periodic, &self.physics);
+        with_kernel!(phys.kernel, h, D::N, |k| forces::evaluate(k, ps, grid, per, phys, forces::Pass::Continuity));
     }
 
     fn sort_and_evaluate(&mut self) {
@@ -145,7 +154,7 @@ impl<D: Dim> World<D> {
         self.grid = grid;
         let h = self.physics.h;
         let (ps, grid, per, phys) = (&mut self.particles, &self.grid, &self.periodic, &self.physics);
-        with_kernel!(phys.kernel, h, D::N, |k| forces::evaluate(k, ps, grid, per, phys, forces::Pass::Full));
+        with_kernel!(phys.kernel, h, D::N, |k| forces::evaluate(k, ps, grid, per, phys, forces::Pass::Forces));
     }
 
     /// Maxima over the fluid of the current state.
@@ -248,9 +257,7 @@ impl<D: Dim> World<D> {
         self.wrap_periodic();
         {
             // Second drift of density with D(xⁿ⁺¹, vⁿ⁺¹).
-            let h = self.physics.h;
-            let (ps, grid, per, phys) = (&mut self.particles, &self.grid, &self.periodic, &self.physics);
-            with_kernel!(phys.kernel, h, D::N, |k| forces::evaluate(k, ps, grid, per, phys, forces::Pass::Continuity));
+            self.continuity();
             let Particles { rho, kind, drho, .. } = &mut self.particles;
             let (kind, drho) = (&*kind, &*drho);
             rho.par_iter_mut().enumerate().with_min_len(1024).for_each(|(i, rho)| {

@@ -19,8 +19,9 @@ pub enum DiffusionModel {
 
 /// One neighbour's diffusive density rate, before the factor δ h c₀.
 ///
-/// `drho_ab` is ρ_a - ρ_b (minus its hydrostatic part when corrected); `fac` is (dW/dr)/r.
+/// `vol_b` is m_b/ρ_b; `drho_ab` is ρ_a - ρ_b (minus its hydrostatic part when corrected); `fac`
+/// is (dW/dr)/r; `eta2` is 0.01h².
 #[inline(always)]
-pub fn molteni(m_b: f64, rho_b: f64, drho_ab: f64, fac: f64, r2: f64, h: f64) -> f64 {
-    2.0 * (m_b / rho_b) * drho_ab * fac * r2 / (r2 + 0.01 * h * h)
+pub fn molteni(vol_b: f64, drho_ab: f64, fac: f64, r2: f64, eta2: f64) -> f64 {
+    2.0 * vol_b * drho_ab * fac * r2 / (r2 + eta2)
 }
