@@ -106,7 +106,12 @@ impl PyFrame {
 /// every frame in order.
 #[pyclass(name = "OutputReader", module = "sph_rs")]
 pub struct PyOutputReader {
-    inner: sph_core::io::OutputReader,
+    /// None once closed.
+    inner: Option<sph_core::io::OutputReader>,
+    dir: PathBuf,
+    dimension: usize,
+    scene: String,
+    names: Vec<String>,
 }
 
 /// Open the output directory `dir` of a run (the folder holding `particles.h5`) for reading.
@@ -114,12 +119,18 @@ pub struct PyOutputReader {
 #[pyfunction]
 pub fn read_output(py: Python<'_>, dir: PathBuf) -> PyResult<PyOutputReader> {
     let r = py.detach(|| sph_core::io::read_output(&dir));
-    r.map(|inner| PyOutputReader { inner }).map_err(|e| core_error(py, &e))
+    r.map(|inner| PyOutputReader {
+        dir: inner.dir.clone(),
+        dimension: inner.dimension,
+        scene: inner.scene.clone(),
+        names: inner.names.clone(),
+        inner: Some(inner),
+    }).map_err(|e| core_error(py, &e))
 }
 
 impl PyOutputReader {
     fn index(&self, i: isize) -> PyResult<usize> {
-        let n = self.inner.len() as isize;
+        let n = self.names.len() as isize;
         let j = if i < 0 { i + n } else { i };
         if j < 0 || j >= n {
             return Err(PyIndexError::new_err(format!("frame index {i} out of range (the output has {n} frames)")));
@@ -132,7 +143,7 @@ impl PyOutputReader {
 impl PyOutputReader {
     /// Number of frames.
     fn __len__(&self) -> usize {
-        self.inner.len()
+        self.names.len()
     }
 
     /// Frame `i` read from disk (negative: from the end).
@@ -148,36 +159,54 @@ impl PyOutputReader {
     /// Frame `i` read from disk (negative: from the end), as a `Frame`.
     fn frame(&self, py: Python<'_>, i: isize) -> PyResult<PyFrame> {
         let j = self.index(i)?;
-        let f = self.inner.frame(j).map_err(|e| core_error(py, &e))?;
+        let r = self.inner.as_ref().ok_or_else(|| PyValueError::new_err("the output reader is closed"))?;
+        let f = r.frame(j).map_err(|e| core_error(py, &e))?;
         PyFrame::from_frame(py, f)
+    }
+
+    /// Release the file (so the directory can be written anew in this process); later reads
+    /// raise ValueError. Also done by `with read_output(d) as out: ...` and when the reader is
+    /// garbage collected.
+    fn close(&mut self) -> PyResult<()> {
+        self.inner = None;
+        Ok(())
+    }
+
+    fn __enter__(slf: PyRef<'_, Self>) -> PyRef<'_, Self> {
+        slf
+    }
+
+    fn __exit__(&mut self, _exc_type: &Bound<'_, PyAny>, _exc: &Bound<'_, PyAny>, _tb: &Bound<'_, PyAny>) -> PyResult<bool> {
+        self.close()?;
+        Ok(false)
     }
 
     /// Spatial dimension D (2 or 3).
     #[getter]
     fn dimension(&self) -> usize {
-        self.inner.dimension
+        self.dimension
     }
 
     /// The scene TOML as run (overrides applied): `Simulation.from_toml_str(reader.scene)` rebuilds it.
     #[getter]
     fn scene(&self) -> String {
-        self.inner.scene.clone()
+        self.scene.clone()
     }
 
     /// The output directory.
     #[getter]
     fn dir(&self) -> PathBuf {
-        self.inner.dir.clone()
+        self.dir.clone()
     }
 
     /// Names of the frame groups in `particles.h5` (`/frames/NNNNNN`), in order.
     #[getter]
     fn names(&self) -> Vec<String> {
-        self.inner.names.clone()
+        self.names.clone()
     }
 
     fn __repr__(&self) -> String {
-        format!("OutputReader({:?}, frames={}, dimension={})", self.inner.dir.display().to_string(), self.inner.len(), self.inner.dimension)
+        format!("OutputReader({:?}, frames={}, dimension={})", self.dir.display().to_string(), self.names.len(), self.dimension)
     }
 }
 
@@ -196,7 +225,7 @@ impl FrameIter {
 
     fn __next__(&mut self, py: Python<'_>) -> PyResult<Option<PyFrame>> {
         let r = self.reader.borrow(py);
-        if self.next >= r.inner.len() {
+        if self.next >= r.names.len() {
             return Ok(None);
         }
         let f = r.frame(py, self.next as isize)?;
