@@ -218,3 +218,29 @@ def test_ctrl_c_leaves_simulation_usable(tmp_path):
     import json
 
     assert json.loads((out_dir / "run.json").read_text())["status"] == "completed"
+
+
+def test_stepping_releases_the_gil():
+    import threading
+
+    sim = sph_rs.Simulation.from_toml_str(TANK, overrides={"simulation.end_time": 100.0})
+    done = threading.Event()
+    result = {}
+
+    def work():
+        sim.step(5000)  # one call of about 0.5 s
+        result["steps"] = sim.steps
+        done.set()
+
+    worker = threading.Thread(target=work)
+    worker.start()
+    gaps, last = [], time.perf_counter()
+    while not done.is_set():
+        time.sleep(0.002)
+        now = time.perf_counter()
+        gaps.append(now - last)
+        last = now
+    worker.join()
+    # Holding the GIL while stepping would stall this thread for the whole call.
+    assert result["steps"] == 5000 and len(gaps) > 20
+    assert max(gaps) < 0.3, max(gaps)
