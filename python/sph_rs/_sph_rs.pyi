@@ -1,6 +1,7 @@
 """Type stubs for the extension module ``sph_rs._sph_rs`` (public names are re-exported by ``sph_rs``)."""
 
 import os
+from pathlib import Path
 from collections.abc import Iterator, Mapping, Sequence
 from typing import Any, Final, Protocol
 
@@ -91,7 +92,7 @@ class OutputReader:
     @property
     def scene(self) -> str: ...
     @property
-    def dir(self) -> str: ...
+    def dir(self) -> Path: ...
     @property
     def names(self) -> list[str]: ...
 
@@ -125,7 +126,7 @@ class Simulation:
     def close_output(self, out_dir: _Path | None = None) -> int:
         """Close one (or every) open output directory."""
     @property
-    def outputs(self) -> list[str]: ...
+    def outputs(self) -> list[Path]: ...
     def diagnostics(self) -> dict[str, float | int]:
         """Diagnostics with the columns of diagnostics.csv."""
     def sample_probes(self) -> dict[str, dict[str, Any]]:
