@@ -1,8 +1,8 @@
 """Type stubs for the extension module ``sph_rs._sph_rs`` (public names are re-exported by ``sph_rs``)."""
 
 import os
-from pathlib import Path
 from collections.abc import Iterator, Mapping, Sequence
+from pathlib import Path
 from typing import Any, Final, Protocol
 
 import numpy as np
