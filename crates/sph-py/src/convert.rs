@@ -10,7 +10,11 @@ pub fn toml_float(v: f64) -> String {
     if v.is_nan() {
         "nan".into()
     } else if v.is_infinite() {
-        if v > 0.0 { "inf".into() } else { "-inf".into() }
+        if v > 0.0 {
+            "inf".into()
+        } else {
+            "-inf".into()
+        }
     } else {
         // Debug prints the shortest text that reads back to the same f64, with a `.0` or an
         // exponent, so it is always a TOML float (`0.5`, `1.0`, `1e-6`).
@@ -29,7 +33,9 @@ pub fn toml_string(s: &str) -> String {
             '\n' => out.push_str("\\n"),
             '\t' => out.push_str("\\t"),
             '\r' => out.push_str("\\r"),
-            c if (c as u32) < 0x20 || c as u32 == 0x7f => out.push_str(&format!("\\u{:04X}", c as u32)),
+            c if (c as u32) < 0x20 || c as u32 == 0x7f => {
+                out.push_str(&format!("\\u{:04X}", c as u32))
+            }
             c => out.push(c),
         }
     }
@@ -39,7 +45,10 @@ pub fn toml_string(s: &str) -> String {
 
 /// A TOML key: bare when it can be, quoted otherwise.
 pub fn toml_key(k: &str) -> String {
-    if !k.is_empty() && k.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-') {
+    if !k.is_empty()
+        && k.chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+    {
         k.to_string()
     } else {
         toml_string(k)
@@ -50,7 +59,9 @@ pub fn toml_key(k: &str) -> String {
 /// array) as an array, a dict as an inline table. `None` has no TOML form.
 pub fn toml_value(v: &Bound<'_, PyAny>) -> PyResult<String> {
     if v.is_none() {
-        return Err(PyTypeError::new_err("None has no TOML form: leave the key out instead"));
+        return Err(PyTypeError::new_err(
+            "None has no TOML form: leave the key out instead",
+        ));
     }
     if let Ok(b) = v.cast::<PyBool>() {
         return Ok(if b.is_true() { "true" } else { "false" }.into());
@@ -67,10 +78,16 @@ pub fn toml_value(v: &Bound<'_, PyAny>) -> PyResult<String> {
     if let Ok(d) = v.cast::<PyDict>() {
         let mut parts = Vec::with_capacity(d.len());
         for (k, x) in d.iter() {
-            let k: String = k.extract().map_err(|_| PyTypeError::new_err("TOML table keys must be strings"))?;
+            let k: String = k
+                .extract()
+                .map_err(|_| PyTypeError::new_err("TOML table keys must be strings"))?;
             parts.push(format!("{} = {}", toml_key(&k), toml_value(&x)?));
         }
-        return Ok(if parts.is_empty() { "{}".into() } else { format!("{{ {} }}", parts.join(", ")) });
+        return Ok(if parts.is_empty() {
+            "{}".into()
+        } else {
+            format!("{{ {} }}", parts.join(", "))
+        });
     }
     // NumPy scalars and arrays: `tolist()` gives plain Python values.
     if v.hasattr("tolist")? && v.hasattr("dtype")? {
@@ -89,7 +106,10 @@ pub fn toml_value(v: &Bound<'_, PyAny>) -> PyResult<String> {
         }
         return Ok(format!("[{}]", parts.join(", ")));
     }
-    Err(PyTypeError::new_err(format!("a value of type {} has no TOML form", v.get_type().name()?)))
+    Err(PyTypeError::new_err(format!(
+        "a value of type {} has no TOML form",
+        v.get_type().name()?
+    )))
 }
 
 /// Overrides as the core takes them (`KEY=VALUE` strings): from a dict `{"simulation.end_time":
@@ -103,7 +123,9 @@ pub fn overrides(v: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<String>> {
     if let Ok(d) = v.cast::<PyDict>() {
         let mut out = Vec::with_capacity(d.len());
         for (k, x) in d.iter() {
-            let k: String = k.extract().map_err(|_| PyTypeError::new_err("override keys must be strings such as 'simulation.end_time'"))?;
+            let k: String = k.extract().map_err(|_| {
+                PyTypeError::new_err("override keys must be strings such as 'simulation.end_time'")
+            })?;
             out.push(format!("{k}={}", toml_value(&x)?));
         }
         return Ok(out);
@@ -112,10 +134,16 @@ pub fn overrides(v: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<String>> {
         return Err(PyTypeError::new_err("overrides must be a dict {'simulation.end_time': 0.5} or a list of 'KEY=VALUE' strings"));
     }
     let mut out = Vec::new();
-    for x in v.try_iter().map_err(|_| PyTypeError::new_err("overrides must be a dict or a list of 'KEY=VALUE' strings"))? {
-        let s: String = x?.extract().map_err(|_| PyTypeError::new_err("each override in a list must be a 'KEY=VALUE' string"))?;
+    for x in v.try_iter().map_err(|_| {
+        PyTypeError::new_err("overrides must be a dict or a list of 'KEY=VALUE' strings")
+    })? {
+        let s: String = x?.extract().map_err(|_| {
+            PyTypeError::new_err("each override in a list must be a 'KEY=VALUE' string")
+        })?;
         if !s.contains('=') {
-            return Err(PyValueError::new_err(format!("override `{s}` must look like KEY=VALUE, e.g. simulation.end_time=0.5")));
+            return Err(PyValueError::new_err(format!(
+                "override `{s}` must look like KEY=VALUE, e.g. simulation.end_time=0.5"
+            )));
         }
         out.push(s);
     }
@@ -125,7 +153,11 @@ pub fn overrides(v: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<String>> {
 /// A serde value as a Python object. With `flatten_xyz`, 3-element number arrays become
 /// `name_x`, `name_y`, `name_z` entries (as in `diagnostics.csv`), and `null` numbers (non-finite
 /// floats, which JSON cannot hold) become `nan`.
-pub fn json_to_py<'py>(py: Python<'py>, v: &serde_json::Value, flatten_xyz: bool) -> PyResult<Bound<'py, PyAny>> {
+pub fn json_to_py<'py>(
+    py: Python<'py>,
+    v: &serde_json::Value,
+    flatten_xyz: bool,
+) -> PyResult<Bound<'py, PyAny>> {
     use serde_json::Value as J;
     Ok(match v {
         J::Null if flatten_xyz => PyFloat::new(py, f64::NAN).into_any(),
@@ -142,14 +174,21 @@ pub fn json_to_py<'py>(py: Python<'py>, v: &serde_json::Value, flatten_xyz: bool
         }
         J::String(s) => PyString::new(py, s).into_any(),
         J::Array(a) => {
-            let items = a.iter().map(|x| json_to_py(py, x, flatten_xyz)).collect::<PyResult<Vec<_>>>()?;
+            let items = a
+                .iter()
+                .map(|x| json_to_py(py, x, flatten_xyz))
+                .collect::<PyResult<Vec<_>>>()?;
             PyList::new(py, items)?.into_any()
         }
         J::Object(m) => {
             let d = PyDict::new(py);
             for (k, x) in m {
                 match x {
-                    J::Array(a) if flatten_xyz && a.len() == 3 && a.iter().all(|e| e.is_number() || e.is_null()) => {
+                    J::Array(a)
+                        if flatten_xyz
+                            && a.len() == 3
+                            && a.iter().all(|e| e.is_number() || e.is_null()) =>
+                    {
                         for (axis, e) in ["x", "y", "z"].iter().zip(a) {
                             d.set_item(format!("{k}_{axis}"), json_to_py(py, e, true)?)?;
                         }

@@ -5,7 +5,12 @@ use pyo3::create_exception;
 use pyo3::exceptions::PyException;
 use pyo3::prelude::*;
 
-create_exception!(sph_rs, SphError, PyException, "Base class of the errors raised by sph_rs.");
+create_exception!(
+    sph_rs,
+    SphError,
+    PyException,
+    "Base class of the errors raised by sph_rs."
+);
 create_exception!(
     sph_rs,
     SceneError,
@@ -57,7 +62,9 @@ pub fn core_error(py: Python<'_>, e: &sph_core::Error) -> PyErr {
     match e {
         sph_core::Error::Scene(s) => scene_error(py, s),
         sph_core::Error::Unstable(s) => instability_error(py, s),
-        sph_core::Error::Interrupted => pyo3::exceptions::PyKeyboardInterrupt::new_err("interrupted"),
+        sph_core::Error::Interrupted => {
+            pyo3::exceptions::PyKeyboardInterrupt::new_err("interrupted")
+        }
         other => OutputError::new_err(other.to_string()),
     }
 }

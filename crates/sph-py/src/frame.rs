@@ -16,8 +16,10 @@ fn ro1<T: Element>(py: Python<'_>, v: Vec<T>) -> Py<PyArray1<T>> {
 }
 
 fn ro2(py: Python<'_>, v: Vec<f64>, d: usize) -> PyResult<Py<PyArray2<f64>>> {
-    let n = if d == 0 { 0 } else { v.len() / d };
-    let a = Array2::from_shape_vec((n, d), v).map_err(|e| PyValueError::new_err(e.to_string()))?.into_pyarray(py);
+    let n = v.len().checked_div(d).unwrap_or(0);
+    let a = Array2::from_shape_vec((n, d), v)
+        .map_err(|e| PyValueError::new_err(e.to_string()))?
+        .into_pyarray(py);
     a.readwrite().make_nonwriteable();
     Ok(a.unbind())
 }
@@ -96,7 +98,13 @@ impl PyFrame {
     }
 
     fn __repr__(&self, py: Python<'_>) -> String {
-        format!("Frame(time={}, step={}, particles={}, dimension={})", self.time, self.step, self.n_particles(py), self.dimension)
+        format!(
+            "Frame(time={}, step={}, particles={}, dimension={})",
+            self.time,
+            self.step,
+            self.n_particles(py),
+            self.dimension
+        )
     }
 }
 
@@ -125,7 +133,8 @@ pub fn read_output(py: Python<'_>, dir: PathBuf) -> PyResult<PyOutputReader> {
         scene: inner.scene.clone(),
         names: inner.names.clone(),
         inner: Some(inner),
-    }).map_err(|e| core_error(py, &e))
+    })
+    .map_err(|e| core_error(py, &e))
 }
 
 impl PyOutputReader {
@@ -133,7 +142,9 @@ impl PyOutputReader {
         let n = self.names.len() as isize;
         let j = if i < 0 { i + n } else { i };
         if j < 0 || j >= n {
-            return Err(PyIndexError::new_err(format!("frame index {i} out of range (the output has {n} frames)")));
+            return Err(PyIndexError::new_err(format!(
+                "frame index {i} out of range (the output has {n} frames)"
+            )));
         }
         Ok(j as usize)
     }
@@ -153,13 +164,19 @@ impl PyOutputReader {
 
     /// Iterate over all frames in order, reading each from disk.
     fn __iter__(slf: Bound<'_, Self>) -> FrameIter {
-        FrameIter { reader: slf.unbind(), next: 0 }
+        FrameIter {
+            reader: slf.unbind(),
+            next: 0,
+        }
     }
 
     /// Frame `i` read from disk (negative: from the end), as a `Frame`.
     fn frame(&self, py: Python<'_>, i: isize) -> PyResult<PyFrame> {
         let j = self.index(i)?;
-        let r = self.inner.as_ref().ok_or_else(|| PyValueError::new_err("the output reader is closed"))?;
+        let r = self
+            .inner
+            .as_ref()
+            .ok_or_else(|| PyValueError::new_err("the output reader is closed"))?;
         let f = r.frame(j).map_err(|e| core_error(py, &e))?;
         PyFrame::from_frame(py, f)
     }
@@ -176,7 +193,12 @@ impl PyOutputReader {
         slf
     }
 
-    fn __exit__(&mut self, _exc_type: &Bound<'_, PyAny>, _exc: &Bound<'_, PyAny>, _tb: &Bound<'_, PyAny>) -> PyResult<bool> {
+    fn __exit__(
+        &mut self,
+        _exc_type: &Bound<'_, PyAny>,
+        _exc: &Bound<'_, PyAny>,
+        _tb: &Bound<'_, PyAny>,
+    ) -> PyResult<bool> {
         self.close()?;
         Ok(false)
     }
@@ -206,7 +228,12 @@ impl PyOutputReader {
     }
 
     fn __repr__(&self) -> String {
-        format!("OutputReader({:?}, frames={}, dimension={})", self.dir.display().to_string(), self.names.len(), self.dimension)
+        format!(
+            "OutputReader({:?}, frames={}, dimension={})",
+            self.dir.display().to_string(),
+            self.names.len(),
+            self.dimension
+        )
     }
 }
 

@@ -22,7 +22,10 @@ fn _sph_rs(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(convert::py_toml_key, m)?)?;
     m.add("SphError", py.get_type::<errors::SphError>())?;
     m.add("SceneError", py.get_type::<errors::SceneError>())?;
-    m.add("InstabilityError", py.get_type::<errors::InstabilityError>())?;
+    m.add(
+        "InstabilityError",
+        py.get_type::<errors::InstabilityError>(),
+    )?;
     m.add("OutputError", py.get_type::<errors::OutputError>())?;
     m.add("FLUID", sph_core::Kind::Fluid as u8)?;
     m.add("BOUNDARY", sph_core::Kind::Boundary as u8)?;

@@ -40,7 +40,11 @@ fn absolute(p: &Path) -> PyResult<PathBuf> {
 
 impl PySimulation {
     fn new(sim: Simulation) -> Self {
-        Self { sim, cache: None, outputs: HashMap::new() }
+        Self {
+            sim,
+            cache: None,
+            outputs: HashMap::new(),
+        }
     }
 
     /// The cached frame of the current state, made if the state changed.
@@ -59,7 +63,11 @@ impl PySimulation {
         let key = absolute(dir)?;
         if !self.outputs.contains_key(&key) {
             let o = Output::create(&key, &self.sim).map_err(|e| {
-                OutputError::new_err(format!("cannot create output in {}: {}", dir.display(), core_error(py, &e).value(py)))
+                OutputError::new_err(format!(
+                    "cannot create output in {}: {}",
+                    dir.display(),
+                    core_error(py, &e).value(py)
+                ))
             })?;
             self.outputs.insert(key.clone(), o);
         }
@@ -72,16 +80,28 @@ impl PySimulation {
         let np = py.import("numpy")?;
         let kw = PyDict::new(py);
         kw.set_item("dtype", "float64")?;
-        let arr = np.call_method("ascontiguousarray", (value,), Some(&kw)).map_err(|e| {
-            PyValueError::new_err(format!("{name} must be an array of floats convertible to float64: {}", e.value(py)))
-        })?;
-        let arr = arr.cast_into::<PyArrayDyn<f64>>().map_err(|_| PyValueError::new_err(format!("{name} must be a float64 array")))?;
+        let arr = np
+            .call_method("ascontiguousarray", (value,), Some(&kw))
+            .map_err(|e| {
+                PyValueError::new_err(format!(
+                    "{name} must be an array of floats convertible to float64: {}",
+                    e.value(py)
+                ))
+            })?;
+        let arr = arr
+            .cast_into::<PyArrayDyn<f64>>()
+            .map_err(|_| PyValueError::new_err(format!("{name} must be a float64 array")))?;
         let (n, d) = (self.sim.n_particles(), self.sim.dimension());
         if arr.shape() != [n, d] {
-            return Err(PyValueError::new_err(format!("{name} must have shape ({n}, {d}), got {:?}", arr.shape())));
+            return Err(PyValueError::new_err(format!(
+                "{name} must have shape ({n}, {d}), got {:?}",
+                arr.shape()
+            )));
         }
         let ro = arr.readonly();
-        let data = ro.as_slice().map_err(|e| PyValueError::new_err(format!("{name}: {e}")))?;
+        let data = ro
+            .as_slice()
+            .map_err(|e| PyValueError::new_err(format!("{name}: {e}")))?;
         let r = if name == "positions" {
             self.sim.set_fluid_state(Some(data), None)
         } else {
@@ -115,7 +135,10 @@ impl<'py> Bar<'py> {
         kw.set_item("bar_format", "{desc}: {percentage:3.0f}%|{bar}| t = {n:.4g}/{total:.4g} s [{elapsed}<{remaining}{postfix}]")?;
         // tqdm.auto picks the notebook widget inside Jupyter; without ipywidgets that fails, so
         // fall back to the plain text bar.
-        let bar = match py.import("tqdm.auto").and_then(|m| m.getattr("tqdm")?.call((), Some(&kw))) {
+        let bar = match py
+            .import("tqdm.auto")
+            .and_then(|m| m.getattr("tqdm")?.call((), Some(&kw)))
+        {
             Ok(b) => b,
             Err(_) => py.import("tqdm")?.getattr("tqdm")?.call((), Some(&kw))?,
         };
@@ -127,7 +150,12 @@ impl<'py> Bar<'py> {
         kw.set_item("refresh", false)?;
         self.bar.call_method(
             "set_postfix_str",
-            (format!("step {}, dt {:.2e} s, {:.2} M particle-steps/s", p.steps, p.dt, rate / 1e6),),
+            (format!(
+                "step {}, dt {:.2e} s, {:.2} M particle-steps/s",
+                p.steps,
+                p.dt,
+                rate / 1e6
+            ),),
             Some(&kw),
         )?;
         let dt = p.time - self.shown;
@@ -153,7 +181,11 @@ impl PySimulation {
     /// `file`, `line` and `key`) for a scene that cannot be run.
     #[staticmethod]
     #[pyo3(signature = (path, overrides=None))]
-    fn from_toml(py: Python<'_>, path: PathBuf, overrides: Option<&Bound<'_, PyAny>>) -> PyResult<Self> {
+    fn from_toml(
+        py: Python<'_>,
+        path: PathBuf,
+        overrides: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
         let set = convert::overrides(overrides)?;
         let r = py.detach(|| Simulation::from_toml_file(&path, &set));
         r.map(Self::new).map_err(|e| scene_error(py, &e))
@@ -163,7 +195,12 @@ impl PySimulation {
     /// the base for relative paths in it (mesh files). `overrides` as for `from_toml`.
     #[staticmethod]
     #[pyo3(signature = (text, overrides=None, file="<string>"))]
-    fn from_toml_str(py: Python<'_>, text: &str, overrides: Option<&Bound<'_, PyAny>>, file: &str) -> PyResult<Self> {
+    fn from_toml_str(
+        py: Python<'_>,
+        text: &str,
+        overrides: Option<&Bound<'_, PyAny>>,
+        file: &str,
+    ) -> PyResult<Self> {
         let set = convert::overrides(overrides)?;
         let r = py.detach(|| Simulation::from_toml_str(text, file, &set));
         r.map(Self::new).map_err(|e| scene_error(py, &e))
@@ -173,7 +210,12 @@ impl PySimulation {
     /// method). Same as `from_toml_str(scene.to_toml(), overrides, file)`.
     #[staticmethod]
     #[pyo3(signature = (scene, overrides=None, file="<scene>"))]
-    fn from_scene(py: Python<'_>, scene: &Bound<'_, PyAny>, overrides: Option<&Bound<'_, PyAny>>, file: &str) -> PyResult<Self> {
+    fn from_scene(
+        py: Python<'_>,
+        scene: &Bound<'_, PyAny>,
+        overrides: Option<&Bound<'_, PyAny>>,
+        file: &str,
+    ) -> PyResult<Self> {
         let text: String = scene.call_method0("to_toml")?.extract()?;
         Self::from_toml_str(py, &text, overrides, file)
     }
@@ -222,13 +264,23 @@ impl PySimulation {
     /// and raises `KeyboardInterrupt`; the simulation stays usable. An unstable run raises
     /// `InstabilityError` after writing run.json ("unstable"); frames so far are kept.
     #[pyo3(signature = (until=None, progress=true, out=None))]
-    fn run<'py>(&mut self, py: Python<'py>, until: Option<f64>, progress: bool, out: Option<PathBuf>) -> PyResult<Bound<'py, PyAny>> {
+    fn run<'py>(
+        &mut self,
+        py: Python<'py>,
+        until: Option<f64>,
+        progress: bool,
+        out: Option<PathBuf>,
+    ) -> PyResult<Bound<'py, PyAny>> {
         let end = until.unwrap_or(self.sim.end_time());
         let key = match &out {
             Some(d) => Some(self.output_key(py, d)?),
             None => None,
         };
-        let mut bar = if progress { Some(Bar::new(py, self.sim.time(), end)?) } else { None };
+        let mut bar = if progress {
+            Some(Bar::new(py, self.sim.time(), end)?)
+        } else {
+            None
+        };
         let start = Instant::now();
         let steps0 = self.sim.steps();
         let work0 = sph_core::with_world!(&self.sim.world, |w| w.particle_steps);
@@ -251,8 +303,11 @@ impl PySimulation {
                             dt: sph_core::with_world!(&self.sim.world, |w| w.dt),
                             particles: self.sim.n_particles(),
                         };
-                        let work = sph_core::with_world!(&self.sim.world, |w| w.particle_steps) - work0;
-                        if let Err(e) = b.update(&p, work as f64 / start.elapsed().as_secs_f64().max(1e-9)) {
+                        let work =
+                            sph_core::with_world!(&self.sim.world, |w| w.particle_steps) - work0;
+                        if let Err(e) =
+                            b.update(&p, work as f64 / start.elapsed().as_secs_f64().max(1e-9))
+                        {
                             break Err(e);
                         }
                     }
@@ -283,18 +338,27 @@ impl PySimulation {
         let wall = start.elapsed().as_secs_f64();
         let work = sph_core::with_world!(&self.sim.world, |w| w.particle_steps) - work0;
         let now = self.sim.time();
-        let mut summary = self.sim.run(Some(now), None, &mut |_| true).map_err(|e| core_error(py, &e))?;
+        let mut summary = self
+            .sim
+            .run(Some(now), None, &mut |_| true)
+            .map_err(|e| core_error(py, &e))?;
         summary.status = match &outcome {
             Ok(()) => "completed".into(),
             Err(e) if e.is_instance_of::<crate::errors::InstabilityError>(py) => "unstable".into(),
-            Err(e) if e.is_instance_of::<pyo3::exceptions::PyKeyboardInterrupt>(py) => "interrupted".into(),
+            Err(e) if e.is_instance_of::<pyo3::exceptions::PyKeyboardInterrupt>(py) => {
+                "interrupted".into()
+            }
             Err(_) => "failed".into(),
         };
         summary.message = outcome.as_ref().err().map(|e| e.value(py).to_string());
         summary.steps = self.sim.steps() - steps0;
         summary.wall_seconds = wall;
         summary.particle_steps_per_second = if wall > 0.0 { work as f64 / wall } else { 0.0 };
-        summary.frames = key.as_ref().and_then(|k| self.outputs.get(k)).map(|o| o.frames()).unwrap_or(0);
+        summary.frames = key
+            .as_ref()
+            .and_then(|k| self.outputs.get(k))
+            .map(|o| o.frames())
+            .unwrap_or(0);
         if let Some(o) = key.as_ref().and_then(|k| self.outputs.get_mut(k)) {
             let r = o.finish(&summary);
             if outcome.is_ok() {
