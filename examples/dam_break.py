@@ -6,8 +6,8 @@ against T = t sqrt(2 g / a), with a the initial column width. The reference data
 ../shared/reference/dam_break_front.csv (next to the repository); without that file only the
 simulation is plotted.
 
-    python examples/dam_break.py                    # the full case (t = 0.6 s, ~1 min on 2 cores)
-    python examples/dam_break.py --end-time 0.2     # shorter
+    python examples/dam_break.py                    # to t = 0.3 s (T = 3.5: the surge reaches the far wall), ~30 s
+    python examples/dam_break.py --end-time 0.6     # the scene's full end time
 """
 
 from __future__ import annotations
@@ -51,13 +51,13 @@ def main() -> None:
     """Run the case, write the output and the plot, print the front."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--scene", type=Path, default=REPO / "cases" / "dam_break_2d.toml")
-    ap.add_argument("--end-time", type=float, default=None, help="simulated time [s] (default: the scene's)")
+    ap.add_argument("--end-time", type=float, default=0.3, help="simulated time [s] (default 0.3; 0 for the scene's)")
     ap.add_argument("--out", type=Path, default=REPO / "out" / "dam_break_py", help="output directory")
     ap.add_argument("--png", type=Path, default=None, help="plot file (default: OUT/surge_front.png)")
     ap.add_argument("--no-progress", action="store_true")
     args = ap.parse_args()
 
-    overrides = {} if args.end_time is None else {"simulation.end_time": args.end_time}
+    overrides = {"simulation.end_time": args.end_time} if args.end_time else {}
     sim = sph_rs.Simulation.from_toml(args.scene, overrides=overrides)
     scene = sph_rs.Scene.from_toml(sim.scene_toml)
     dx = scene.simulation["dx"]
@@ -67,8 +67,12 @@ def main() -> None:
     floor = scene.boundary[0]["box"]["min"][1]
     print(f"{sim.n_fluid} fluid particles, column a = {a} m, to t = {sim.end_time} s -> {args.out}")
 
-    summary = sim.run(out=args.out, progress=not args.no_progress)
-    print(f"{summary['steps']} steps, {summary['particle_steps_per_second'] / 1e6:.2f} M particle-steps/s")
+    try:
+        summary = sim.run(out=args.out, progress=not args.no_progress)
+        print(f"{summary['steps']} steps, {summary['particle_steps_per_second'] / 1e6:.2f} M particle-steps/s")
+    except sph_rs.InstabilityError as e:
+        # The frames written up to the failure are kept: plot those.
+        print(f"the run stopped: {e}")
 
     T, Z = [], []
     with sph_rs.read_output(args.out) as frames:

@@ -170,6 +170,10 @@ def test_unstable_raises(tmp_path):
     assert isinstance(e, sph_rs.SphError)
     # The simulation is still there to inspect.
     assert sim.steps == e.step and np.isfinite(sim.densities).all()
+    # step() raises the same way.
+    again = sph_rs.Simulation.from_toml_str(TANK, overrides={"fluid[0].sound_speed": 1.0})
+    with pytest.raises(sph_rs.InstabilityError, match="density_error"):
+        again.step(10_000)
 
 
 CHILD = textwrap.dedent(
