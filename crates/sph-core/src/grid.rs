@@ -116,10 +116,9 @@ impl Grid {
             }
             g.origin[i] = D::get(bmin, i);
         }
-        let coords: Vec<[u32; 3]> = x.par_iter().map(|&p| g.coords_of::<D>(p)).collect();
         let ncell = g.n[0] * g.n[1] * g.n[2];
         let mut count = vec![0u32; ncell + 1];
-        let lin: Vec<u32> = coords.iter().map(|&c| g.linear(c) as u32).collect();
+        let lin: Vec<u32> = x.par_iter().map(|&p| g.linear(g.coords_of::<D>(p)) as u32).collect();
         for &c in &lin {
             count[c as usize + 1] += 1;
         }
@@ -133,7 +132,8 @@ impl Grid {
             order[*slot as usize] = i as u32;
             *slot += 1;
         }
-        g.coords = order.iter().map(|&i| coords[i as usize]).collect();
+        drop(lin);
+        g.coords = order.par_iter().map(|&i| g.coords_of::<D>(x[i as usize])).collect();
         g.start = count;
         (g, order)
     }

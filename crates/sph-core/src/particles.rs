@@ -4,6 +4,7 @@
 //! label that output uses to keep frames comparable.
 
 use crate::dim::Dim;
+use rayon::prelude::*;
 
 /// What a particle is. Stored as `u8` in output (`kind` dataset).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -44,6 +45,10 @@ pub struct Particles<D: Dim> {
     /// Velocity at the start of the step (drift-kick-drift scratch; `v` then holds the prediction
     /// used by velocity-dependent terms).
     pub v_start: Vec<D::Vector>,
+    /// Reused buffers for [`Particles::permute`] (no allocation per step, so no heap fragmentation).
+    scratch_vec: Vec<D::Vector>,
+    scratch_f64: Vec<f64>,
+    scratch_u64: Vec<u64>,
 }
 
 impl<D: Dim> Default for Particles<D> {
@@ -60,6 +65,9 @@ impl<D: Dim> Default for Particles<D> {
             a: Vec::new(),
             drho: Vec::new(),
             v_start: Vec::new(),
+            scratch_vec: Vec::new(),
+            scratch_f64: Vec::new(),
+            scratch_u64: Vec::new(),
         }
     }
 }
@@ -73,6 +81,21 @@ impl<D: Dim> Particles<D> {
     /// True when there are no particles.
     pub fn is_empty(&self) -> bool {
         self.x.is_empty()
+    }
+
+    /// Reserve room for `n` more particles in every array.
+    pub fn reserve(&mut self, n: usize) {
+        self.x.reserve_exact(n);
+        self.v.reserve_exact(n);
+        self.rho.reserve_exact(n);
+        self.p.reserve_exact(n);
+        self.m.reserve_exact(n);
+        self.id.reserve_exact(n);
+        self.kind.reserve_exact(n);
+        self.material.reserve_exact(n);
+        self.a.reserve_exact(n);
+        self.drho.reserve_exact(n);
+        self.v_start.reserve_exact(n);
     }
 
     /// Append one particle; `id` is its index at insertion.
@@ -98,34 +121,23 @@ impl<D: Dim> Particles<D> {
     /// Re-order every array by `order` (new index i takes old index `order[i]`). Accelerations are not
     /// carried: they are recomputed right after a re-sort.
     pub fn permute(&mut self, order: &[u32]) {
-        fn gather<T: Copy + Send + Sync>(src: &mut Vec<T>, order: &[u32]) {
-            let out: Vec<T> = order.iter().map(|&i| src[i as usize]).collect();
-            *src = out;
+        // Gather each array into a reused scratch buffer and swap: one array at a time, and no
+        // allocation per step (per-step allocations of this size fragment the heap and inflate RSS).
+        fn gather<T: Copy + Send + Sync>(src: &mut Vec<T>, scratch: &mut Vec<T>, order: &[u32]) {
+            scratch.clear();
+            scratch.par_extend(order.par_iter().map(|&i| src[i as usize]));
+            std::mem::swap(src, scratch);
         }
-        let (x, v, rho, m, id, kind, material, v_start) = (
-            &mut self.x,
-            &mut self.v,
-            &mut self.rho,
-            &mut self.m,
-            &mut self.id,
-            &mut self.kind,
-            &mut self.material,
-            &mut self.v_start,
-        );
-        rayon::scope(|s| {
-            s.spawn(|_| gather(x, order));
-            s.spawn(|_| gather(v, order));
-            s.spawn(|_| gather(v_start, order));
-            s.spawn(|_| gather(rho, order));
-            s.spawn(|_| {
-                gather(m, order);
-                gather(id, order);
-            });
-            s.spawn(|_| {
-                gather(kind, order);
-                gather(material, order);
-            });
-        });
+        gather(&mut self.x, &mut self.scratch_vec, order);
+        gather(&mut self.v, &mut self.scratch_vec, order);
+        gather(&mut self.v_start, &mut self.scratch_vec, order);
+        gather(&mut self.rho, &mut self.scratch_f64, order);
+        gather(&mut self.m, &mut self.scratch_f64, order);
+        gather(&mut self.id, &mut self.scratch_u64, order);
+        let kind: Vec<Kind> = order.iter().map(|&i| self.kind[i as usize]).collect();
+        self.kind = kind;
+        let material: Vec<u16> = order.iter().map(|&i| self.material[i as usize]).collect();
+        self.material = material;
     }
 
     /// Index of each id: `slot[id] = current index`.

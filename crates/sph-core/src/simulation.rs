@@ -202,6 +202,29 @@ impl Simulation {
         with_world!(&self.world, |w| at(w, &self.probes))
     }
 
+    /// One column of the current state in id order (`position`, `velocity`, `density`,
+    /// `pressure`, `mass`, `id`, `kind`, `material`).
+    pub fn column(&self, field: &str) -> crate::io::hdf5_io::Column {
+        use crate::io::hdf5_io::Column;
+        fn get<D: Dim>(w: &World<D>, field: &str) -> Column {
+            let ps = &w.particles;
+            let slot = ps.index_of_ids();
+            let vectors = |a: &[D::Vector]| Column::Vectors(slot.iter().flat_map(|&i| D::to_vec(a[i])).collect(), D::N);
+            let scalars = |a: &[f64]| Column::Scalars(slot.iter().map(|&i| a[i]).collect());
+            match field {
+                "position" => vectors(&ps.x),
+                "velocity" => vectors(&ps.v),
+                "density" => scalars(&ps.rho),
+                "pressure" => scalars(&ps.p),
+                "mass" => scalars(&ps.m),
+                "id" => Column::Ids(slot.iter().map(|&i| ps.id[i]).collect()),
+                "kind" => Column::Kinds(slot.iter().map(|&i| ps.kind[i] as u8).collect()),
+                _ => Column::Materials(slot.iter().map(|&i| ps.material[i]).collect()),
+            }
+        }
+        with_world!(&self.world, |w| get(w, field))
+    }
+
     /// The current state in id order.
     pub fn frame(&self) -> Frame {
         fn get<D: Dim>(w: &World<D>) -> Frame {

@@ -2,14 +2,19 @@
 //! boundaries (polylines, circles, box faces, triangles).
 
 /// A lattice of spacing `dx` filling the axis-aligned box [lo, hi): points at lo + (i + ½)dx.
-pub fn lattice(lo: &[f64], hi: &[f64], dx: f64) -> Vec<Vec<f64>> {
+/// Points are fixed-size (unused axes 0): a fill of 10⁶ particles allocates one array, not 10⁶.
+pub fn lattice(lo: &[f64], hi: &[f64], dx: f64) -> Vec<[f64; 3]> {
     let d = lo.len();
     let n: Vec<usize> = (0..d).map(|i| (((hi[i] - lo[i]) / dx) + 1e-9).floor().max(0.0) as usize).collect();
     let total: usize = n.iter().product();
     let mut out = Vec::with_capacity(total);
     let mut idx = vec![0usize; d];
     for _ in 0..total {
-        out.push((0..d).map(|i| lo[i] + (idx[i] as f64 + 0.5) * dx).collect());
+        let mut p = [0.0; 3];
+        for i in 0..d {
+            p[i] = lo[i] + (idx[i] as f64 + 0.5) * dx;
+        }
+        out.push(p);
         for i in 0..d {
             idx[i] += 1;
             if idx[i] < n[i] {
@@ -23,7 +28,7 @@ pub fn lattice(lo: &[f64], hi: &[f64], dx: f64) -> Vec<Vec<f64>> {
 
 /// A hexagonal lattice filling the 2D box [lo, hi) with the same area per point as a square
 /// lattice of spacing `dx`: spacing s = dx·√(2/√3) along rows, rows s√3/2 apart, odd rows offset by s/2.
-pub fn hexagonal_lattice(lo: &[f64], hi: &[f64], dx: f64) -> Vec<Vec<f64>> {
+pub fn hexagonal_lattice(lo: &[f64], hi: &[f64], dx: f64) -> Vec<[f64; 3]> {
     let s = dx * (2.0 / 3f64.sqrt()).sqrt();
     let dy = s * 3f64.sqrt() / 2.0;
     let ny = (((hi[1] - lo[1]) / dy) + 1e-9).floor() as usize;
@@ -34,7 +39,7 @@ pub fn hexagonal_lattice(lo: &[f64], hi: &[f64], dx: f64) -> Vec<Vec<f64>> {
         for i in 0..nx {
             let x = lo[0] + (i as f64 + 0.25) * s + off;
             if x < hi[0] {
-                out.push(vec![x, lo[1] + (j as f64 + 0.5) * dy]);
+                out.push([x, lo[1] + (j as f64 + 0.5) * dy, 0.0]);
             }
         }
     }

@@ -7,6 +7,20 @@ use crate::simulation::Frame;
 use hdf5::types::VarLenUnicode;
 use std::path::{Path, PathBuf};
 
+/// One column of a frame, for writing without materialising the whole frame.
+pub enum Column {
+    /// N × D floats (`position`, `velocity`).
+    Vectors(Vec<f64>, usize),
+    /// N floats.
+    Scalars(Vec<f64>),
+    /// N ids.
+    Ids(Vec<u64>),
+    /// N kinds.
+    Kinds(Vec<u8>),
+    /// N material indices.
+    Materials(Vec<u16>),
+}
+
 /// Appends frames to a new `particles.h5`.
 pub struct FrameWriter {
     file: hdf5::File,
@@ -23,6 +37,25 @@ impl FrameWriter {
         let frames = file.create_group("frames")?;
         file.flush()?;
         Ok(Self { file, frames })
+    }
+
+    /// Write one frame as group `name` column by column (`columns` is called once per dataset
+    /// name and returns it), then the attributes, and flush. Only one column is in memory at a time.
+    pub fn write_columns(&mut self, name: &str, time: f64, step: u64, mut columns: impl FnMut(&str) -> Column) -> Result<(), Error> {
+        let g = self.frames.create_group(name)?;
+        for field in ["position", "velocity", "density", "pressure", "mass", "id", "kind", "material"] {
+            match columns(field) {
+                Column::Vectors(v, d) => g.new_dataset::<f64>().shape((v.len() / d, d)).create(field)?.write_raw(v.as_slice())?,
+                Column::Scalars(v) => g.new_dataset::<f64>().shape(v.len()).create(field)?.write_raw(v.as_slice())?,
+                Column::Ids(v) => g.new_dataset::<u64>().shape(v.len()).create(field)?.write_raw(v.as_slice())?,
+                Column::Kinds(v) => g.new_dataset::<u8>().shape(v.len()).create(field)?.write_raw(v.as_slice())?,
+                Column::Materials(v) => g.new_dataset::<u16>().shape(v.len()).create(field)?.write_raw(v.as_slice())?,
+            }
+        }
+        g.new_attr::<f64>().create("time")?.write_scalar(&time)?;
+        g.new_attr::<u64>().create("step")?.write_scalar(&step)?;
+        self.file.flush()?;
+        Ok(())
     }
 
     /// Write one frame as group `name` and flush.

@@ -60,10 +60,9 @@ impl Output {
 
     /// Append the current state as a frame, a diagnostics row and a probes row; flush all.
     pub fn write_frame(&mut self, sim: &Simulation) -> Result<(), Error> {
-        let frame = sim.frame();
         let name = format!("{:06}", self.frames.len());
-        self.h5.write(&name, &frame)?;
-        self.frames.push((name, frame.time, frame.step, frame.len()));
+        self.h5.write_columns(&name, sim.time(), sim.steps(), |field| sim.column(field))?;
+        self.frames.push((name, sim.time(), sim.steps(), sim.n_particles()));
         xdmf::write(&self.dir.join("particles.xdmf"), "particles.h5", self.dimension, &self.frames)?;
         writeln!(self.diagnostics, "{}", sim.diagnostics().csv_row())?;
         self.diagnostics.flush()?;

@@ -181,7 +181,7 @@ fn boundary_points<D: Dim>(cx: &Ctx, key: &str, b: &BoundaryCfg, dx: f64, offset
                     lo[axis] = bx.max[axis];
                     hi[axis] = bx.max[axis] + depth;
                 }
-                pts.extend(geometry::lattice(&lo, &hi, dx));
+                pts.extend(geometry::lattice(&lo, &hi, dx).into_iter().map(|p| p[..D::N].to_vec()));
             }
         }
         return Ok(pts);
@@ -318,8 +318,8 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx) -> Result<World<D>, SceneError> 
 
     // Fluid particles from the fills, later fills replacing earlier ones where they overlap.
     struct Seed {
-        x: Vec<f64>,
-        v: Vec<f64>,
+        x: [f64; 3],
+        v: [f64; 3],
         p: Option<f64>,
         fluid: usize,
         fill: usize,
@@ -351,21 +351,25 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx) -> Result<World<D>, SceneError> 
             None => None,
         };
         let reg = region::<D>(cx, &key, f)?;
-        seeds.retain(|sd| !(reg.inside)(&sd.x));
+        seeds.retain(|sd| !(reg.inside)(&sd.x[..D::N]));
         let before = seeds.len();
         let points = match f.lattice {
             super::Lattice::Square => geometry::lattice(&reg.lo, &reg.hi, dx),
             super::Lattice::Hexagonal if D::N == 2 => geometry::hexagonal_lattice(&reg.lo, &reg.hi, dx),
             super::Lattice::Hexagonal => return Err(cx.err(&format!("{key}.lattice"), "a hexagonal lattice needs dimension 2")),
         };
-        for p in points {
-            if (reg.inside)(&p) {
-                let v: Vec<f64> = vel.iter().map(|c| c(&p)).collect();
-                let pr = pressure.as_ref().map(|c| c(&p));
+        for x in points {
+            let p = &x[..D::N];
+            if (reg.inside)(p) {
+                let mut v = [0.0; 3];
+                for (k, c) in vel.iter().enumerate() {
+                    v[k] = c(p);
+                }
+                let pr = pressure.as_ref().map(|c| c(p));
                 if v.iter().chain(pr.iter()).any(|c| !c.is_finite()) {
                     return Err(cx.err(&format!("{key}.velocity"), format!("is not finite at {p:?}")));
                 }
-                seeds.push(Seed { x: p, v, p: pr, fluid, fill: i });
+                seeds.push(Seed { x, v, p: pr, fluid, fill: i });
             }
         }
         if seeds.len() == before {
@@ -409,24 +413,12 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx) -> Result<World<D>, SceneError> 
         });
     }
 
-    let mut ps = Particles::<D>::default();
-    let mut tops = vec![f64::MIN; scene.fill.len()];
-    for sd in &seeds {
-        tops[sd.fill] = tops[sd.fill].max(height(&sd.x) + 0.5 * dx);
-    }
-    for sd in &seeds {
-        let eos = materials[sd.fluid].eos;
-        let rho = if let Some(p) = sd.p {
-            eos.density(p)
-        } else if fill_hydro[sd.fill] { eos.density(eos.background + eos.rho0 * g_mag * (tops[sd.fill] - height(&sd.x))) } else { eos.rho0 };
-        ps.push(D::from_slice(&sd.x), D::from_slice(&sd.v), rho, rho * vol, Kind::Fluid, sd.fluid as u16);
-    }
-
     // Boundaries.
     let rho0 = materials[0].eos.rho0;
     let mut groups = Vec::new();
     let mut bounds_lo: Vec<f64> = vec![f64::MAX; D::N];
     let mut bounds_hi: Vec<f64> = vec![f64::MIN; D::N];
+    let mut boundary_sets = Vec::new();
     for (i, b) in scene.boundary.iter().enumerate() {
         let key = format!("boundary[{i}]");
         let c0_max = materials.iter().map(|m| m.eos.c0).fold(0.0, f64::max);
@@ -468,15 +460,32 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx) -> Result<World<D>, SceneError> 
             BoundaryModel::ForceParticles => {
                 let gi = groups.len() as u16;
                 groups.push(BoundaryGroup { name: key.clone(), k, beta: b.beta, strength, offset });
-                for p in pts {
-                    ps.push(D::from_slice(&p), D::Vector::default(), rho0, rho0 * vol, Kind::Boundary, gi);
-                }
+                boundary_sets.push((pts, Kind::Boundary, gi));
             }
-            BoundaryModel::DynamicParticles => {
-                for p in pts {
-                    ps.push(D::from_slice(&p), D::Vector::default(), rho0, rho0 * vol, Kind::Wall, 0);
-                }
-            }
+            BoundaryModel::DynamicParticles => boundary_sets.push((pts, Kind::Wall, 0)),
+        }
+    }
+
+    // Particles: fluid first (ids 0..n_fluid), then walls, in arrays reserved to their exact size
+    // (grown by doubling they could hold twice the memory).
+    let mut ps = Particles::<D>::default();
+    ps.reserve(seeds.len() + boundary_sets.iter().map(|b| b.0.len()).sum::<usize>());
+    let mut tops = vec![f64::MIN; scene.fill.len()];
+    for sd in &seeds {
+        tops[sd.fill] = tops[sd.fill].max(height(&sd.x) + 0.5 * dx);
+    }
+    for sd in &seeds {
+        let eos = materials[sd.fluid].eos;
+        let rho = if let Some(p) = sd.p {
+            eos.density(p)
+        } else if fill_hydro[sd.fill] { eos.density(eos.background + eos.rho0 * g_mag * (tops[sd.fill] - height(&sd.x))) } else { eos.rho0 };
+        ps.push(D::from_slice(&sd.x), D::from_slice(&sd.v), rho, rho * vol, Kind::Fluid, sd.fluid as u16);
+    }
+
+    drop(seeds);
+    for (pts, kind, material) in boundary_sets {
+        for p in pts {
+            ps.push(D::from_slice(&p), D::Vector::default(), rho0, rho0 * vol, kind, material);
         }
     }
 
