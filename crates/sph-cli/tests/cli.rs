@@ -91,6 +91,8 @@ fn broken_scenes_exit_2_naming_file_line_and_key() {
         ("gravity = [0.0, -9.81]", "gravity = [0.0, -9.81]\ndomain = { min = [0.0, 0.0], max = [0.1, 0.1] }", "fill[0]", Some(13)),
         ("[[fluid]]\nname = \"water\"\ndensity = 1000.0\n", "", "fluid", None),
         ("open = [\"top\"]", "open = [\"lid\"]", "boundary[0].open[0]", Some(17)),
+        // A dx typo asking for ~4e12 particles is refused before anything is allocated.
+        ("dx = 0.02", "dx = 0.0000001", "simulation.dx", Some(3)),
     ];
     for (k, (from, to, key, line)) in cases.iter().enumerate() {
         assert!(GOOD.contains(from), "case {k}: pattern not found");

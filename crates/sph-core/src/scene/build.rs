@@ -121,6 +121,15 @@ fn region<D: Dim>(cx: &Ctx, key: &str, f: &FillCfg) -> Result<Region, SceneError
     Ok(Region { lo, hi, inside: Box::new(move |p| geometry::inside_polygon(p, &poly)) })
 }
 
+/// How many particles fit in the available memory at ~400 B each (build transients included);
+/// 1e9 when /proc/meminfo is unreadable.
+fn memory_budget_particles() -> f64 {
+    let kb = std::fs::read_to_string("/proc/meminfo").ok().and_then(|s| {
+        s.lines().find(|l| l.starts_with("MemAvailable:")).and_then(|l| l.split_whitespace().nth(1)?.parse::<f64>().ok())
+    });
+    kb.map(|kb| kb * 1024.0 / 400.0).unwrap_or(1e9)
+}
+
 const SIDES: [[&str; 2]; 3] = [["left", "right"], ["bottom", "top"], ["back", "front"]];
 
 fn side_index(name: &str) -> Option<(usize, usize)> {
@@ -351,6 +360,15 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx) -> Result<World<D>, SceneError> 
             None => None,
         };
         let reg = region::<D>(cx, &key, f)?;
+        // Refuse before allocating: a dx typo can ask for billions of particles.
+        let estimate: f64 = (0..D::N).map(|a| ((reg.hi[a] - reg.lo[a]) / dx).max(1.0)).product();
+        let budget = memory_budget_particles();
+        if estimate > budget {
+            return Err(cx.err(
+                "simulation.dx",
+                format!("{key} would place about {estimate:.3e} particles at dx = {dx}: more than this machine's memory holds (about {budget:.1e}); check dx and the fill's size"),
+            ));
+        }
         seeds.retain(|sd| !(reg.inside)(&sd.x[..D::N]));
         let before = seeds.len();
         let points = match f.lattice {
