@@ -227,28 +227,22 @@ impl Simulation {
 
     /// The current state in id order.
     pub fn frame(&self) -> Frame {
-        fn get<D: Dim>(w: &World<D>) -> Frame {
-            let ps = &w.particles;
-            let slot = ps.index_of_ids();
-            let n = ps.len();
-            let mut f = Frame { dimension: D::N, time: w.time, step: w.steps, ..Default::default() };
-            f.position.reserve(n * D::N);
-            f.velocity.reserve(n * D::N);
-            for &i in &slot {
-                for k in 0..D::N {
-                    f.position.push(D::get(ps.x[i], k));
-                    f.velocity.push(D::get(ps.v[i], k));
-                }
-                f.density.push(ps.rho[i]);
-                f.pressure.push(ps.p[i]);
-                f.mass.push(ps.m[i]);
-                f.id.push(ps.id[i]);
-                f.kind.push(ps.kind[i] as u8);
-                f.material.push(ps.material[i]);
+        use crate::io::hdf5_io::Column;
+        let mut f = Frame { dimension: self.dimension(), time: self.time(), step: self.steps(), ..Default::default() };
+        for field in ["position", "velocity", "density", "pressure", "mass", "id", "kind", "material"] {
+            match (field, self.column(field)) {
+                ("position", Column::Vectors(v, _)) => f.position = v,
+                ("velocity", Column::Vectors(v, _)) => f.velocity = v,
+                ("density", Column::Scalars(v)) => f.density = v,
+                ("pressure", Column::Scalars(v)) => f.pressure = v,
+                ("mass", Column::Scalars(v)) => f.mass = v,
+                (_, Column::Ids(v)) => f.id = v,
+                (_, Column::Kinds(v)) => f.kind = v,
+                (_, Column::Materials(v)) => f.material = v,
+                _ => unreachable!("column() returns the type of each field"),
             }
-            f
         }
-        with_world!(&self.world, |w| get(w))
+        f
     }
 
     /// Overwrite positions or velocities of fluid particles (id order, N × D row-major); other

@@ -57,25 +57,6 @@ impl FrameWriter {
         self.file.flush()?;
         Ok(())
     }
-
-    /// Write one frame as group `name` and flush.
-    pub fn write(&mut self, name: &str, f: &Frame) -> Result<(), Error> {
-        let g = self.frames.create_group(name)?;
-        let n = f.len();
-        let d = f.dimension;
-        g.new_dataset::<f64>().shape((n, d)).create("position")?.write_raw(f.position.as_slice())?;
-        g.new_dataset::<f64>().shape((n, d)).create("velocity")?.write_raw(f.velocity.as_slice())?;
-        g.new_dataset::<f64>().shape(n).create("density")?.write_raw(f.density.as_slice())?;
-        g.new_dataset::<f64>().shape(n).create("pressure")?.write_raw(f.pressure.as_slice())?;
-        g.new_dataset::<f64>().shape(n).create("mass")?.write_raw(f.mass.as_slice())?;
-        g.new_dataset::<u64>().shape(n).create("id")?.write_raw(f.id.as_slice())?;
-        g.new_dataset::<u8>().shape(n).create("kind")?.write_raw(f.kind.as_slice())?;
-        g.new_dataset::<u16>().shape(n).create("material")?.write_raw(f.material.as_slice())?;
-        g.new_attr::<f64>().create("time")?.write_scalar(&f.time)?;
-        g.new_attr::<u64>().create("step")?.write_scalar(&f.step)?;
-        self.file.flush()?;
-        Ok(())
-    }
 }
 
 /// Reads frames back from a run's output directory (written by the CLI or by Python).
