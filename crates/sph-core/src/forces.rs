@@ -1,8 +1,9 @@
-//! The force evaluation: one gather pass over each particle's neighbours that sums every enabled
-//! pair term (continuity, pressure, viscosity, density diffusion, boundary force).
+//! The neighbour passes of a step: [`Pass::Forces`] sums the enabled acceleration terms (pressure,
+//! laminar and artificial viscosity, boundary force) and [`Pass::Continuity`] the density rate
+//! (continuity, density diffusion); the drift-kick-drift step needs them at different positions.
 //!
-//! Each destination particle writes only its own acceleration and density rate, so the pass is
-//! parallel over particles with no locks, and pair forces are antisymmetric by construction.
+//! Each destination particle writes only its own output, so the passes are parallel over particles
+//! with no locks, and pair forces are antisymmetric by construction.
 
 use crate::boundary::force_particles::boundary_force;
 use crate::dim::Dim;
@@ -19,6 +20,12 @@ struct Mat {
     nu: f64,
     c0: f64,
     rho0: f64,
+}
+
+impl Mat {
+    fn table<D: Dim>(phys: &Physics<D>) -> Vec<Mat> {
+        phys.materials.iter().map(|m| Mat { nu: m.nu, c0: m.eos.c0, rho0: m.eos.rho0 }).collect()
+    }
 }
 
 /// Which sums a pass evaluates.
@@ -44,7 +51,7 @@ pub fn evaluate<D: Dim, K: Kernel>(k: K, ps: &mut Particles<D>, grid: &Grid, per
 
 /// dρ/dt of every fluid and wall particle: continuity (seed eq. 8) plus optional density diffusion.
 fn continuity_pass<D: Dim, K: Kernel, const PERIODIC: bool>(k: K, ps: &mut Particles<D>, grid: &Grid, per: &Periodic<D>, phys: &Physics<D>) {
-    let mats: Vec<Mat> = phys.materials.iter().map(|m| Mat { nu: m.nu, c0: m.eos.c0, rho0: m.eos.rho0 }).collect();
+    let mats = Mat::table(phys);
     let h = phys.h;
     let s2 = k.support() * k.support();
     let eps2 = 1e-12 * h * h;
@@ -111,7 +118,7 @@ fn forces<D: Dim, K: Kernel, const PERIODIC: bool>(k: K, ps: &mut Particles<D>, 
     }
     // P/ρ² per particle, so the pair loop does no division for the pressure term.
     let pr2: Vec<f64> = ps.p.par_iter().zip(ps.rho.par_iter()).map(|(p, r)| p / (r * r)).collect();
-    let mats: Vec<Mat> = phys.materials.iter().map(|m| Mat { nu: m.nu, c0: m.eos.c0, rho0: m.eos.rho0 }).collect();
+    let mats = Mat::table(phys);
     let strength: Vec<f64> = phys.boundary_groups.iter().map(|g| g.strength).collect();
     let h = phys.h;
     let inv_h = 1.0 / h;

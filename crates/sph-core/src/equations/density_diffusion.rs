@@ -3,7 +3,8 @@
 //! Molteni & Colagrossi 2009 (CPC 180, 861): dρ_a/dt += δ h c₀ Σ_b (m_b/ρ_b) ψ_ab·∇_a W_ab,
 //! ψ_ab = 2(ρ_a - ρ_b) r_ab/(r² + 0.01h²), a Laplacian of density that damps acoustic noise.
 //! Fourtakas et al. 2019 (Comput. Fluids 190, 346) subtract the hydrostatic part of ρ_a - ρ_b so that
-//! still water under gravity gets no spurious flux: ρ_ab^H = ρ₀[(1 + ρ₀ g·r_ba... /B)^(1/γ) - 1].
+//! still water under gravity gets no spurious flux. With p^H_a - p^H_b = ρ₀ g·r_ab and the Tait
+//! EOS linearised (dρ = dp/c₀²), that part is ρ₀ g·r_ab / c₀² (g the gravity vector).
 
 use serde::{Deserialize, Serialize};
 

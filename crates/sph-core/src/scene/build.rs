@@ -11,9 +11,6 @@ use crate::physics::{ArtificialViscosity, BoundaryGroup, DensityDiffusion, Mater
 use crate::simulation::{AnyWorld, Probe, Simulation};
 use crate::world::{Settings, World};
 
-/// What [`build`] returns: the ready simulation.
-pub type Built = Simulation;
-
 struct Ctx<'a> {
     text: &'a str,
     file: &'a str,

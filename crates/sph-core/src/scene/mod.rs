@@ -4,7 +4,7 @@
 mod build;
 mod load;
 
-pub use build::{build, Built};
+pub use build::build;
 pub use load::{load_file, load_str, locate};
 
 use crate::equations::density_diffusion::DiffusionModel;
