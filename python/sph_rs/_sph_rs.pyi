@@ -15,6 +15,7 @@ FLUID: Final[int]
 BOUNDARY: Final[int]
 """Kind code of boundary force particles (1)."""
 WALL: Final[int]
+BODY: Final[int]
 """Kind code of wall particles (2)."""
 
 _Path = str | os.PathLike[str]
@@ -129,6 +130,11 @@ class Simulation:
     def outputs(self) -> list[Path]: ...
     def diagnostics(self) -> dict[str, float | int]:
         """Diagnostics with the columns of diagnostics.csv."""
+        ...
+    @property
+    def bodies(self) -> list[dict[str, Any]]:
+        """Rigid bodies: name, motion, mass, position, velocity, angle, orientation,
+        angular_velocity, force, torque (3-component lists; z = 0 in 2D)."""
     def sample_probes(self) -> dict[str, dict[str, Any]]:
         """Samples at the scene's probes."""
     def frame(self) -> Frame:

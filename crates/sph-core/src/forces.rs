@@ -38,7 +38,8 @@ pub enum Pass {
 }
 
 /// Evaluate one pass for all fluid and wall particles: [`Pass::Forces`] writes `p` and `a`,
-/// [`Pass::Continuity`] writes `drho`. Boundary force particles get zero.
+/// [`Pass::Continuity`] writes `drho`. Fixed boundary force particles get zero; body particles get
+/// the reaction they pass to their body (force per unit particle mass).
 pub fn evaluate<D: Dim, K: Kernel>(k: K, ps: &mut Particles<D>, grid: &Grid, per: &Periodic<D>, phys: &Physics<D>, pass: Pass) {
     match pass {
         // Specialised on "no periodic axis", so the minimum-image test leaves the candidate loop.
@@ -67,7 +68,7 @@ fn continuity_pass<D: Dim, K: Kernel, const PERIODIC: bool>(k: K, ps: &mut Parti
         (x, v, rho, m, kind, material);
     let vol: &[f64] = &vol;
     drho.par_iter_mut().enumerate().with_min_len(256).for_each(|(i, di)| {
-        if kind[i] == Kind::Boundary {
+        if kind[i].is_force_particle() {
             *di = 0.0;
             return;
         }
@@ -79,7 +80,7 @@ fn continuity_pass<D: Dim, K: Kernel, const PERIODIC: bool>(k: K, ps: &mut Parti
         grid.for_each_range::<D>(grid.coords[i], |range| {
             let (xs, ks, vs, ms, rs) = (&x[range.clone()], &kind[range.clone()], &v[range.clone()], &m[range.clone()], &rho[range.clone()]);
             for (o, (&xj, &kj)) in xs.iter().zip(ks).enumerate() {
-                if kj == Kind::Boundary {
+                if kj.is_force_particle() {
                     continue;
                 }
                 let r_ij = if PERIODIC { per.wrap(xi - xj) } else { xi - xj };
@@ -111,7 +112,7 @@ fn forces<D: Dim, K: Kernel, const PERIODIC: bool>(k: K, ps: &mut Particles<D>, 
         let (p, rho, kind, material) = (&mut ps.p, &ps.rho, &ps.kind, &ps.material);
         p.par_iter_mut().enumerate().with_min_len(1024).for_each(|(i, p)| {
             *p = match kind[i] {
-                Kind::Boundary => 0.0,
+                Kind::Boundary | Kind::Body => 0.0,
                 _ => mats[material[i] as usize].eos.pressure(rho[i]),
             };
         });
@@ -120,6 +121,7 @@ fn forces<D: Dim, K: Kernel, const PERIODIC: bool>(k: K, ps: &mut Particles<D>, 
     let pr2: Vec<f64> = ps.p.par_iter().zip(ps.rho.par_iter()).map(|(p, r)| p / (r * r)).collect();
     let mats = Mat::table(phys);
     let strength: Vec<f64> = phys.boundary_groups.iter().map(|g| g.strength).collect();
+    let free_body: Vec<bool> = phys.boundary_groups.iter().map(|g| g.free_body).collect();
     let h = phys.h;
     let inv_h = 1.0 / h;
     let s2 = k.support() * k.support();
@@ -138,6 +140,10 @@ fn forces<D: Dim, K: Kernel, const PERIODIC: bool>(k: K, ps: &mut Particles<D>, 
         (x, v, rho, m, kind, material);
     let pr2: &[f64] = &pr2;
     a.par_iter_mut().enumerate().with_min_len(256).for_each(|(i, ai)| {
+        if kind[i] == Kind::Body {
+            *ai = body_reaction::<D, K, PERIODIC>(&k, i, x, m, kind, material, &strength, free_body[material[i] as usize], grid, per, inv_h);
+            return;
+        }
         if kind[i] != Kind::Fluid {
             *ai = D::Vector::default();
             return;
@@ -156,7 +162,7 @@ fn forces<D: Dim, K: Kernel, const PERIODIC: bool>(k: K, ps: &mut Particles<D>, 
                 }
                 let j = range.start + o;
                 let r = r2.sqrt();
-                if kind[j] == Kind::Boundary {
+                if kind[j].is_force_particle() {
                     acc += r_ij * boundary_force(strength[material[j] as usize], r2, r, inv_h, mi, m[j]);
                     continue;
                 }
@@ -183,6 +189,53 @@ fn forces<D: Dim, K: Kernel, const PERIODIC: bool>(k: K, ps: &mut Particles<D>, 
         });
         *ai = acc + gravity;
     });
+}
+
+/// Force per unit particle mass on body particle `i`: the reaction to its boundary force on each
+/// fluid neighbour (m_j f_ji with the sign reversed, so the pair sums to zero), plus contact forces
+/// from the particles of walls and other bodies (MK2009 force with the mean strength of the pair)
+/// when the body is free (a prescribed body reports only the fluid's force).
+#[allow(clippy::too_many_arguments)]
+fn body_reaction<D: Dim, K: Kernel, const PERIODIC: bool>(
+    k: &K,
+    i: usize,
+    x: &[D::Vector],
+    m: &[f64],
+    kind: &[Kind],
+    material: &[u16],
+    strength: &[f64],
+    contacts: bool,
+    grid: &Grid,
+    per: &Periodic<D>,
+    inv_h: f64,
+) -> D::Vector {
+    let (xi, mi, gi) = (x[i], m[i], material[i]);
+    let s_i = strength[gi as usize];
+    let s2 = k.support() * k.support();
+    let eps2 = 1e-12 / (inv_h * inv_h);
+    let mut acc = D::Vector::default();
+    grid.for_each_range::<D>(grid.coords[i], |range| {
+        for j in range {
+            let kj = kind[j];
+            if (kj == Kind::Body && material[j] == gi) || (!contacts && kj != Kind::Fluid) {
+                continue;
+            }
+            let r_ij = if PERIODIC { per.wrap(xi - x[j]) } else { xi - x[j] };
+            let r2 = D::norm2(r_ij);
+            if r2 >= s2 || r2 < eps2 {
+                continue;
+            }
+            let r = r2.sqrt();
+            acc += r_ij
+                * match kj {
+                    // The fluid particle j feels r_ji · bf(s_i, m_j, m_i); i gets -(m_j/m_i) of that.
+                    Kind::Fluid => boundary_force(s_i, r2, r, inv_h, m[j], mi) * (m[j] / mi),
+                    Kind::Wall => boundary_force(s_i, r2, r, inv_h, mi, m[j]),
+                    Kind::Boundary | Kind::Body => boundary_force(0.5 * (s_i + strength[material[j] as usize]), r2, r, inv_h, mi, m[j]),
+                };
+        }
+    });
+    acc
 }
 
 /// Velocity of each wall particle for the viscous term: 2 v_wall - ṽ (zero for other kinds).
@@ -231,7 +284,7 @@ pub fn shifting<D: Dim, K: Kernel>(k: K, ps: &Particles<D>, grid: &Grid, per: &P
             let mut div_r = 0.0;
             grid.for_each_range::<D>(grid.coords[i], |range| {
                 for j in range {
-                    if j == i || kind[j] == Kind::Boundary {
+                    if j == i || kind[j].is_force_particle() {
                         continue;
                     }
                     let r_ij = per.wrap(x[i] - x[j]);

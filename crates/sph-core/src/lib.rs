@@ -3,13 +3,15 @@
 //! A weakly compressible SPH engine after J.J. Monaghan, "Applications of SPH to engineering fluid
 //! dynamics": kernel estimation, the continuity and momentum equations with a Tait equation of
 //! state, laminar and artificial viscosity, density diffusion, Monaghan-Kajtar boundary force
-//! particles, and symplectic kick-drift-kick time stepping. One source serves 2D and 3D ([`dim`]).
+//! particles, rigid and prescribed-motion bodies ([`body`]), and symplectic drift-kick-drift time
+//! stepping. One source serves 2D and 3D ([`dim`]).
 //!
 //! A scene (TOML, [`scene`]) is assembled into a [`World`]: only the terms the scene names are
 //! built ([`physics`]), and [`forces`] sums them in one neighbour pass per step.
 
 #![warn(missing_docs)]
 
+pub mod body;
 pub mod boundary;
 pub mod diagnostics;
 pub mod dim;

@@ -17,6 +17,17 @@ pub enum Kind {
     /// A fixed wall particle (dynamic boundary condition, Crespo et al. 2007): evolves density and
     /// pressure like fluid but never moves; gives no-slip walls for viscous flow.
     Wall = 2,
+    /// A boundary force particle on a rigid body (see [`crate::body`]): moves with the body and
+    /// passes the reaction of its force on the fluid back to it.
+    Body = 3,
+}
+
+impl Kind {
+    /// Boundary force particles, fixed or on a body: they repel fluid and carry no pressure.
+    #[inline(always)]
+    pub fn is_force_particle(self) -> bool {
+        matches!(self, Kind::Boundary | Kind::Body)
+    }
 }
 
 /// Structure-of-arrays particle state.
@@ -36,7 +47,7 @@ pub struct Particles<D: Dim> {
     pub id: Vec<u64>,
     /// Particle kind.
     pub kind: Vec<Kind>,
-    /// Index into the scene's fluids (fluid and wall particles) or boundary groups (boundary particles).
+    /// Index into the scene's fluids (fluid and wall particles) or boundary groups (boundary and body particles).
     pub material: Vec<u16>,
     /// Acceleration [m/s²] from the last force evaluation.
     pub a: Vec<D::Vector>,

@@ -66,6 +66,9 @@ pub struct BoundaryGroup {
     pub strength: f64,
     /// Set-back of the particles behind the wall line [m].
     pub offset: f64,
+    /// The particles belong to a free rigid body, which feels contact forces from walls and other
+    /// bodies (fixed walls and prescribed bodies do not).
+    pub free_body: bool,
 }
 
 /// Everything the force loop needs besides particle state.

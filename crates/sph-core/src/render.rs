@@ -200,12 +200,19 @@ pub fn render(frame: &Frame, field: Field, path: &Path, width: usize) -> Result<
     for i in 0..n {
         if frame.kind[i] != 0 {
             let (px, py) = to_px(pos(i).0, pos(i).1);
-            img.disc(px, py, (0.5 * r).max(1.0), [120, 120, 120]);
+            // Walls grey, rigid bodies dark red (drawn after the fluid so they stay visible).
+            if frame.kind[i] != crate::particles::Kind::Body as u8 {
+                img.disc(px, py, (0.5 * r).max(1.0), [120, 120, 120]);
+            }
         }
     }
     for &i in &fluid {
         let (px, py) = to_px(pos(i).0, pos(i).1);
         img.disc(px, py, r, colormap((value(i) - lo) / (hi - lo)));
+    }
+    for i in (0..n).filter(|&i| frame.kind[i] == crate::particles::Kind::Body as u8) {
+        let (px, py) = to_px(pos(i).0, pos(i).1);
+        img.disc(px, py, (0.6 * r).max(1.0), [150, 30, 30]);
     }
     // Colour bar.
     let bx = (plot_w + 2 * margin + 20) as i64;

@@ -68,6 +68,31 @@ impl Frame {
     }
 }
 
+/// The state of one rigid body (3 components; z is 0 in 2D).
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct BodyState {
+    /// Scene name.
+    pub name: String,
+    /// `free` or `prescribed`.
+    pub motion: &'static str,
+    /// Mass [kg] (per metre in 2D; infinite for prescribed bodies).
+    pub mass: f64,
+    /// Centre of mass [m].
+    pub position: [f64; 3],
+    /// Velocity [m/s].
+    pub velocity: [f64; 3],
+    /// Rotation angle about z [rad].
+    pub angle: f64,
+    /// Orientation quaternion (w, x, y, z).
+    pub orientation: [f64; 4],
+    /// Angular velocity [rad/s].
+    pub angular_velocity: [f64; 3],
+    /// Force from the fluid and contacts, gravity excluded [N] (per metre in 2D).
+    pub force: [f64; 3],
+    /// Torque about the centre of mass [N m].
+    pub torque: [f64; 3],
+}
+
 /// Progress of a run, passed to the callback after every step.
 #[derive(Clone, Copy, Debug)]
 pub struct Progress {
@@ -187,6 +212,29 @@ impl Simulation {
     /// Take one step, landing exactly on `t_stop` if it is within reach.
     pub fn step_toward(&mut self, t_stop: f64) -> Result<f64, StepError> {
         with_world!(&mut self.world, |w| w.step(t_stop))
+    }
+
+    /// The state of every rigid body, in scene order.
+    pub fn bodies(&self) -> Vec<BodyState> {
+        with_world!(&self.world, |w| w
+            .bodies
+            .iter()
+            .map(|b| BodyState {
+                name: b.name.clone(),
+                motion: match b.dynamics {
+                    crate::body::Dynamics::Free { .. } => "free",
+                    crate::body::Dynamics::Prescribed { .. } => "prescribed",
+                },
+                mass: b.mass(),
+                position: b.position.to_array(),
+                velocity: b.velocity.to_array(),
+                angle: b.angle(),
+                orientation: [b.orientation.w, b.orientation.x, b.orientation.y, b.orientation.z],
+                angular_velocity: b.omega.to_array(),
+                force: b.force.to_array(),
+                torque: b.torque.to_array(),
+            })
+            .collect())
     }
 
     /// Diagnostics of the current state.

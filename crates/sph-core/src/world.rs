@@ -10,6 +10,7 @@
 //! force pass and one continuity-only pass. Every pair force is antisymmetric, so linear momentum
 //! is conserved to round-off.
 
+use crate::body::{self, Body};
 use crate::dim::Dim;
 use crate::error::StepError;
 use crate::forces;
@@ -88,11 +89,20 @@ pub struct World<D: Dim> {
     pub extremes: Extremes,
     /// Particle-steps of fluid/wall force work done, for throughput reports.
     pub particle_steps: u64,
+    /// Rigid bodies (their particles are [`Kind::Body`]).
+    pub bodies: Vec<Body>,
+    /// `slot[id]` = current index of particle `id`; kept only when there are bodies.
+    slot: Vec<u32>,
 }
 
 impl<D: Dim> World<D> {
     /// Build a world from particles and physics; sorts particles and evaluates the first forces.
     pub fn new(particles: Particles<D>, physics: Physics<D>, settings: Settings, domain: (D::Vector, D::Vector)) -> Self {
+        Self::with_bodies(particles, physics, settings, domain, Vec::new())
+    }
+
+    /// [`World::new`] with rigid bodies whose member particles are already in `particles`.
+    pub fn with_bodies(particles: Particles<D>, physics: Physics<D>, settings: Settings, domain: (D::Vector, D::Vector), bodies: Vec<Body>) -> Self {
         let mut period = D::Vector::default();
         for i in 0..D::N {
             if settings.periodic[i] {
@@ -113,8 +123,12 @@ impl<D: Dim> World<D> {
             dt_limit: DtLimit::Acoustic,
             extremes: Extremes::default(),
             particle_steps: 0,
+            bodies,
+            slot: Vec::new(),
         };
         w.sort_and_evaluate();
+        w.place_bodies();
+        w.gather_bodies();
         w.continuity();
         w.extremes = w.measure();
         w.dt = w.next_dt().0;
@@ -135,6 +149,7 @@ impl<D: Dim> World<D> {
     pub fn refresh(&mut self) {
         self.wrap_periodic();
         self.sort_and_evaluate();
+        self.gather_bodies();
         self.continuity();
         self.extremes = self.measure();
     }
@@ -152,13 +167,48 @@ impl<D: Dim> World<D> {
             Grid::build::<D>(&self.particles.x, support, self.settings.periodic, self.domain.0, self.domain.1);
         self.particles.permute(&order);
         self.grid = grid;
+        if !self.bodies.is_empty() {
+            self.slot.resize(self.particles.len(), 0);
+            for (i, &id) in self.particles.id.iter().enumerate() {
+                self.slot[id as usize] = i as u32;
+            }
+        }
         let h = self.physics.h;
         let (ps, grid, per, phys) = (&mut self.particles, &self.grid, &self.periodic, &self.physics);
         with_kernel!(phys.kernel, h, D::N, |k| forces::evaluate(k, ps, grid, per, phys, forces::Pass::Forces));
     }
 
-    /// Maxima over the fluid of the current state.
+    /// Move every body's particles to where its state puts them.
+    fn place_bodies(&mut self) {
+        for b in &self.bodies {
+            b.place(&mut self.particles, &self.slot);
+        }
+    }
+
+    /// Force and torque on every body from the last force evaluation.
+    fn gather_bodies(&mut self) {
+        for b in &mut self.bodies {
+            b.gather(&self.particles, &self.slot);
+        }
+    }
+
+    /// Gravity as 3 components.
+    fn gravity3(&self) -> glam::DVec3 {
+        self.physics.gravity.map(body::to3::<D>).unwrap_or_default()
+    }
+
+    /// Maxima over the fluid (and the bodies' particles) of the current state.
     pub fn measure(&self) -> Extremes {
+        let mut e = self.measure_fluid();
+        let g = self.gravity3();
+        for b in &self.bodies {
+            e.v_max = e.v_max.max(b.speed_bound());
+            e.a_max = e.a_max.max(b.acceleration_bound(g));
+        }
+        e
+    }
+
+    fn measure_fluid(&self) -> Extremes {
         let ps = &self.particles;
         let mats = &self.physics.materials;
         (0..ps.len())
@@ -234,8 +284,15 @@ impl<D: Dim> World<D> {
                         *rho += drho[i] * half;
                     }
                     Kind::Wall => *rho += drho[i] * half,
-                    Kind::Boundary => {}
+                    Kind::Boundary | Kind::Body => {}
                 });
+        }
+        if !self.bodies.is_empty() {
+            let t_half = self.time + half;
+            for b in &mut self.bodies {
+                b.drift(half, t_half);
+            }
+            self.place_bodies();
         }
         self.wrap_periodic();
         self.sort_and_evaluate();
@@ -253,6 +310,16 @@ impl<D: Dim> World<D> {
                     *x += *v * half;
                 }
             });
+            if !self.bodies.is_empty() {
+                // Bodies: the same kick with the mid-step force and torque, then the second drift.
+                self.gather_bodies();
+                let (g, t0, t1) = (self.gravity3(), self.time, self.time + dt);
+                for b in &mut self.bodies {
+                    b.kick(dt, g, damp, t0);
+                    b.drift(half, t1);
+                }
+                self.place_bodies();
+            }
         }
         self.wrap_periodic();
         {
@@ -261,7 +328,7 @@ impl<D: Dim> World<D> {
             let Particles { rho, kind, drho, .. } = &mut self.particles;
             let (kind, drho) = (&*kind, &*drho);
             rho.par_iter_mut().enumerate().with_min_len(1024).for_each(|(i, rho)| {
-                if kind[i] != Kind::Boundary {
+                if !kind[i].is_force_particle() {
                     *rho += drho[i] * half;
                 }
             });
@@ -306,6 +373,10 @@ impl<D: Dim> World<D> {
     /// The stability guard: non-finite state, particles outside the domain, density error.
     fn guard(&mut self) -> Result<(), StepError> {
         self.extremes = self.measure();
+        if let Some(b) = self.bodies.iter().find(|b| !b.is_finite()) {
+            let i = self.slot[b.members[0] as usize] as usize;
+            return Err(self.fail(i, "body", format!("{} state {:?}", b.name, b.position.to_array())));
+        }
         let (lo, hi) = self.domain;
         let ps = &self.particles;
         let mats = &self.physics.materials;

@@ -422,6 +422,24 @@ impl PySimulation {
         Ok(out.into_any())
     }
 
+    /// The rigid bodies' state: a list (scene order) of dicts with keys name, motion ("free" or
+    /// "prescribed"), mass [kg, per metre in 2D; inf when prescribed], position, velocity [3
+    /// components; z = 0 in 2D], angle [rad about z], orientation (w, x, y, z), angular_velocity,
+    /// force (from fluid and contacts, gravity excluded) and torque.
+    #[getter]
+    fn bodies<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
+        let out = PyList::empty(py);
+        for b in self.sim.bodies() {
+            let v = serde_json::to_value(&b).map_err(|e| OutputError::new_err(e.to_string()))?;
+            let d = json_to_py(py, &v, false)?;
+            if let Ok(dict) = d.cast::<PyDict>() {
+                dict.set_item("mass", b.mass)?;
+            }
+            out.append(d)?;
+        }
+        Ok(out)
+    }
+
     /// Samples at the scene's probes: a dict probe name → {"pressure", "density", "velocity"}
     /// (Shepard-interpolated over fluid particles; None where no fluid particle is within reach).
     fn sample_probes<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {

@@ -85,6 +85,62 @@ pub fn circle(center: &[f64], radius: f64, ds: f64) -> Vec<Vec<f64>> {
         .collect()
 }
 
+/// Points on the faces of the box [lo, hi] (2D or 3D) at spacing ≤ `ds`, corners and edges
+/// included, skipping the faces marked in `open[axis][end]` (end 0 = min face). Shared edges
+/// repeat; callers de-duplicate.
+pub fn box_surface(lo: &[f64], hi: &[f64], ds: f64, open: &[[bool; 2]; 3]) -> Vec<Vec<f64>> {
+    let d = lo.len();
+    let mut pts = Vec::new();
+    for axis in 0..d {
+        for end in 0..2 {
+            if open[axis][end] {
+                continue;
+            }
+            if d == 2 {
+                let o = 1 - axis;
+                let mut a = vec![0.0; 2];
+                let mut c = vec![0.0; 2];
+                a[axis] = if end == 0 { lo[axis] } else { hi[axis] };
+                c[axis] = a[axis];
+                a[o] = lo[o];
+                c[o] = hi[o];
+                pts.extend(segment(&a, &c, ds));
+                pts.push(c);
+            } else {
+                let mut flo = lo.to_vec();
+                let mut fhi = hi.to_vec();
+                flo[axis] = if end == 0 { lo[axis] } else { hi[axis] };
+                fhi[axis] = flo[axis];
+                // Face lattice including its edges.
+                let n: Vec<usize> = (0..3).map(|i| (((fhi[i] - flo[i]) / ds) - 1e-9).ceil().max(0.0) as usize).collect();
+                for i in 0..=n[0] {
+                    for j in 0..=n[1] {
+                        for k in 0..=n[2] {
+                            let idx = [i, j, k];
+                            pts.push((0..3).map(|q| if n[q] == 0 { flo[q] } else { flo[q] + (fhi[q] - flo[q]) * idx[q] as f64 / n[q] as f64 }).collect());
+                        }
+                    }
+                }
+            }
+        }
+    }
+    dedup(pts, 1e-3 * ds)
+}
+
+/// About 4πr²/ds² nearly evenly spread points on a sphere (Fibonacci spiral).
+pub fn sphere(center: &[f64; 3], radius: f64, ds: f64) -> Vec<[f64; 3]> {
+    let n = ((4.0 * std::f64::consts::PI * radius * radius / (ds * ds)).ceil() as usize).max(12);
+    let golden = std::f64::consts::PI * (3.0 - 5f64.sqrt());
+    (0..n)
+        .map(|k| {
+            let z = 1.0 - 2.0 * (k as f64 + 0.5) / n as f64;
+            let r = (1.0 - z * z).sqrt();
+            let t = golden * k as f64;
+            [center[0] + radius * r * t.cos(), center[1] + radius * r * t.sin(), center[2] + radius * z]
+        })
+        .collect()
+}
+
 /// Points on the triangle (a, b, c) at spacing about `ds` (a triangular lattice in barycentric
 /// coordinates, edges included). Shared edges of a mesh produce coincident points; callers
 /// de-duplicate.

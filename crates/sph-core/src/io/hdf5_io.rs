@@ -59,6 +59,32 @@ impl FrameWriter {
     }
 }
 
+impl FrameWriter {
+    /// Add the bodies' state to frame `name`: datasets `body_position`, `body_velocity`,
+    /// `body_orientation` (w, x, y, z), `body_angular_velocity`, `body_force`, `body_torque`
+    /// (one row of 3 or 4 per body) and the attribute `body_names` (comma-separated).
+    pub fn write_bodies(&mut self, name: &str, bodies: &[crate::simulation::BodyState]) -> Result<(), Error> {
+        let g = self.frames.group(name)?;
+        let n = bodies.len();
+        let rows3 = |f: &dyn Fn(&crate::simulation::BodyState) -> [f64; 3]| -> Vec<f64> { bodies.iter().flat_map(f).collect() };
+        for (field, data) in [
+            ("body_position", rows3(&|b| b.position)),
+            ("body_velocity", rows3(&|b| b.velocity)),
+            ("body_angular_velocity", rows3(&|b| b.angular_velocity)),
+            ("body_force", rows3(&|b| b.force)),
+            ("body_torque", rows3(&|b| b.torque)),
+        ] {
+            g.new_dataset::<f64>().shape((n, 3)).create(field)?.write_raw(data.as_slice())?;
+        }
+        let q: Vec<f64> = bodies.iter().flat_map(|b| b.orientation).collect();
+        g.new_dataset::<f64>().shape((n, 4)).create("body_orientation")?.write_raw(q.as_slice())?;
+        let names: VarLenUnicode = bodies.iter().map(|b| b.name.as_str()).collect::<Vec<_>>().join(",").parse().map_err(|e| Error::Output(format!("body names: {e:?}")))?;
+        g.new_attr::<VarLenUnicode>().create("body_names")?.write_scalar(&names)?;
+        self.file.flush()?;
+        Ok(())
+    }
+}
+
 /// Reads frames back from a run's output directory (written by the CLI or by Python).
 pub struct OutputReader {
     file: hdf5::File,

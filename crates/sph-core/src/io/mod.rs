@@ -1,5 +1,5 @@
 //! Output of a run: `particles.h5` (+ `particles.xdmf` for ParaView), `diagnostics.csv`,
-//! `probes.csv`, `run.json`. Layout in `docs/output.md`.
+//! `probes.csv`, `bodies.csv`, `run.json`. Layout in `docs/output.md`.
 
 pub mod hdf5_io;
 pub mod mesh;
@@ -13,6 +13,9 @@ use std::fs::File;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
+/// Columns of `bodies.csv`: one row per body per frame.
+pub const BODY_HEADER: &str = "time,body,x,y,z,vx,vy,vz,angle,omega_x,omega_y,omega_z,fx,fy,fz,torque_x,torque_y,torque_z";
+
 /// An output directory being written.
 pub struct Output {
     dir: PathBuf,
@@ -21,6 +24,7 @@ pub struct Output {
     dimension: usize,
     diagnostics: File,
     probes: Option<File>,
+    bodies: Option<File>,
 }
 
 impl Output {
@@ -45,7 +49,14 @@ impl Output {
             writeln!(f, "{}", cols.join(","))?;
             Some(f)
         };
-        Ok(Self { dir: dir.to_path_buf(), h5, frames: Vec::new(), dimension: sim.dimension(), diagnostics, probes })
+        let bodies = if sim.bodies().is_empty() {
+            None
+        } else {
+            let mut f = File::create(dir.join("bodies.csv"))?;
+            writeln!(f, "{}", BODY_HEADER)?;
+            Some(f)
+        };
+        Ok(Self { dir: dir.to_path_buf(), h5, frames: Vec::new(), dimension: sim.dimension(), diagnostics, probes, bodies })
     }
 
     /// Frames written so far.
@@ -61,7 +72,29 @@ impl Output {
     /// Append the current state as a frame, a diagnostics row and a probes row; flush all.
     pub fn write_frame(&mut self, sim: &Simulation) -> Result<(), Error> {
         let name = format!("{:06}", self.frames.len());
+        let bodies = sim.bodies();
         self.h5.write_columns(&name, sim.time(), sim.steps(), |field| sim.column(field))?;
+        if !bodies.is_empty() {
+            self.h5.write_bodies(&name, &bodies)?;
+        }
+        if let Some(f) = &mut self.bodies {
+            for b in &bodies {
+                let v = |a: &[f64]| a.iter().map(|x| format!("{x:.9e}")).collect::<Vec<_>>().join(",");
+                writeln!(
+                    f,
+                    "{:.9e},{},{},{},{:.9e},{},{},{}",
+                    sim.time(),
+                    b.name,
+                    v(&b.position),
+                    v(&b.velocity),
+                    b.angle,
+                    v(&b.angular_velocity),
+                    v(&b.force),
+                    v(&b.torque)
+                )?;
+            }
+            f.flush()?;
+        }
         self.frames.push((name, sim.time(), sim.steps(), sim.n_particles()));
         xdmf::write(&self.dir.join("particles.xdmf"), "particles.h5", self.dimension, &self.frames)?;
         writeln!(self.diagnostics, "{}", sim.diagnostics().csv_row())?;

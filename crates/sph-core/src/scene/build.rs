@@ -11,13 +11,13 @@ use crate::physics::{ArtificialViscosity, BoundaryGroup, DensityDiffusion, Mater
 use crate::simulation::{AnyWorld, Probe, Simulation};
 use crate::world::{Settings, World};
 
-struct Ctx<'a> {
+pub(super) struct Ctx<'a> {
     text: &'a str,
     file: &'a str,
 }
 
 impl Ctx<'_> {
-    fn err(&self, key: &str, message: impl Into<String>) -> SceneError {
+    pub(super) fn err(&self, key: &str, message: impl Into<String>) -> SceneError {
         SceneError {
             file: self.file.to_string(),
             line: super::locate(self.text, key),
@@ -46,7 +46,7 @@ pub fn build(scene: Scene, text: &str, file: &str) -> Result<Simulation, SceneEr
     Ok(Simulation::new(world, scene.clone(), text.to_string(), output_interval, probes))
 }
 
-fn positive(cx: &Ctx, key: &str, v: f64) -> Result<(), SceneError> {
+pub(super) fn positive(cx: &Ctx, key: &str, v: f64) -> Result<(), SceneError> {
     if v.is_finite() && v > 0.0 {
         Ok(())
     } else {
@@ -54,7 +54,7 @@ fn positive(cx: &Ctx, key: &str, v: f64) -> Result<(), SceneError> {
     }
 }
 
-fn vector<D: Dim>(cx: &Ctx, key: &str, v: &[f64]) -> Result<D::Vector, SceneError> {
+pub(super) fn vector<D: Dim>(cx: &Ctx, key: &str, v: &[f64]) -> Result<D::Vector, SceneError> {
     if v.len() != D::N {
         return Err(cx.err(key, format!("needs {} components (simulation.dimension = {}), got {}", D::N, D::N, v.len())));
     }
@@ -207,41 +207,7 @@ fn boundary_points<D: Dim>(cx: &Ctx, key: &str, b: &BoundaryCfg, dx: f64, offset
             lo[a] -= offset;
             hi[a] += offset;
         }
-        let mut pts = Vec::new();
-        for axis in 0..D::N {
-            for end in 0..2 {
-                if open[axis][end] {
-                    continue;
-                }
-                if D::N == 2 {
-                    let o = 1 - axis;
-                    let mut a = vec![0.0; 2];
-                    let mut c = vec![0.0; 2];
-                    a[axis] = if end == 0 { lo[axis] } else { hi[axis] };
-                    c[axis] = a[axis];
-                    a[o] = lo[o];
-                    c[o] = hi[o];
-                    pts.extend(geometry::segment(&a, &c, ds));
-                    pts.push(c);
-                } else {
-                    let mut flo = lo.clone();
-                    let mut fhi = hi.clone();
-                    flo[axis] = if end == 0 { lo[axis] } else { hi[axis] };
-                    fhi[axis] = flo[axis];
-                    // Face lattice including its edges.
-                    let n: Vec<usize> = (0..3).map(|i| (((fhi[i] - flo[i]) / ds) - 1e-9).ceil().max(0.0) as usize).collect();
-                    for i in 0..=n[0] {
-                        for j in 0..=n[1] {
-                            for k in 0..=n[2] {
-                                let idx = [i, j, k];
-                                pts.push((0..3).map(|q| if n[q] == 0 { flo[q] } else { flo[q] + (fhi[q] - flo[q]) * idx[q] as f64 / n[q] as f64 }).collect());
-                            }
-                        }
-                    }
-                }
-            }
-        }
-        pts
+        geometry::box_surface(&lo, &hi, ds, &open)
     } else if let Some(poly) = &b.polyline {
         if D::N != 2 {
             return Err(cx.err(&format!("{key}.polyline"), "a polyline boundary needs dimension 2 (use box or mesh in 3D)"));
@@ -276,6 +242,63 @@ fn boundary_points<D: Dim>(cx: &Ctx, key: &str, b: &BoundaryCfg, dx: f64, offset
         tris.iter().flat_map(|t| geometry::triangle(&tf(&t[0]), &tf(&t[1]), &tf(&t[2]), ds)).collect()
     };
     Ok(geometry::dedup(pts, 1e-3 * ds))
+}
+
+/// What the default strength and set-back of boundary force particles depend on.
+pub(super) struct ForceEnv {
+    pub g_mag: f64,
+    /// Unit vector against gravity (zero without gravity).
+    pub up: Vec<f64>,
+    /// Height of the initial free surface along `up` [m].
+    pub surface: f64,
+    pub fluid_depth: f64,
+    pub c0_max: f64,
+    pub dx: f64,
+    pub h: f64,
+}
+
+/// Strength and set-back of a set of boundary force particles.
+pub(super) struct ForceSetup {
+    /// K [m²/s²].
+    pub k: f64,
+    /// K/β^(d-1).
+    pub strength: f64,
+    /// Set-back behind the surface [m].
+    pub offset: f64,
+}
+
+/// K (default max(g·H, (c₀/10)²)), K/β^(d-1), and the set-back: the scene's `offset`, or (when
+/// `load_depth` is given) the stand-off of resting fluid under the hydrostatic load at that depth
+/// minus dx/2, else 0.
+pub(super) fn force_setup<D: Dim>(cx: &Ctx, key: &str, stiffness: Option<f64>, beta: f64, offset: Option<f64>, load_depth: Option<f64>, env: &ForceEnv) -> Result<ForceSetup, SceneError> {
+    let k = match stiffness {
+        Some(k) => {
+            positive(cx, &format!("{key}.stiffness"), k)?;
+            k
+        }
+        None => (env.g_mag * env.fluid_depth).max((env.c0_max / 10.0).powi(2)),
+    };
+    if beta < 1.0 || !beta.is_finite() {
+        return Err(cx.err(&format!("{key}.beta"), format!("must be ≥ 1, got {beta}")));
+    }
+    let strength = k / beta.powi(D::N as i32 - 1);
+    let offset = match offset {
+        Some(o) => {
+            if !(o >= 0.0 && o.is_finite()) {
+                return Err(cx.err(&format!("{key}.offset"), format!("must be ≥ 0, got {o}")));
+            }
+            o
+        }
+        None if load_depth.is_some() => {
+            // Resting fluid presses on the wall with P ≈ ρ g D: the first row needs g·D/dx.
+            let depth = load_depth.unwrap_or(0.0);
+            let load = if env.g_mag * depth > 0.0 { env.g_mag * depth } else { k };
+            let gap = crate::boundary::force_particles::equilibrium_distance(strength, load / env.dx, env.h, env.dx / beta, D::N);
+            (gap - 0.5 * env.dx).max(0.0)
+        }
+        None => 0.0,
+    };
+    Ok(ForceSetup { k, strength, offset })
 }
 
 fn build_world<D: Dim>(scene: &Scene, cx: &Ctx) -> Result<World<D>, SceneError> {
@@ -394,6 +417,13 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx) -> Result<World<D>, SceneError> 
         regions.push(reg);
     }
 
+    // Bodies displace the fluid: clear fill particles within dx/2 of a body's surface, so the first
+    // fluid row starts at the resting stand-off from the body's particles.
+    let shapes = super::bodies::shapes::<D>(scene, cx)?;
+    if !shapes.is_empty() {
+        seeds.retain(|sd| !shapes.iter().any(|s| s.contains(&sd.x[..D::N], 0.5 * dx)));
+    }
+
     // Height along -g, for hydrostatic starts and default speeds.
     let up: Vec<f64> = if g_mag > 0.0 { D::to_vec(gravity).iter().map(|c| -c / g_mag).collect() } else { vec![0.0; D::N] };
     let height = |x: &[f64]| x.iter().zip(&up).map(|(a, b)| a * b).sum::<f64>();
@@ -430,37 +460,18 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx) -> Result<World<D>, SceneError> 
 
     // Boundaries.
     let rho0 = materials[0].eos.rho0;
+    let surface = seeds.iter().map(|sd| height(&sd.x)).fold(f64::MIN, f64::max) + 0.5 * dx;
+    let env = ForceEnv { g_mag, up: up.clone(), surface, fluid_depth, c0_max: materials.iter().map(|m| m.eos.c0).fold(0.0, f64::max), dx, h };
     let mut groups = Vec::new();
     let mut bounds_lo: Vec<f64> = vec![f64::MAX; D::N];
     let mut bounds_hi: Vec<f64> = vec![f64::MIN; D::N];
     let mut boundary_sets = Vec::new();
     for (i, b) in scene.boundary.iter().enumerate() {
         let key = format!("boundary[{i}]");
-        let c0_max = materials.iter().map(|m| m.eos.c0).fold(0.0, f64::max);
-        let k = match b.stiffness {
-            Some(k) => {
-                positive(cx, &format!("{key}.stiffness"), k)?;
-                k
-            }
-            None => (g_mag * fluid_depth).max((c0_max / 10.0).powi(2)),
-        };
-        let strength = k / b.beta.powi(D::N as i32 - 1);
-        let offset = match (b.model, b.offset) {
-            (BoundaryModel::DynamicParticles, _) => 0.0,
-            (_, Some(o)) => {
-                if !(o >= 0.0 && o.is_finite()) {
-                    return Err(cx.err(&format!("{key}.offset"), format!("must be ≥ 0, got {o}")));
-                }
-                o
-            }
-            (_, None) if b.box_.is_some() || b.circle.is_some() => {
-                // Resting fluid presses on the wall with P ≈ ρ g D: the first row needs g·D/dx.
-                let load = if g_mag * fluid_depth > 0.0 { g_mag * fluid_depth } else { k };
-                let gap = crate::boundary::force_particles::equilibrium_distance(strength, load / dx, h, dx / b.beta.max(1.0), D::N);
-                (gap - 0.5 * dx).max(0.0)
-            }
-            _ => 0.0,
-        };
+        let default_offset = b.model == BoundaryModel::ForceParticles && (b.box_.is_some() || b.circle.is_some());
+        let fp = force_setup::<D>(cx, &key, b.stiffness, b.beta, b.offset, default_offset.then_some(fluid_depth), &env)?;
+        let (k, strength) = (fp.k, fp.strength);
+        let offset = if b.model == BoundaryModel::DynamicParticles { 0.0 } else { fp.offset };
         let pts = boundary_points::<D>(cx, &key, b, dx, offset)?;
         if pts.is_empty() {
             return Err(cx.err(&key, "places no boundary particle"));
@@ -474,7 +485,7 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx) -> Result<World<D>, SceneError> 
         match b.model {
             BoundaryModel::ForceParticles => {
                 let gi = groups.len() as u16;
-                groups.push(BoundaryGroup { name: key.clone(), k, beta: b.beta, strength, offset });
+                groups.push(BoundaryGroup { name: key.clone(), k, beta: b.beta, strength, offset, free_body: false });
                 boundary_sets.push((pts, Kind::Boundary, gi));
             }
             BoundaryModel::DynamicParticles => boundary_sets.push((pts, Kind::Wall, 0)),
@@ -501,6 +512,14 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx) -> Result<World<D>, SceneError> 
     for (pts, kind, material) in boundary_sets {
         for p in pts {
             ps.push(D::from_slice(&p), D::Vector::default(), rho0, rho0 * vol, kind, material);
+        }
+    }
+    let bodies = super::bodies::build::<D>(scene, cx, &shapes, &env, rho0, &mut ps, &mut groups)?;
+    for s in &shapes {
+        let (l, u) = s.bounds();
+        for a in 0..D::N {
+            bounds_lo[a] = bounds_lo[a].min(l[a]);
+            bounds_hi[a] = bounds_hi[a].max(u[a]);
         }
     }
 
@@ -604,5 +623,5 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx) -> Result<World<D>, SceneError> 
         boundary_groups: groups,
     };
     let settings = Settings { cfl: s.cfl, fixed_dt: s.dt, max_density_error: s.max_density_error, periodic: per };
-    Ok(World::new(ps, physics, settings, (lo, hi)))
+    Ok(World::with_bodies(ps, physics, settings, (lo, hi), bodies))
 }

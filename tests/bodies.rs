@@ -1,0 +1,291 @@
+//! Rigid bodies of boundary force particles (seed §4.1; Monaghan & Kajtar 2009): Archimedes,
+//! momentum conservation with the fluid, the added-mass start of a released cylinder, contact with
+//! the floor, and a prescribed piston against linear wave-maker theory. CI resolution; the
+//! full-resolution runs are in validation/bodies.md.
+
+mod common;
+use common::*;
+use sph_core::simulation::BodyState;
+use sph_core::Simulation;
+
+/// A tank of still water (fixed wall particles) with one body; `body` is the [[body]] table body.
+fn tank(width: f64, depth: f64, dx: f64, body: &str, extra: &str) -> String {
+    format!(
+        r#"
+[simulation]
+dimension = 2
+dx = {dx}
+end_time = 10.0
+gravity = [0.0, -9.81]
+artificial_viscosity = 0.05
+density_diffusion = {{ model = "fourtakas2019", delta = 0.1 }}
+{extra}
+
+[[fluid]]
+name = "water"
+density = 1000.0
+
+[[fill]]
+box = {{ min = [0.0, 0.0], max = [{width}, {depth}] }}
+
+[[boundary]]
+model = "dynamic_particles"
+box = {{ min = [0.0, 0.0], max = [{width}, {top}] }}
+open = ["top"]
+
+[[body]]
+name = "b"
+{body}
+"#,
+        top = depth + 0.4
+    )
+}
+
+fn body(sim: &Simulation) -> BodyState {
+    sim.bodies().remove(0)
+}
+
+/// Free-surface height away from the body: median over columns with |x - x_body| > `clear` of the
+/// highest fluid particle, plus dx/2.
+fn water_level(sim: &Simulation, x_body: f64, clear: f64, dx: f64) -> f64 {
+    let f = sim.frame();
+    let mut tops: std::collections::BTreeMap<i64, f64> = Default::default();
+    for p in fluid_positions(&f) {
+        if (p[0] - x_body).abs() > clear && p[0] > 2.0 * dx {
+            let t = tops.entry((p[0] / dx).floor() as i64).or_insert(f64::MIN);
+            *t = t.max(p[1]);
+        }
+    }
+    let mut v: Vec<f64> = tops.values().cloned().collect();
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2] + 0.5 * dx
+}
+
+/// Mean draft (water level minus the body's lowest point) over the sample times.
+fn mean_draft(sim: &mut Simulation, times: &[f64], half_height: f64, clear: f64, dx: f64) -> f64 {
+    let mut sum = 0.0;
+    for &t in times {
+        advance(sim, t);
+        let b = body(sim);
+        let level = water_level(sim, b.position[0], clear, dx);
+        let draft = level - (b.position[1] - half_height);
+        println!("t = {t}: level {level:.4} m, centre {:.4} m, draft {draft:.4} m, angle {:.4}", b.position[1], b.angle);
+        sum += draft;
+    }
+    sum / times.len() as f64
+}
+
+/// Archimedes (issue: within 3%): a box of density ratio 0.5 floats with draft 0.5 × height.
+#[test]
+fn floating_box_settles_to_the_archimedes_draft() {
+    let dx = 0.02;
+    let mut sim = case("floating_box_2d", &["simulation.dx=0.02"]);
+    let draft = mean_draft(&mut sim, &[1.5, 1.6, 1.7, 1.8, 1.9, 2.0], 0.1, 0.3, dx);
+    let err = draft / 0.1 - 1.0;
+    println!("box: mean draft {draft:.4} m vs 0.1 m: {:+.2}%", 100.0 * err);
+    assert!(err.abs() < 0.03, "draft error {:.2}%", 100.0 * err);
+}
+
+/// Archimedes for a cylinder: at density ratio 0.5 half of it is submerged, draft = radius.
+#[test]
+fn floating_cylinder_settles_to_the_archimedes_draft() {
+    let dx = 0.02;
+    let text = tank(
+        1.2,
+        0.5,
+        dx,
+        "circle = { center = [0.6, 0.5], radius = 0.15 }\ndensity = 500.0\nfixed_until = 0.3",
+        "damping = { until = 1.0, time_scale = 0.1 }",
+    );
+    let mut sim = scene(&text, &[]);
+    let draft = mean_draft(&mut sim, &[1.5, 1.6, 1.7, 1.8, 1.9, 2.0], 0.15, 0.3, dx);
+    let err = draft / 0.15 - 1.0;
+    println!("cylinder: mean draft {draft:.4} m vs 0.15 m: {:+.2}%", 100.0 * err);
+    assert!(err.abs() < 0.03, "draft error {:.2}%", 100.0 * err);
+}
+
+/// A body of the water's density stays where it is put (issue: drift < 1% of its size).
+#[test]
+fn neutrally_buoyant_body_stays_put() {
+    let text = tank(1.0, 0.8, 0.02, "circle = { center = [0.5, 0.4], radius = 0.1 }\ndensity = 1000.0", "damping = { until = 0.5, time_scale = 0.05 }");
+    let mut sim = scene(&text, &[]);
+    let start = body(&sim).position;
+    let mut worst: f64 = 0.0;
+    for t in [0.5, 1.0, 1.5, 2.0] {
+        advance(&mut sim, t);
+        let p = body(&sim).position;
+        let drift = ((p[0] - start[0]).powi(2) + (p[1] - start[1]).powi(2)).sqrt();
+        println!("t = {t}: drift {:.3} mm", 1e3 * drift);
+        worst = worst.max(drift);
+    }
+    assert!(worst < 0.01 * 0.2, "drift {:.2} mm exceeds 1% of the diameter", 1e3 * worst);
+}
+
+/// A body twice as dense as water sinks and comes to rest on the floor, not through it.
+#[test]
+fn dense_body_sinks_and_rests_on_the_floor() {
+    let text = tank(1.0, 0.6, 0.02, "circle = { center = [0.5, 0.35], radius = 0.08 }\ndensity = 2000.0", "");
+    let mut sim = scene(&text, &[]);
+    let mut lowest = f64::MAX;
+    for k in 1..=30 {
+        advance(&mut sim, 0.1 * k as f64);
+        lowest = lowest.min(body(&sim).position[1] - 0.08);
+    }
+    let b = body(&sim);
+    let speed = (b.velocity[0].powi(2) + b.velocity[1].powi(2)).sqrt();
+    println!("bottom at rest {:.4} m, lowest {lowest:.4} m, speed {speed:.4} m/s", b.position[1] - 0.08);
+    // The floor's surface is y = 0; the body's particles are inset below its surface by about a dx,
+    // so "through the floor" means its surface below -dx. At rest: below 1% of √(g R) ≈ 0.009 m/s.
+    assert!(b.position[1] - 0.08 < 0.05, "the body did not sink");
+    assert!(lowest > -0.02, "the body went through the floor (bottom at {lowest:.4} m)");
+    assert!(speed < 0.01, "not at rest: {speed:.4} m/s");
+}
+
+/// Fluid + body linear momentum is conserved (issue: relative 1e-8) in a closed, gravity-free
+/// periodic box where a uniform stream pushes a free cylinder.
+#[test]
+fn fluid_and_body_momentum_is_conserved() {
+    let text = r#"
+[simulation]
+dimension = 2
+dx = 0.02
+end_time = 1.0
+dt = 0.0002
+periodic = [true, true]
+domain = { min = [0.0, 0.0], max = [0.6, 0.6] }
+
+[[fluid]]
+name = "water"
+density = 1000.0
+sound_speed = 10.0
+
+[[fill]]
+box = { min = [0.0, 0.0], max = [0.6, 0.6] }
+velocity = [0.5, 0.1]
+
+[[body]]
+name = "c"
+circle = { center = [0.3, 0.3], radius = 0.08 }
+density = 800.0
+"#;
+    let mut sim = scene(text, &[]);
+    let momentum = |sim: &Simulation| -> [f64; 2] {
+        let f = sim.frame();
+        let mut p = [0.0; 2];
+        for i in (0..f.len()).filter(|&i| f.kind[i] == 0) {
+            p[0] += f.mass[i] * f.velocity[2 * i];
+            p[1] += f.mass[i] * f.velocity[2 * i + 1];
+        }
+        let b = body(sim);
+        [p[0] + b.mass * b.velocity[0], p[1] + b.mass * b.velocity[1]]
+    };
+    let p0 = momentum(&sim);
+    let scale = (p0[0].powi(2) + p0[1].powi(2)).sqrt();
+    for _ in 0..500 {
+        sim.step_toward(1.0).unwrap();
+    }
+    let p1 = momentum(&sim);
+    let v = body(&sim).velocity;
+    let rel = ((p1[0] - p0[0]).powi(2) + (p1[1] - p0[1]).powi(2)).sqrt() / scale;
+    println!("body velocity {v:?}; momentum change {rel:.3e} of |P|");
+    assert!(v[0] > 0.05, "the stream did not push the body");
+    assert!(rel < 1e-8, "momentum drift {rel:.3e}");
+}
+
+/// Added mass: released from rest deep in still water, a cylinder of density ratio 0.5 starts with
+/// a = g (ρf - ρc)/(ρf + ρc) = g/3 (2D added-mass coefficient 1) — within 5% (the issue).
+/// Measured as the slope of a least-squares line through v(t) over the first 0.04 s after release
+/// (drag is negligible there: v < 0.15 m/s).
+#[test]
+fn released_cylinder_starts_with_the_added_mass_acceleration() {
+    let text = tank(
+        0.8,
+        0.8,
+        0.01,
+        "circle = { center = [0.4, 0.35], radius = 0.06 }\ndensity = 500.0\nfixed_until = 0.3",
+        "damping = { until = 0.3, time_scale = 0.03 }",
+    );
+    let mut sim = scene(&text, &["fluid[0].sound_speed=30.0"]);
+    advance(&mut sim, 0.3);
+    let (mut ts, mut vs) = (Vec::new(), Vec::new());
+    for k in 1..=20 {
+        let t = 0.3 + 0.002 * k as f64;
+        advance(&mut sim, t);
+        ts.push(t);
+        vs.push(body(&sim).velocity[1]);
+    }
+    let n = ts.len() as f64;
+    let (mt, mv) = (ts.iter().sum::<f64>() / n, vs.iter().sum::<f64>() / n);
+    let a = ts.iter().zip(&vs).map(|(t, v)| (t - mt) * (v - mv)).sum::<f64>() / ts.iter().map(|t| (t - mt).powi(2)).sum::<f64>();
+    let expected = 9.81 / 3.0;
+    println!("initial acceleration {a:.4} m/s² vs g/3 = {expected:.4} ({:+.2}%)", 100.0 * (a / expected - 1.0));
+    assert!((a / expected - 1.0).abs() < 0.05, "a = {a:.4} m/s²");
+}
+
+/// Surface elevation at x: highest fluid particle within dx/2 of x, plus dx/2, minus the still depth.
+fn elevation(sim: &Simulation, x: f64, dx: f64, depth: f64) -> f64 {
+    let f = sim.frame();
+    fluid_positions(&f).iter().filter(|p| (p[0] - x).abs() < 0.5 * dx).map(|p| p[1]).fold(f64::MIN, f64::max) + 0.5 * dx - depth
+}
+
+/// A piston wave maker: the piston follows x = (S/2) sin(2πt/T) exactly, and the wave height at
+/// x = 1 m matches Biesel's transfer function H/S = 2(cosh 2kd - 1)/(sinh 2kd + 2kd) within 10%
+/// (the issue). H is the mean crest-to-trough height over the periods between t = 2 s (the
+/// start-up front has passed) and 5 s (before the reflection from the far wall returns).
+#[test]
+fn piston_follows_its_law_and_makes_the_biesel_wave_height() {
+    let (d, period, stroke, dx) = (0.25, 1.0, 0.04, 0.0125);
+    let mut sim = case("wave_maker_2d", &[]);
+    let x0 = body(&sim).position[0];
+    let (mut worst, mut eta) = (0.0f64, Vec::new());
+    let mut k = 0;
+    while sim.time() < 5.0 - 1e-9 {
+        k += 1;
+        let t = 0.02 * k as f64;
+        advance(&mut sim, t);
+        let b = body(&sim);
+        let law = x0 + 0.5 * stroke * (std::f64::consts::TAU * t / period).sin();
+        worst = worst.max((b.position[0] - law).abs());
+        if t >= 2.0 {
+            eta.push(elevation(&sim, 1.0, dx, d));
+        }
+    }
+    // Wave height: per period, max - min of the elevation; averaged over the 3 periods.
+    let per = (period / 0.02).round() as usize;
+    let heights: Vec<f64> = eta.chunks(per).filter(|c| c.len() == per).map(|c| c.iter().cloned().fold(f64::MIN, f64::max) - c.iter().cloned().fold(f64::MAX, f64::min)).collect();
+    let h = heights.iter().sum::<f64>() / heights.len() as f64;
+    // Linear dispersion ω² = g k tanh(kd) by Newton's method, then Biesel.
+    let omega = std::f64::consts::TAU / period;
+    let mut kw = omega * omega / 9.81;
+    for _ in 0..50 {
+        let f = 9.81 * kw * (kw * d).tanh() - omega * omega;
+        let df = 9.81 * ((kw * d).tanh() + kw * d / (kw * d).cosh().powi(2));
+        kw -= f / df;
+    }
+    let kd2 = 2.0 * kw * d;
+    let h_theory = stroke * 2.0 * (kd2.cosh() - 1.0) / (kd2.sinh() + kd2);
+    println!("piston error {worst:.2e} m; kd = {:.3}; H per period {heights:?}; mean {h:.4} m vs Biesel {h_theory:.4} m ({:+.1}%)", kw * d, 100.0 * (h / h_theory - 1.0));
+    assert!(worst < 1e-9, "the piston left its law by {worst:.3e} m");
+    assert!((h / h_theory - 1.0).abs() < 0.10, "H = {h:.4} m vs {h_theory:.4} m");
+}
+
+/// Bad body tables are rejected naming the key.
+#[test]
+fn bad_bodies_name_their_key() {
+    let base = tank(1.0, 0.5, 0.02, "BODY", "");
+    for (body, key) in [
+        ("circle = { center = [0.5, 0.4], radius = 0.1 }", "body[0]"),
+        ("circle = { center = [0.5, 0.4], radius = 0.1 }\ndensity = 500.0\nmotion = { type = \"ramp\", end = 1.0 }", "body[0].motion"),
+        ("circle = { center = [0.5, 0.4], radius = 0.1 }\nbox = { min = [0, 0], max = [1, 1] }\ndensity = 5.0", "body[0]"),
+        ("sphere = { center = [0.5, 0.4, 0.0], radius = 0.1 }\ndensity = 5.0", "body[0].sphere"),
+        ("circle = { center = [0.5, 0.4], radius = 0.01 }\ndensity = 500.0", "body[0].offset"),
+        ("box = { min = [0.4, 0.3], max = [0.6, 0.5] }\nmotion = { type = \"sinusoid\", period = 0.0 }", "body[0].motion.period"),
+        ("box = { min = [0.4, 0.3], max = [0.6, 0.5] }\nmotion = { type = \"table\", time = [0.0, 0.0] }", "body[0].motion.time"),
+    ] {
+        let text = base.replace("BODY", body);
+        match Simulation::from_toml_str(&text, "t.toml", &[]) {
+            Ok(_) => panic!("accepted: {body}"),
+            Err(e) => assert_eq!(e.key, key, "{body}: {e}"),
+        }
+    }
+}
