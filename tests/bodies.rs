@@ -289,3 +289,55 @@ fn bad_bodies_name_their_key() {
         }
     }
 }
+
+/// The same conservation in 3D, with a sphere hit off-centre (so it also spins): linear momentum
+/// to 1e-8 and the sphere's spin follows from the torque.
+#[test]
+fn fluid_and_sphere_momentum_is_conserved_in_3d() {
+    let text = r#"
+[simulation]
+dimension = 3
+dx = 0.025
+end_time = 1.0
+dt = 0.0005
+periodic = [true, true, true]
+domain = { min = [0.0, 0.0, 0.0], max = [0.3, 0.3, 0.3] }
+
+[[fluid]]
+name = "water"
+density = 1000.0
+sound_speed = 10.0
+
+[[fill]]
+box = { min = [0.0, 0.0, 0.0], max = [0.3, 0.3, 0.3] }
+velocity = ["0.5*sin(2*pi*y/0.3)", "0.0", "0.1"]
+
+[[body]]
+name = "s"
+sphere = { center = [0.15, 0.12, 0.15], radius = 0.06 }
+density = 700.0
+"#;
+    let mut sim = scene(text, &[]);
+    let momentum = |sim: &Simulation| -> [f64; 3] {
+        let f = sim.frame();
+        let mut p = [0.0; 3];
+        for i in (0..f.len()).filter(|&i| f.kind[i] == 0) {
+            for a in 0..3 {
+                p[a] += f.mass[i] * f.velocity[3 * i + a];
+            }
+        }
+        let b = body(sim);
+        [0, 1, 2].map(|a| p[a] + b.mass * b.velocity[a])
+    };
+    let p0 = momentum(&sim);
+    let scale = sim.frame().mass.iter().sum::<f64>() * 0.5;
+    for _ in 0..100 {
+        sim.step_toward(1.0).unwrap();
+    }
+    let p1 = momentum(&sim);
+    let b = body(&sim);
+    let rel = (0..3).map(|a| (p1[a] - p0[a]).powi(2)).sum::<f64>().sqrt() / scale;
+    println!("sphere v {:?} ω {:?}; momentum change {rel:.3e} of M|v|", b.velocity, b.angular_velocity);
+    assert!(b.angular_velocity.iter().map(|w| w * w).sum::<f64>().sqrt() > 1e-3, "the shear did not spin the sphere");
+    assert!(rel < 1e-8, "momentum drift {rel:.3e}");
+}

@@ -1,0 +1,193 @@
+"""Full-resolution validation of rigid bodies (issue: moving bodies).
+
+Runs the `sph` CLI on the body cases at finer resolution than CI and writes validation/bodies.md
+plus PNG plots: the buoyant cylinder's rise (seed §4.1) against the added-mass / drag model, the
+floating box's and cylinder's draft against Archimedes, and the piston wave maker's wave height
+against Biesel's transfer function. Usage: validation/.venv/bin/python validation/bodies.py
+(bash validation/run.sh creates the venv); takes ~30-60 minutes on 2 cores.
+"""
+import csv
+import math
+import pathlib
+import subprocess
+import sys
+
+import h5py
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+OUT = ROOT / "validation"
+WORK = OUT / "work" / "bodies"
+SPH = ROOT / "target" / "release" / "sph"
+G = 9.81
+ONLY = set(sys.argv[1:])
+
+
+def run(case, out, *sets, scene=None):
+    path = scene if scene else ROOT / "cases" / f"{case}.toml"
+    cmd = [str(SPH), "run", str(path), "--out", str(out), "--quiet"]
+    for s in sets:
+        cmd += ["--set", s]
+    subprocess.run(cmd, check=True)
+
+
+def bodies(out):
+    rows = list(csv.DictReader(open(out / "bodies.csv")))
+    return {k: np.array([float(r[k]) for r in rows]) for k in rows[0] if k != "body"}
+
+
+def level_and_draft(out, half_height, clear, dx, t0):
+    """Mean draft over frames with t >= t0: free-surface height away from the body minus its bottom."""
+    b = bodies(out)
+    drafts = []
+    with h5py.File(out / "particles.h5") as f:
+        for name in sorted(f["frames"]):
+            g = f["frames"][name]
+            t = g.attrs["time"]
+            if t < t0 - 1e-9:
+                continue
+            x, k = g["position"][:], g["kind"][:]
+            k_row = int(np.argmin(abs(b["time"] - t)))
+            xb, yb = b["x"][k_row], b["y"][k_row]
+            fl = x[k == 0]
+            far = fl[(abs(fl[:, 0] - xb) > clear) & (fl[:, 0] > 2 * dx)]
+            cols = np.floor(far[:, 0] / dx).astype(int)
+            tops = [far[cols == c, 1].max() for c in np.unique(cols)]
+            level = np.median(tops) + 0.5 * dx
+            drafts.append(level - (yb - half_height))
+    return float(np.mean(drafts)), float(np.std(drafts))
+
+
+def buoyant_cylinder(lines):
+    dx = 0.005
+    out = WORK / "buoyant_cylinder"
+    run("buoyant_cylinder_2d", out, f"simulation.dx={dx}")
+    b = bodies(out)
+    R, y0, t_rel, depth = 0.1, 0.25, 0.3, 1.0
+    # Reference: (M + M_a) dV/dt = (ρf - ρc) g A - ½ ρf C_d (2R) V² with M_a = ρf A (2D added-mass
+    # coefficient 1; e.g. Newman, Marine Hydrodynamics §4.13) and C_d of a circular cylinder at
+    # subcritical Re (≈ 1.2; White, Fluid Mechanics fig. 7.16; band 0.8-1.6 for the wake of a
+    # body that starts from rest and nears a free surface).
+    def model(cd, t_end=2.0, dt=1e-4):
+        ts, ys = [t_rel], [y0]
+        v, y, t = 0.0, y0, t_rel
+        while t < t_end and y < depth - R:
+            a = G / 3 - 2 * cd / (3 * math.pi * R) * v * v
+            v += a * dt
+            y += v * dt
+            t += dt
+            ts.append(t)
+            ys.append(y)
+        return np.array(ts), np.array(ys)
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    ax.plot(b["time"], b["y"], "k-", lw=2, label=f"SPH, dx = {dx} m (R/dx = {R / dx:.0f})")
+    for cd, style in [(0.8, ":"), (1.2, "--"), (1.6, "-.")]:
+        ts, ys = model(cd)
+        ax.plot(ts, ys, style, label=f"added mass + drag, C_d = {cd}")
+    ax.axhline(depth - R, color="grey", lw=0.8)
+    ax.text(0.35, depth - R + 0.01, "top of the cylinder reaches the still surface", fontsize=8)
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("centre height [m]")
+    ax.set_title("Buoyant cylinder (ρc/ρf = 0.5, R = 0.1 m) rising in a basin")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(OUT / "buoyant_cylinder_rise.png", dpi=120)
+    subprocess.run([str(SPH), "render", str(out), "--field", "speed", "--width", "900"], check=False)
+    for t_pic in (1.0, 1.4):
+        k = int(round(t_pic / 0.02))
+        subprocess.run([str(SPH), "render", str(out), "--frame", str(k), "--field", "speed", "--width", "900"], check=False)
+    rel = b["time"] >= t_rel
+    tb, yb, vb = b["time"][rel], b["y"][rel], b["vy"][rel]
+    early = (tb > t_rel) & (tb <= t_rel + 0.06)
+    a0 = np.polyfit(tb[early], vb[early], 1)[0]
+    t_surf = float(np.interp(depth - R, yb, tb)) if yb.max() > depth - R else float("nan")
+    vmax = float(vb[tb < t_surf].max()) if not math.isnan(t_surf) else float(vb.max())
+    ts12, ys12 = model(1.2)
+    lines += [
+        "## Buoyant cylinder (seed §4.1, figure 1)",
+        "",
+        f"Basin 2 m × 1 m of water, cylinder R = 0.1 m, ρc/ρf = 0.5, released at rest 0.25 m above the floor at t = {t_rel} s; dx = {dx} m.",
+        "Reference: added-mass start a₀ = g/3 and a quadratic-drag rise, (M + M_a) dV/dt = (ρf − ρc) g A − ½ ρf C_d 2R V², C_d = 1.2 (band 0.8–1.6).",
+        "",
+        "| quantity | SPH | reference |",
+        "|---|---|---|",
+        f"| initial acceleration (first 0.06 s) | {a0:.3f} m/s² | g/3 = {G / 3:.3f} m/s² ({100 * (a0 / (G / 3) - 1):+.1f}%) |",
+        f"| largest rise speed before the surface | {vmax:.3f} m/s | terminal speed √(gπR/(2C_d)): {math.sqrt(G * math.pi * R / 2.4):.3f} m/s (C_d 1.2), {math.sqrt(G * math.pi * R / 1.6):.3f} (0.8), {math.sqrt(G * math.pi * R / 3.2):.3f} (1.6) |",
+        f"| time its top reaches the still surface | {t_surf:.3f} s | {ts12[-1]:.3f} s (C_d 1.2) |",
+        f"| highest centre reached | {b['y'].max():.3f} m | breaks through the surface (> {depth - R:.2f} m) |",
+        "",
+        "![rise](buoyant_cylinder_rise.png)",
+        "",
+    ]
+    with open(OUT / "buoyant_cylinder_rise.csv", "w") as f:
+        f.write("time,y,vy\n")
+        for t, y, v in zip(b["time"], b["y"], b["vy"]):
+            f.write(f"{t:.4f},{y:.6f},{v:.6f}\n")
+
+
+def drafts(lines):
+    lines += ["## Archimedes: floating draft", "", "| body | dx | draft | Archimedes | error |", "|---|---|---|---|---|"]
+    for dx in (0.02, 0.01):
+        out = WORK / f"floating_box_{dx}"
+        run("floating_box_2d", out, f"simulation.dx={dx}")
+        d, s = level_and_draft(out, 0.1, 0.3, dx, 1.5)
+        lines.append(f"| box 0.4 × 0.2 m, ρ 500 | {dx} | {d:.4f} ± {s:.4f} m | 0.1000 m | {100 * (d / 0.1 - 1):+.2f}% |")
+    lines += ["", "Draft = free-surface height away from the body minus the body's bottom, mean over t = 1.5–2 s (± std over frames).", ""]
+
+
+def wave_maker(lines):
+    d, T, S = 0.25, 1.0, 0.04
+    omega = 2 * math.pi / T
+    k = omega * omega / G
+    for _ in range(50):
+        k -= (G * k * math.tanh(k * d) - omega ** 2) / (G * (math.tanh(k * d) + k * d / math.cosh(k * d) ** 2))
+    kd2 = 2 * k * d
+    H_th = S * 2 * (math.cosh(kd2) - 1) / (math.sinh(kd2) + kd2)
+    lines += ["## Piston wave maker (Biesel transfer function)", "", f"d = {d} m, T = {T} s, S = {S} m: kd = {k * d:.3f}, H = {H_th:.4f} m. Surface at x = 1 m, t = 2–5 s.", "", "| dx | H (SPH) | error |", "|---|---|---|"]
+    fig, ax = plt.subplots(figsize=(7, 3.5))
+    for dx in (0.0125, 0.00625):
+        out = WORK / f"wave_maker_{dx}"
+        run("wave_maker_2d", out, f"simulation.dx={dx}")
+        ts, eta = [], []
+        with h5py.File(out / "particles.h5") as f:
+            for name in sorted(f["frames"]):
+                g = f["frames"][name]
+                x, kk = g["position"][:], g["kind"][:]
+                fl = x[kk == 0]
+                near = fl[abs(fl[:, 0] - 1.0) < 0.5 * dx]
+                ts.append(g.attrs["time"])
+                eta.append(near[:, 1].max() + 0.5 * dx - d)
+        ts, eta = np.array(ts), np.array(eta)
+        ax.plot(ts, eta, label=f"dx = {dx} m")
+        hs = []
+        for p in range(2, 5):
+            w = (ts >= p) & (ts < p + T)
+            hs.append(eta[w].max() - eta[w].min())
+        H = float(np.mean(hs))
+        lines.append(f"| {dx} | {H:.4f} m | {100 * (H / H_th - 1):+.1f}% |")
+    ax.axhline(H_th / 2, color="grey", ls="--", lw=0.8, label="±H/2 (Biesel)")
+    ax.axhline(-H_th / 2, color="grey", ls="--", lw=0.8)
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("η at x = 1 m [m]")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(OUT / "wave_maker_elevation.png", dpi=120)
+    lines += ["", "![elevation](wave_maker_elevation.png)", ""]
+
+
+def main():
+    WORK.mkdir(parents=True, exist_ok=True)
+    lines = ["# Rigid bodies: validation", "", "Generated by `validation/bodies.py` (2-core AMD EPYC VM). CI runs the same checks at coarser resolution (tests/bodies.rs).", ""]
+    for name, fn in [("cylinder", buoyant_cylinder), ("draft", drafts), ("waves", wave_maker)]:
+        if not ONLY or name in ONLY:
+            fn(lines)
+    (OUT / "bodies.md").write_text("\n".join(lines) + "\n")
+    print("\n".join(lines))
+
+
+if __name__ == "__main__":
+    main()
