@@ -63,7 +63,7 @@ def level_and_draft(out, half_height, clear, dx, t0):
 
 
 def buoyant_cylinder(lines):
-    dx = 0.005
+    dx = 0.01
     out = WORK / "buoyant_cylinder"
     run("buoyant_cylinder_2d", out, f"simulation.dx={dx}")
     b = bodies(out)

@@ -277,6 +277,26 @@ mod tests {
     }
 
     #[test]
+    fn torque_free_asymmetric_top_keeps_l_and_energy() {
+        // 3D free rotation (Euler's equations): L is constant in the world frame and the kinetic
+        // energy ½ Ω·L is conserved to second order in the step.
+        let d = Dynamics::Free { mass: 1.0, inertia: [1.0, 2.0, 3.0], fixed_until: 0.0 };
+        let mut b = Body::new("top".into(), d, 0, vec![0], &[[0.0; 3]], DVec3::ZERO, false);
+        b.set_velocity(DVec3::ZERO, DVec3::new(0.3, 1.0, 0.2));
+        let (l0, e0) = (b.angular_momentum, 0.5 * b.omega.dot(b.angular_momentum));
+        let dt = 1e-3;
+        for _ in 0..5000 {
+            b.drift(0.5 * dt, 0.0);
+            b.kick(dt, DVec3::ZERO, 1.0, 0.0);
+            b.drift(0.5 * dt, 0.0);
+        }
+        let e1 = 0.5 * b.omega.dot(b.angular_momentum);
+        assert!((b.angular_momentum - l0).length() < 1e-14);
+        assert!(((e1 - e0) / e0).abs() < 1e-4, "energy {e0} -> {e1}");
+        assert!(b.orientation.angle_between(DQuat::IDENTITY) > 0.5, "it turned");
+    }
+
+    #[test]
     fn prescribed_rotation_about_a_pivot() {
         let m = Motion::Ramp { velocity: [0.0; 3], angular_velocity: std::f64::consts::FRAC_PI_2, start: 0.0, end: 1.0 };
         let d = Dynamics::Prescribed { motion: m, pivot: DVec3::ZERO, axis: DVec3::Z };
