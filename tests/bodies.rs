@@ -244,6 +244,28 @@ fn released_cylinder_starts_with_the_added_mass_acceleration() {
     assert!((a / expected - 1.0).abs() < 0.05, "a = {a:.4} m/s²");
 }
 
+/// The seed's figure 1: the buoyant cylinder rises from near the floor, reaches the free surface and
+/// breaks through it (its centre rises above the still water level, 1.0 m), and never leaves the basin.
+/// The rise against time at finer resolution, with the added-mass/drag reference, is in
+/// validation/bodies.md.
+#[test]
+fn buoyant_cylinder_rises_through_the_free_surface() {
+    let mut sim = case("buoyant_cylinder_2d", &["simulation.dx=0.02"]);
+    let (mut highest, mut t_surface) = (f64::MIN, f64::NAN);
+    for k in 1..=80 {
+        let t = 0.025 * k as f64;
+        advance(&mut sim, t);
+        let y = body(&sim).position[1];
+        if y + 0.1 >= 1.0 && t_surface.is_nan() {
+            t_surface = t;
+        }
+        highest = highest.max(y);
+    }
+    println!("top reaches the still surface at t = {t_surface} s; highest centre {highest:.3} m");
+    assert!(t_surface < 1.6, "the cylinder did not reach the surface by 1.6 s");
+    assert!(highest > 1.0, "its centre stayed below the still surface (highest {highest:.3} m)");
+}
+
 /// Surface elevation at x: highest fluid particle within dx/2 of x, plus dx/2, minus the still depth.
 fn elevation(sim: &Simulation, x: f64, dx: f64, depth: f64) -> f64 {
     let f = sim.frame();

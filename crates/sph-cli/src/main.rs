@@ -90,12 +90,22 @@ fn check(scene: &Path, set: &[String]) -> ExitCode {
     println!("scene: {}", scene.display());
     println!("dimension: {}", sim.dimension());
     println!(
-        "particles: {} ({} fluid, {} boundary force, {} wall)",
+        "particles: {} ({} fluid, {} boundary force, {} wall, {} body)",
         sim.n_particles(),
         sim.count(Kind::Fluid),
         sim.count(Kind::Boundary),
-        sim.count(Kind::Wall)
+        sim.count(Kind::Wall),
+        sim.count(Kind::Body)
     );
+    for b in sim.bodies() {
+        println!(
+            "body {}: {}, mass {:.6e} kg, centre of mass {:?} m",
+            b.name,
+            b.motion,
+            b.mass,
+            &b.position[..sim.dimension()]
+        );
+    }
     sph_core::with_world!(&sim.world, |w| {
         let p = &w.physics;
         println!("h: {:.6e} m (dx {:.6e} m, h/dx {})", p.h, sim.scene.simulation.dx, sim.scene.simulation.h_over_dx);

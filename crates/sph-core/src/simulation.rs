@@ -51,7 +51,7 @@ pub struct Frame {
     pub mass: Vec<f64>,
     /// Ids (0..N).
     pub id: Vec<u64>,
-    /// Kinds (0 fluid, 1 boundary force particle, 2 wall particle).
+    /// Kinds (0 fluid, 1 boundary force particle, 2 wall particle, 3 body particle).
     pub kind: Vec<u8>,
     /// Fluid index (fluid and wall particles) or boundary group (boundary particles).
     pub material: Vec<u16>,
@@ -121,6 +121,8 @@ pub struct RunSummary {
     pub n_boundary: usize,
     /// Wall particles.
     pub n_wall: usize,
+    /// Body particles (boundary force particles on rigid bodies).
+    pub n_body: usize,
     /// Steps taken in this run.
     pub steps: u64,
     /// Simulated time reached [s].
@@ -391,6 +393,7 @@ impl Simulation {
             n_fluid: self.count(Kind::Fluid),
             n_boundary: self.count(Kind::Boundary),
             n_wall: self.count(Kind::Wall),
+            n_body: self.count(Kind::Body),
             steps: self.steps() - steps0,
             time: self.time(),
             wall_seconds: wall,

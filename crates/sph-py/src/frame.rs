@@ -56,7 +56,7 @@ pub struct PyFrame {
     /// Stable particle ids, uint64 array of shape (N,) (0..N in id order).
     #[pyo3(get)]
     pub ids: Py<PyArray1<u64>>,
-    /// Particle kinds, uint8 array of shape (N,): 0 fluid, 1 boundary force particle, 2 wall particle.
+    /// Particle kinds, uint8 array of shape (N,): 0 fluid, 1 boundary force particle, 2 wall particle, 3 body particle.
     #[pyo3(get)]
     pub kinds: Py<PyArray1<u8>>,
     /// uint16 array of shape (N,): fluid index (fluid and wall particles) or boundary group.

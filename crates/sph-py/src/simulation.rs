@@ -510,7 +510,7 @@ impl PySimulation {
     }
 
     /// Particle kinds: read-only uint8 array (N,): 0 fluid (`sph_rs.FLUID`), 1 boundary force
-    /// particle (`sph_rs.BOUNDARY`), 2 wall particle (`sph_rs.WALL`).
+    /// particle (`sph_rs.BOUNDARY`), 2 wall particle (`sph_rs.WALL`), 3 body particle (`sph_rs.BODY`).
     #[getter]
     fn kinds(&mut self, py: Python<'_>) -> PyResult<Py<PyArray1<u8>>> {
         Ok(self.snapshot(py)?.get().kinds.clone_ref(py))
