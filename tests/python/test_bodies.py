@@ -10,7 +10,7 @@ import pytest
 import sph_rs
 from conftest import TANK
 
-FLOATER = TANK.replace("max = [0.2, 0.2] }\n\n[[boundary]]", "max = [0.2, 0.2] }\n\n[[boundary]]", 1) + """
+FLOATER = TANK + """
 [[body]]
 name = "log"
 box = { min = [0.06, 0.16], max = [0.14, 0.24] }
@@ -43,8 +43,14 @@ def test_bodies_csv_and_frames(tmp_path):
     assert [r["body"] for r in rows] == ["log"] * 3
     assert float(rows[-1]["time"]) == pytest.approx(0.05)
     assert float(rows[-1]["y"]) == pytest.approx(sim.bodies[0]["position"][1], abs=1e-8)
+
+
+def test_bodies_in_hdf5_frames(tmp_path):
     h5py = pytest.importorskip("h5py")
-    with h5py.File(tmp_path / "particles.h5") as f:
+    sim = sph_rs.Simulation.from_toml_str(FLOATER, overrides={"simulation.end_time": 0.05, "simulation.output_interval": 0.025})
+    sim.run(out=tmp_path, progress=False)
+    del sim  # the simulation keeps its output open for later runs
+    with h5py.File(tmp_path / "particles.h5", "r", locking=False) as f:
         g = f["frames"][sorted(f["frames"])[-1]]
         assert g["body_position"].shape == (1, 3) and g["body_orientation"].shape == (1, 4)
         assert g.attrs["body_names"] == "log"
