@@ -164,6 +164,10 @@ fn run(scene: &Path, out: Option<PathBuf>, set: &[String], threads: Option<usize
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
+    // Accuracy warnings (also in run.json): printed even with --quiet.
+    for w in sim.warnings() {
+        eprintln!("WARNING: {w}");
+    }
     match result {
         Ok(s) => {
             if !quiet {

@@ -31,5 +31,5 @@ pub use dim::{Dim, D2, D3};
 pub use error::{Error, SceneError, StepError};
 pub use io::Output;
 pub use particles::Kind;
-pub use simulation::{Frame, Progress, RunSummary, Simulation};
+pub use simulation::{Frame, PeakDensityError, Progress, RunSummary, Simulation, DENSITY_WARNING};
 pub use world::World;

@@ -112,6 +112,28 @@ pub struct RunSummary {
     pub peak_rss_bytes: u64,
     /// sph-core version.
     pub version: String,
+    /// Largest max |ρ/ρ₀ − 1| over the fluid seen since the simulation was built (every step).
+    pub max_density_error: f64,
+    /// Warnings about the run's accuracy (e.g. density error above [`DENSITY_WARNING`]); the CLI
+    /// prints them to stderr, Python raises them as `RuntimeWarning`s.
+    pub warnings: Vec<String>,
+}
+
+/// Weak compressibility: a density error above this fraction (1%, the seed's design target for
+/// c₀ = 10 × the flow speed) is reported as a warning in the run summary.
+pub const DENSITY_WARNING: f64 = 0.01;
+
+/// The largest density error seen so far, and where.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PeakDensityError {
+    /// max |ρ/ρ₀ − 1| over the fluid.
+    pub value: f64,
+    /// Simulated time at which it was seen [s].
+    pub time: f64,
+    /// Step at which it was seen.
+    pub step: u64,
+    /// First time it exceeded [`DENSITY_WARNING`] [s], if it did.
+    pub first_above_warning: Option<(f64, u64)>,
 }
 
 /// A built scene, ready to step.
@@ -128,12 +150,52 @@ pub struct Simulation {
     /// Probes.
     pub probes: Vec<Probe>,
     next_output: f64,
+    peak_density: PeakDensityError,
 }
 
 impl Simulation {
     /// Wrap a built world.
     pub fn new(world: AnyWorld, scene: Scene, scene_text: String, output_interval: f64, probes: Vec<Probe>) -> Self {
-        Self { world, scene, scene_text, output_interval, probes, next_output: 0.0 }
+        let mut s = Self { world, scene, scene_text, output_interval, probes, next_output: 0.0, peak_density: Default::default() };
+        s.track_density_error();
+        s
+    }
+
+    /// Fold the current max density error (measured by the guard) into the peak.
+    fn track_density_error(&mut self) {
+        let (err, time, step) = with_world!(&self.world, |w| (w.extremes.density_error, w.time, w.steps));
+        let p = &mut self.peak_density;
+        if err > p.value {
+            *p = PeakDensityError { value: err, time, step, ..*p };
+        }
+        if err > DENSITY_WARNING && p.first_above_warning.is_none() {
+            p.first_above_warning = Some((time, step));
+        }
+    }
+
+    /// The largest density error seen since the simulation was built.
+    pub fn peak_density_error(&self) -> PeakDensityError {
+        self.peak_density
+    }
+
+    /// Accuracy warnings so far (empty when none): a density error above [`DENSITY_WARNING`]
+    /// means the flow is not weakly compressible at this sound speed.
+    pub fn warnings(&self) -> Vec<String> {
+        let p = self.peak_density;
+        let mut w = Vec::new();
+        if let Some((t0, s0)) = p.first_above_warning {
+            let c0 = with_world!(&self.world, |w| w.physics.c0_max());
+            w.push(format!(
+                "density error {:.2}% exceeds {}% (first at step {s0}, t = {t0:.4e} s; peak at step {}, t = {:.4e} s): \
+                 the flow is not weakly compressible at c0 = {c0:.4} m/s; raise fluid.sound_speed \
+                 (or reference_speed) to ≥ 10 × the largest flow speed",
+                100.0 * p.value,
+                100.0 * DENSITY_WARNING,
+                p.step,
+                p.time
+            ));
+        }
+        w
     }
 
     /// Build from TOML text.
@@ -186,7 +248,9 @@ impl Simulation {
 
     /// Take one step, landing exactly on `t_stop` if it is within reach.
     pub fn step_toward(&mut self, t_stop: f64) -> Result<f64, StepError> {
-        with_world!(&mut self.world, |w| w.step(t_stop))
+        let r = with_world!(&mut self.world, |w| w.step(t_stop));
+        self.track_density_error();
+        r
     }
 
     /// Diagnostics of the current state.
@@ -351,6 +415,8 @@ impl Simulation {
             frames: out.as_ref().map(|o| o.frames()).unwrap_or(0),
             peak_rss_bytes: peak_rss_bytes(),
             version: env!("CARGO_PKG_VERSION").to_string(),
+            max_density_error: self.peak_density.value,
+            warnings: self.warnings(),
         };
         if let Some(o) = out.as_deref_mut() {
             o.finish(&summary)?;

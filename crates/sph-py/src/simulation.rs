@@ -365,6 +365,11 @@ impl PySimulation {
                 r.map_err(|e| core_error(py, &e))?;
             }
         }
+        // Accuracy warnings (also in the summary's "warnings"): one RuntimeWarning each.
+        for w in &summary.warnings {
+            py.import("warnings")?
+                .call_method1("warn", (w.as_str(), py.get_type::<pyo3::exceptions::PyRuntimeWarning>()))?;
+        }
         outcome?;
         Self::summary_dict(py, &summary)
     }
