@@ -1,0 +1,32 @@
+"""Side-by-side table of the peer runs: throughput and front error against Martin & Moyce (1952),
+both n^2 = 2 series in validation/reference/dam_break_front.csv, T = t sqrt(2 g / a), a = 1 m.
+
+    python compare.py REFERENCE_CSV RUN_DIR..."""
+import csv
+import json
+import math
+import os
+import sys
+
+ref = [r for r in csv.DictReader(l for l in open(sys.argv[1]) if not l.startswith("#")) if r["source"].startswith("martin_moyce")]
+rows = []
+for d in sys.argv[2:]:
+    r = json.load(open(os.path.join(d, "fronts.json")))
+    T = [t * math.sqrt(2 * 9.81 / 1.0) for t in r["times"]]
+    Z = r["fronts"]
+    errs = []
+    for p in ref:
+        tt, zz = float(p["T"]), float(p["Z_over_a"])
+        if T[0] <= tt <= T[-1]:
+            k = next(i for i in range(1, len(T)) if T[i] >= tt)
+            z = Z[k - 1] + (Z[k] - Z[k - 1]) * (tt - T[k - 1]) / (T[k] - T[k - 1])
+            errs.append((z - zz) / zz)
+    sim = r["times"][-1]
+    rows.append((r, r["particles"] * r["steps"] / r["solver_seconds"], r["fluid"] * r["steps"] / r["solver_seconds"], sim / r["solver_seconds"], errs))
+base = rows[0]
+print("| code | particles (fluid) | steps | solver s | particle-steps/s (all / fluid) | sim-s per wall-s | time-to-solution vs sph | front error vs Martin & Moyce: mean abs, range (N points) |")
+print("|---|---|---|---|---|---|---|---|")
+for r, ps, pf, rate, e in rows:
+    em = sum(abs(x) for x in e) / len(e) if e else float("nan")
+    rng = f"{100*min(e):+.1f}…{100*max(e):+.1f}%" if e else "—"
+    print(f"| {r['code']} | {r['particles']:,} ({r['fluid']:,}) | {r['steps']:,} | {r['solver_seconds']:.1f} | {ps/1e6:.2f} M / {pf/1e6:.2f} M | {rate:.4f} | {rate/base[3]:.2f}× | {100*em:.1f}%, {rng} ({len(e)}) |")

@@ -1,0 +1,47 @@
+"""PySPH's own 2D dam break (pysph.examples.dam_break_2d: WCSPH, PEC integrator, Wendland quintic,
+h/dx 1.3, c0 = 10 sqrt(2 g 2 m), the 1 m x 2 m column in the 4 m x 4 m tank of
+bench/peer_dam_break_2d.toml) at a given dx, with frames at fixed times.
+
+    python pysph_dam_break.py DX END_TIME FRAME_INTERVAL OUT_DIR
+
+Writes OUT_DIR/fronts.json: {"code", "particles", "fluid", "steps", "solver_seconds", "times", "fronts"}."""
+import glob
+import json
+import os
+import sys
+
+import numpy as np
+from pysph.examples.dam_break_2d import DamBreak2D
+from pysph.solver.utils import load
+
+dx, end, every, out = float(sys.argv[1]), float(sys.argv[2]), float(sys.argv[3]), sys.argv[4]
+times = [round(every * k, 10) for k in range(1, int(round(end / every)) + 1)]
+
+
+class Run(DamBreak2D):
+    def configure_scheme(self):
+        super().configure_scheme()
+        self.scheme.configure_solver(tf=end, output_at_times=times, pfreq=10**9)
+
+
+app = Run(fname="db")
+app.run(["--openmp", "--dx", str(dx), "-d", out, "--tf", str(end)])
+files = sorted(glob.glob(os.path.join(out, "db_*.npz")), key=lambda f: int(f.rsplit("_", 1)[1].split(".")[0]))
+ts, zs = [], []
+for f in files:
+    d = load(f)
+    fl = d["arrays"]["fluid"]
+    x, y = fl.get("x"), fl.get("y")
+    # the tank's inner wall is at x = 0 and the floor at y = 0 (get_2d_tank base_center [2, 0])
+    near = y < 2.0 * dx
+    ts.append(float(d["solver_data"]["t"]))
+    zs.append(float(x[near].max()))
+    n_fluid = len(x)
+    n_all = sum(len(a.get("x")) for a in d["arrays"].values())
+info = json.load(open(os.path.join(out, "db.info")))
+steps = int(files[-1].rsplit("_", 1)[1].split(".")[0])
+json.dump(
+    {"code": "PySPH 1.0b2 WCSPH (PEC, Wendland quintic, its own dam_break_2d)", "particles": n_all, "fluid": n_fluid,
+     "steps": steps, "solver_seconds": info["cpu_time"], "times": ts, "fronts": zs},
+    open(os.path.join(out, "fronts.json"), "w"),
+)
