@@ -5,14 +5,17 @@ bench/peer_dam_break_2d.toml) at a given dx, with frames at fixed times.
     python pysph_dam_break.py DX END_TIME FRAME_INTERVAL OUT_DIR
 
 Writes OUT_DIR/fronts.json: {"code", "particles", "fluid", "steps", "solver_seconds", "times", "fronts"}."""
-import glob
 import json
 import os
 import sys
 
-import numpy as np
+import pysph.solver.output
 from pysph.examples.dam_break_2d import DamBreak2D
-from pysph.solver.utils import load
+from pysph.solver.utils import get_files, load
+
+# Write .npz frames even where h5py is importable: with h5py 3.x in this environment PySPH's HDF5
+# output segfaulted mid-run (after 390 steps, in its solver loop); the .npz path ran through.
+pysph.solver.output.has_h5py = lambda: False
 
 dx, end, every, out = float(sys.argv[1]), float(sys.argv[2]), float(sys.argv[3]), sys.argv[4]
 times = [round(every * k, 10) for k in range(1, int(round(end / every)) + 1)]
@@ -26,7 +29,7 @@ class Run(DamBreak2D):
 
 app = Run(fname="db")
 app.run(["--openmp", "--dx", str(dx), "-d", out, "--tf", str(end)])
-files = sorted(glob.glob(os.path.join(out, "db_*.npz")), key=lambda f: int(f.rsplit("_", 1)[1].split(".")[0]))
+files = get_files(out, "db")
 ts, zs = [], []
 for f in files:
     d = load(f)

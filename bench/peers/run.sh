@@ -32,7 +32,7 @@ fi
 # SPlisHSPlasH: the wheel's bundled libGLdispatch crashes (SIGSEGV in __glDispatchInit, called from
 # the system libGLX at import); preloading the system libGLdispatch avoids it.
 gl=$(ls /lib/x86_64-linux-gnu/libGLdispatch.so.0 /usr/lib64/libGLdispatch.so.0 2>/dev/null | head -1)
-for m in dfsph wcsph; do
+for m in ${SPLISH_METHODS:-dfsph wcsph}; do
   if LD_PRELOAD=$gl OMP_NUM_THREADS=$THREADS "$py" bench/peers/splishsplash_dam_break.py $DX $END $EVERY "$work/splish_$m" $m > "$work/splish_$m.log" 2>&1; then
     dirs+=("$work/splish_$m")
   else
