@@ -511,3 +511,40 @@ fn hydrostatic_20k_steps_stays_at_rest() {
 fn hydrostatic_100k_steps_stays_at_rest() {
     hydrostatic_steps(&[], 100_000, "hydrostatic-100k");
 }
+
+#[test]
+#[ignore = "long: validation/stability/run.sh"]
+fn disorder_with_shifting_or_longer_relaxation() {
+    // The ±0.45 dx start with particle shifting (A = 2) or with the relaxation held 3 s instead
+    // of 1 s: does either recover the hydrostatic pressure?
+    println!("| disorder ±0.45 dx, t = 4 s | outcome | p(0)/ρgH | |v|/√(gH) 99% | max | mean ρ/ρ₀ | surface y |");
+    println!("|---|---|---|---|---|---|---|");
+    for (label, extra) in [
+        ("as is", vec![]),
+        ("shifting A = 2", vec!["simulation.shifting={ coefficient = 2.0 }"]),
+        ("damping until 3 s", vec!["simulation.damping={ until = 3.0 }"]),
+    ] {
+        let mut o = vec!["simulation.end_time=4.0"];
+        o.extend(extra.iter().copied());
+        let mut sim = small_tank(&o);
+        let f = sim.frame();
+        let mut rng = Lcg(42);
+        let mut x = f.position.clone();
+        for i in (0..f.len()).filter(|&i| f.kind[i] == 0) {
+            x[2 * i] = (x[2 * i] + 0.45 * 0.05 * rng.next()).clamp(0.001, 0.999);
+            x[2 * i + 1] += 0.45 * 0.05 * rng.next();
+        }
+        sim.set_fluid_state(Some(&x), None).unwrap();
+        match drive(&mut sim, 4.0, label) {
+            Outcome::Completed => {
+                let f = sim.frame();
+                let (p99, max, p0) = at_rest(&f);
+                let fl: Vec<usize> = (0..f.len()).filter(|&i| f.kind[i] == 0).collect();
+                let mean_rho = fl.iter().map(|&i| f.density[i]).sum::<f64>() / fl.len() as f64 / 1000.0;
+                let top = fl.iter().map(|&i| f.position[2 * i + 1]).fold(0.0, f64::max);
+                println!("| {label} | completed | {p0:.4} | {:.2}% | {:.2}% | {mean_rho:.4} | {top:.3} |", 100.0 * p99, 100.0 * max);
+            }
+            Outcome::Stopped(m) => println!("| {label} | stopped: {m} | | | | | |"),
+        }
+    }
+}
