@@ -11,7 +11,7 @@ out, dx = sys.argv[1], float(sys.argv[2])
 run = json.load(open(os.path.join(out, "run.json")))
 ts, zs = [], []
 with h5py.File(os.path.join(out, "particles.h5"), "r") as f:
-    for name in sorted(f["frames"])[1:]:
+    for name in sorted(f["frames"]):
         g = f["frames"][name]
         x, kind = g["position"][:], g["kind"][:]
         fl = x[kind == 0]

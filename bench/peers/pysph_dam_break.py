@@ -7,6 +7,7 @@ bench/peer_dam_break_2d.toml) at a given dx, with frames at fixed times.
 Writes OUT_DIR/fronts.json: {"code", "particles", "fluid", "steps", "solver_seconds", "times", "fronts"}."""
 import json
 import os
+import shutil
 import sys
 
 import pysph.solver.output
@@ -18,17 +19,27 @@ from pysph.solver.utils import get_files, load
 pysph.solver.output.has_h5py = lambda: False
 
 dx, end, every, out = float(sys.argv[1]), float(sys.argv[2]), float(sys.argv[3]), sys.argv[4]
+shutil.rmtree(out, ignore_errors=True)  # no frames of an earlier run
 times = [round(every * k, 10) for k in range(1, int(round(end / every)) + 1)]
 
 
 class Run(DamBreak2D):
     def configure_scheme(self):
+        # The example's own solver settings (Wendland quintic, PEC, adaptive dt, n_damp = 50), plus
+        # frames at our times only. (A second configure_solver() call would rebuild the solver
+        # with defaults - cubic spline, fixed dt - which went unstable and segfaulted at t = 0.13.)
+        orig = self.scheme.configure_solver
+
+        def with_frames(**kw):
+            kw.update(tf=end, output_at_times=times, pfreq=10**9)
+            return orig(**kw)
+
+        self.scheme.configure_solver = with_frames
         super().configure_scheme()
-        self.scheme.configure_solver(tf=end, output_at_times=times, pfreq=10**9)
 
 
 app = Run(fname="db")
-app.run(["--openmp", "--dx", str(dx), "-d", out, "--tf", str(end)])
+app.run(([] if os.environ.get("PYSPH_OPENMP") == "0" else ["--openmp"]) + ["--dx", str(dx), "-d", out, "--tf", str(end)])
 files = get_files(out, "db")
 ts, zs = [], []
 for f in files:

@@ -39,5 +39,5 @@ for m in ${SPLISH_METHODS:-dfsph wcsph}; do
     echo "SPlisHSPlasH $m failed:"; tail -5 "$work/splish_$m.log"
   fi
 done
-"$py" bench/peers/compare.py validation/reference/dam_break_front.csv "${dirs[@]}"
+"$py" bench/peers/compare.py validation/reference/dam_break_front.csv $DX "${dirs[@]}"
 echo "load after: $(cut -d' ' -f1-3 /proc/loadavg); work dir $work"

@@ -53,7 +53,7 @@ def on_step():
     if state["steps"] == 1:
         state["t1"] = time.perf_counter()  # after the first step: set-up excluded
     tm = sph.TimeManager.getCurrent()
-    if tm.getTime() >= state["next"] - 1e-9:
+    if state["steps"] == 1 or tm.getTime() >= state["next"] - 1e-9:
         s = time.perf_counter()
         fluid = sph.Simulation.getCurrent().getFluidModel(0)
         n = fluid.numActiveParticles()
@@ -61,7 +61,8 @@ def on_step():
         z = max(fluid.getPosition(i)[0] for i in range(n) if fluid.getPosition(i)[1] < 2 * dx)
         state["ts"].append(float(tm.getTime()))
         state["zs"].append(float(z) + 2.0)  # the wall is at x = -2
-        state["next"] += every
+        if state["steps"] > 1:
+            state["next"] += every
         state["sampling"] += time.perf_counter() - s
 
 
