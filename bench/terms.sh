@@ -5,13 +5,15 @@
 #   - instructions per step (valgrind --tool=callgrind, 1 thread, deterministic): the Ir of a
 #     STEPS_HI-step run minus that of a STEPS_LO-step run, over the difference, so scene parsing,
 #     set-up and the first/last frame cancel;
-#   - particle-steps/s (run.json: stepping loop only), median of REPS runs of WALL_STEPS steps, 1 thread.
+#   - CPU seconds per step (1 thread; user+sys of a 2·WALL_STEPS-step run minus a WALL_STEPS-step
+#     run, over WALL_STEPS; best of REPS): CPU time of one busy thread is far less disturbed by
+#     other jobs on a shared machine than wall time. CALLGRIND=0 skips the instruction counts.
 # Then the per-source-line Ir of the baseline on the lines that test for the optional terms,
 # which is what a term the scene does not name costs (forces.rs). Prints Markdown tables.
 #   bash bench/terms.sh            (~10 min on 2 cores; valgrind needed)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-STEPS_LO=${STEPS_LO:-20} STEPS_HI=${STEPS_HI:-60} WALL_STEPS=${WALL_STEPS:-600} REPS=${REPS:-5}
+STEPS_LO=${STEPS_LO:-10} STEPS_HI=${STEPS_HI:-30} WALL_STEPS=${WALL_STEPS:-300} REPS=${REPS:-3} CALLGRIND=${CALLGRIND:-1}
 cargo build --release -p sph-cli >/dev/null 2>&1
 SPH=$PWD/target/release/sph
 tmp=$(mktemp -d)
@@ -86,29 +88,38 @@ ir() { # scene steps → total Ir
 
 echo "machine: $(nproc)-core $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs) VM, $(free -g | awk '/Mem/{print $2}') GiB; $(date -u +%FT%TZ)"
 echo
-echo "| configuration | terms (sph check) | instructions/step | vs baseline | particle-steps/s (1T, median of $REPS) | vs baseline |"
+cpu() { # scene steps → user+sys CPU seconds of the whole process
+  /usr/bin/time -f "%U %S" -o $tmp/time "$SPH" run "$1" --out $tmp/o_w --quiet --threads 1 --set simulation.max_steps=$2
+  awk '{print $1 + $2}' $tmp/time
+}
+echo "| configuration | terms (sph check) | instructions/step | vs baseline | CPU ms/step (1T, best of $REPS) | vs baseline |"
 echo "|---|---|---|---|---|---|"
-base_ir=""; base_ps=""
+base_ir=""; base_ms=""
 for i in "${!configs[@]}"; do
   f=$tmp/s$i.toml
   scene $i > $f
   name=${configs[$i]%%|*}
   terms=$("$SPH" check $f | sed -n '/^physics:/,$p' | tail -n +2 | sed 's/^ *//' | cut -d: -f1 | grep -v -E '^(kernel|continuity|pressure|boundary_force|gravity)$' | paste -sd, - || true)
   [[ -z "$terms" ]] && terms="—"
-  keep=""; [[ $i == 0 ]] && keep=$tmp/baseline.cg
-  lo=$(ir $f $STEPS_LO); hi=$(ir $f $STEPS_HI $keep)
-  per=$(( (hi - lo) / (STEPS_HI - STEPS_LO) ))
-  pss=()
+  per=0
+  if [[ $CALLGRIND == 1 ]]; then
+    keep=""; [[ $i == 0 ]] && keep=$tmp/baseline.cg
+    lo=$(ir $f $STEPS_LO); hi=$(ir $f $STEPS_HI $keep)
+    per=$(( (hi - lo) / (STEPS_HI - STEPS_LO) ))
+  fi
+  best=""
   for r in $(seq $REPS); do
-    "$SPH" run $f --out $tmp/o_w --quiet --threads 1 --set simulation.max_steps=$WALL_STEPS
-    pss+=($(python3 -c "import json; print(json.load(open('$tmp/o_w/run.json'))['particle_steps_per_second'])"))
+    a=$(cpu $f $WALL_STEPS); b=$(cpu $f $((2 * WALL_STEPS)))
+    ms=$(python3 -c "print(1000 * ($b - $a) / $WALL_STEPS)")
+    best=$(python3 -c "print(min(x for x in [$ms, ${best:-1e9}]))")
   done
-  ps=$(printf '%s\n' "${pss[@]}" | sort -g | awk '{a[NR]=$1} END{print a[int((NR+1)/2)]}')
-  [[ -z "$base_ir" ]] && { base_ir=$per; base_ps=$ps; }
+  [[ -z "$base_ir" ]] && { base_ir=$per; base_ms=$best; }
   python3 -c "
-per, b, ps, bp = $per, $base_ir, $ps, $base_ps
-print(f'| $name | $terms | {per/1e6:.3f} M | {100*(per/b-1):+.2f}% | {ps/1e6:.3f} M | {100*(bp/ps-1):+.1f}% time |')"
+per, b, ms, bm = $per, max($base_ir, 1), $best, $base_ms
+ir = f'{per/1e6:.3f} M | {100*(per/b-1):+.2f}%' if per else '— | —'
+print(f'| $name | $terms | {ir} | {ms:.2f} | {100*(ms/bm-1):+.1f}% |')"
 done
+[[ $CALLGRIND == 1 ]] || exit 0
 echo
 echo "Baseline: callgrind Ir ($STEPS_HI steps, whole program) on the source lines that test for the optional terms:"
 echo
