@@ -10,4 +10,4 @@ out=validation/stability/output.txt
   echo "# $(date -u +%FT%TZ) $(uname -n) $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2) ($(nproc) cores)"
   cargo test --release --test stability -- --ignored --nocapture --test-threads 1 2>&1
   cargo test --release --test stability -- --nocapture --test-threads 1 2>&1
-} | grep -v '^\s*Compiling' | tee "$out"
+} | grep --line-buffered -v '^\s*Compiling' | tee "$out"
