@@ -2,11 +2,12 @@
 # Peers side by side (issue 5 part 5; not in CI): a throwaway virtual environment with PySPH and
 # SPlisHSPlasH's pysplishsplash from the package index, the same 2D dam break as
 # bench/peer_dam_break_2d.toml (1 m x 2 m column, 4 m x 4 m tank) at the same spacing in each code,
-# 2 threads each, to t = END; prints throughput and front error against Martin & Moyce.
+# THREADS threads each (1), to t = END; prints throughput and front error against Martin & Moyce.
 #   bash bench/peers/run.sh            (DX=0.03 → ~2,200 fluid particles; ~5-10 min on 2 cores)
 set -uo pipefail
 cd "$(dirname "$0")/../.."
-DX=${DX:-0.03} END=${END:-0.6} EVERY=${EVERY:-0.02} THREADS=${THREADS:-2}
+# THREADS=1 by default: on a shared 2-core machine OpenMP codes run slower with 2 threads than 1.
+DX=${DX:-0.03} END=${END:-0.6} EVERY=${EVERY:-0.02} THREADS=${THREADS:-1}
 work=${WORK:-$(mktemp -d)}
 venv=$work/venv
 echo "machine: $(nproc)-core $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs) VM; load $(cut -d' ' -f1-3 /proc/loadavg); $(date -u +%FT%TZ)"
