@@ -41,17 +41,25 @@ pub enum Pass {
 /// [`Pass::Continuity`] writes `drho`. Fixed boundary force particles get zero; body particles get
 /// the reaction they pass to their body (force per unit particle mass).
 pub fn evaluate<D: Dim, K: Kernel>(k: K, ps: &mut Particles<D>, grid: &Grid, per: &Periodic<D>, phys: &Physics<D>, pass: Pass) {
-    match pass {
-        // Specialised on "no periodic axis", so the minimum-image test leaves the candidate loop.
-        Pass::Forces if per.any => forces::<D, K, true>(k, ps, grid, per, phys),
-        Pass::Forces => forces::<D, K, false>(k, ps, grid, per, phys),
-        Pass::Continuity if per.any => continuity_pass::<D, K, true>(k, ps, grid, per, phys),
-        Pass::Continuity => continuity_pass::<D, K, false>(k, ps, grid, per, phys),
+    // Specialised on "any periodic axis" (the minimum-image test leaves the candidate loop) and on
+    // the optional pair terms the scene names: a term it does not name is not in the loop at all
+    // (a run-time test left in the loop cost 10.8% of the instructions of a step, bench/RESULTS.md).
+    let visc = phys.viscosity.is_some() || phys.artificial_viscosity.is_some();
+    let diff = phys.density_diffusion.is_some();
+    match (pass, per.any, visc, diff) {
+        (Pass::Forces, true, true, _) => forces::<D, K, true, true>(k, ps, grid, per, phys),
+        (Pass::Forces, true, false, _) => forces::<D, K, true, false>(k, ps, grid, per, phys),
+        (Pass::Forces, false, true, _) => forces::<D, K, false, true>(k, ps, grid, per, phys),
+        (Pass::Forces, false, false, _) => forces::<D, K, false, false>(k, ps, grid, per, phys),
+        (Pass::Continuity, true, _, true) => continuity_pass::<D, K, true, true>(k, ps, grid, per, phys),
+        (Pass::Continuity, true, _, false) => continuity_pass::<D, K, true, false>(k, ps, grid, per, phys),
+        (Pass::Continuity, false, _, true) => continuity_pass::<D, K, false, true>(k, ps, grid, per, phys),
+        (Pass::Continuity, false, _, false) => continuity_pass::<D, K, false, false>(k, ps, grid, per, phys),
     }
 }
 
 /// dρ/dt of every fluid and wall particle: continuity (seed eq. 8) plus optional density diffusion.
-fn continuity_pass<D: Dim, K: Kernel, const PERIODIC: bool>(k: K, ps: &mut Particles<D>, grid: &Grid, per: &Periodic<D>, phys: &Physics<D>) {
+fn continuity_pass<D: Dim, K: Kernel, const PERIODIC: bool, const DIFF: bool>(k: K, ps: &mut Particles<D>, grid: &Grid, per: &Periodic<D>, phys: &Physics<D>) {
     let mats = Mat::table(phys);
     let h = phys.h;
     let s2 = k.support() * k.support();
@@ -90,7 +98,7 @@ fn continuity_pass<D: Dim, K: Kernel, const PERIODIC: bool>(k: K, ps: &mut Parti
                 }
                 let fac = k.fac(r2.sqrt());
                 dr += continuity::<D>(ms[o], vi - vs[o], r_ij * fac);
-                if diff.is_some() {
+                if DIFF {
                     let j = range.start + o;
                     let mut drho_ij = rhoi - rs[o];
                     if let Some(g) = g_over_c2 {
@@ -106,7 +114,7 @@ fn continuity_pass<D: Dim, K: Kernel, const PERIODIC: bool>(k: K, ps: &mut Parti
 }
 
 /// Pressure from the EOS, then the acceleration of every fluid particle (momentum eq. 7/9/12).
-fn forces<D: Dim, K: Kernel, const PERIODIC: bool>(k: K, ps: &mut Particles<D>, grid: &Grid, per: &Periodic<D>, phys: &Physics<D>) {
+fn forces<D: Dim, K: Kernel, const PERIODIC: bool, const VISC: bool>(k: K, ps: &mut Particles<D>, grid: &Grid, per: &Periodic<D>, phys: &Physics<D>) {
     {
         let mats = &phys.materials;
         let (p, rho, kind, material) = (&mut ps.p, &ps.rho, &ps.kind, &ps.material);
@@ -167,7 +175,7 @@ fn forces<D: Dim, K: Kernel, const PERIODIC: bool>(k: K, ps: &mut Particles<D>, 
                     continue;
                 }
                 let mut pi_ij = pressure_factor(pr_i, pr2[j]);
-                if visc.is_some() || art.is_some() {
+                if VISC {
                     let rhoj = rho[j];
                     let v_ij = vi - v[j];
                     let vr = D::dot(v_ij, r_ij);
