@@ -12,6 +12,8 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 
+mod study;
+
 /// Weakly compressible SPH after Monaghan: run TOML scenes, check them, and render their output.
 #[derive(Parser)]
 #[command(name = "sph", version, about, long_about = None)]
@@ -47,6 +49,41 @@ enum Command {
         #[arg(long = "set", value_name = "KEY=VALUE")]
         set: Vec<String>,
     },
+    /// Run a scene once per combination of varied keys and write study.csv, study.md and study.png
+    /// (error against CPU cost, Pareto front marked), with the observed order of convergence in dx.
+    Study {
+        /// Scene file.
+        scene: PathBuf,
+        /// A key and its values, e.g. --vary simulation.dx=0.01,0.005 (repeatable: all combinations
+        /// run). The value `none` removes the key, e.g. --vary simulation.density_diffusion=none,...
+        #[arg(long, value_name = "KEY=V1,V2,...", required = true)]
+        vary: Vec<String>,
+        /// Error measure: reference, poiseuille, taylor_green, hydrostatic or self [default:
+        /// reference with --reference, else the analytic solution the scene file is named after, else self].
+        #[arg(long)]
+        metric: Option<String>,
+        /// Reference CSV (`time,<quantity>` header, SI units) for --metric reference.
+        #[arg(long)]
+        reference: Option<PathBuf>,
+        /// Quantity for --metric self: kinetic_energy (default), front or max_speed.
+        #[arg(long)]
+        quantity: Option<String>,
+        /// Override a scene key in every run (as for `run`).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+        /// Output directory [default: out/study-<scene file stem>].
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Runs at the same time [default: 1, sequential].
+        #[arg(long, default_value_t = 1)]
+        jobs: usize,
+        /// Worker threads per run [default: all cores].
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Title of study.md [default: "Study: <scene file stem>"].
+        #[arg(long)]
+        title: Option<String>,
+    },
     /// Write PNG pictures of a run's particles coloured by a field, with a colour bar.
     Render {
         /// Output directory of a run (holds particles.h5).
@@ -72,6 +109,9 @@ fn main() -> ExitCode {
         Command::Run { scene, out, set, threads, quiet } => run(&scene, out, &set, threads, quiet),
         Command::Check { scene, set } => check(&scene, &set),
         Command::Render { outdir, frame, all, field, width } => render_cmd(&outdir, frame, all, &field, width),
+        Command::Study { scene, vary, metric, reference, quantity, set, out, jobs, threads, title } => {
+            study::run(study::Args { scene, vary, metric, reference, quantity, set, out, jobs, threads, title })
+        }
     }
 }
 

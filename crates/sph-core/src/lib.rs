@@ -25,6 +25,7 @@ pub mod probe;
 pub mod render;
 pub mod scene;
 pub mod simulation;
+pub mod study;
 pub mod world;
 
 pub use dim::{Dim, D2, D3};

@@ -74,40 +74,64 @@ fn glyph(ch: char) -> [u8; 5] {
         '=' => [0, 7, 0, 7, 0],
         '/' => [1, 1, 2, 4, 4],
         ':' => [0, 2, 0, 2, 0],
+        '(' => [1, 2, 2, 2, 1],
+        ')' => [4, 2, 2, 2, 4],
         'a' => [2, 5, 7, 5, 5],
+        'b' => [6, 5, 6, 5, 6],
         'c' => [7, 4, 4, 4, 7],
         'd' => [6, 5, 5, 5, 6],
         'e' => [7, 4, 6, 4, 7],
+        'f' => [7, 4, 6, 4, 4],
         'g' => [7, 4, 5, 5, 7],
+        'h' => [5, 5, 7, 5, 5],
         'i' => [7, 2, 2, 2, 7],
         'k' => [5, 5, 6, 5, 5],
         'l' => [4, 4, 4, 4, 7],
         'm' => [5, 7, 7, 5, 5],
         'n' => [6, 5, 5, 5, 5],
+        'o' => [7, 5, 5, 5, 7],
         'p' => [7, 5, 7, 4, 4],
         'r' => [6, 5, 6, 5, 5],
         's' => [7, 4, 7, 1, 7],
         't' => [7, 2, 2, 2, 2],
         'u' => [5, 5, 5, 5, 7],
+        'v' => [5, 5, 5, 5, 2],
+        'w' => [5, 5, 7, 7, 5],
+        'x' => [5, 5, 2, 5, 5],
         'y' => [5, 5, 2, 2, 2],
         _ => [0; 5],
     }
 }
 
-struct Image {
-    w: usize,
-    h: usize,
+/// An RGB picture with a 3×5 bitmap font (also used by `study::plot`).
+pub(crate) struct Image {
+    pub(crate) w: usize,
+    pub(crate) h: usize,
     px: Vec<u8>,
 }
 
 impl Image {
-    fn put(&mut self, x: i64, y: i64, c: [u8; 3]) {
+    /// A white picture.
+    pub(crate) fn new(w: usize, h: usize) -> Self {
+        Self { w, h, px: vec![255; 3 * w * h] }
+    }
+    /// Write as PNG.
+    pub(crate) fn save(&self, path: &Path) -> Result<(), Error> {
+        let file = std::fs::File::create(path)?;
+        let mut enc = png::Encoder::new(std::io::BufWriter::new(file), self.w as u32, self.h as u32);
+        enc.set_color(png::ColorType::Rgb);
+        enc.set_depth(png::BitDepth::Eight);
+        let mut wr = enc.write_header().map_err(|e| Error::Output(e.to_string()))?;
+        wr.write_image_data(&self.px).map_err(|e| Error::Output(e.to_string()))?;
+        Ok(())
+    }
+    pub(crate) fn put(&mut self, x: i64, y: i64, c: [u8; 3]) {
         if x >= 0 && y >= 0 && (x as usize) < self.w && (y as usize) < self.h {
             let i = 3 * (y as usize * self.w + x as usize);
             self.px[i..i + 3].copy_from_slice(&c);
         }
     }
-    fn disc(&mut self, cx: f64, cy: f64, r: f64, c: [u8; 3]) {
+    pub(crate) fn disc(&mut self, cx: f64, cy: f64, r: f64, c: [u8; 3]) {
         let ri = r.ceil() as i64;
         for dy in -ri..=ri {
             for dx in -ri..=ri {
@@ -117,7 +141,7 @@ impl Image {
             }
         }
     }
-    fn text(&mut self, x: i64, y: i64, s: &str, scale: i64) {
+    pub(crate) fn text(&mut self, x: i64, y: i64, s: &str, scale: i64) {
         for (n, ch) in s.to_ascii_lowercase().chars().enumerate() {
             let g = glyph(ch);
             for (row, bits) in g.iter().enumerate() {
@@ -135,7 +159,7 @@ impl Image {
     }
 }
 
-fn fmt_num(v: f64) -> String {
+pub(crate) fn fmt_num(v: f64) -> String {
     if v == 0.0 || (v.abs() >= 0.01 && v.abs() < 1e4) {
         format!("{v:.3}")
     } else {
@@ -166,7 +190,7 @@ pub fn render(frame: &Frame, field: Field, path: &Path, width: usize) -> Result<
     let scale = plot_w as f64 / (x1 - x0).max(1e-3 * span);
     let plot_h = (((y1 - y0) * scale).ceil() as usize).clamp(100, 4 * plot_w);
     let h = plot_h + 2 * margin;
-    let mut img = Image { w: plot_w + bar_w + 2 * margin, h, px: vec![255; 3 * (plot_w + bar_w + 2 * margin) * h] };
+    let mut img = Image::new(plot_w + bar_w + 2 * margin, h);
     let value = |i: usize| -> f64 {
         match field {
             Field::Speed => (0..d).map(|k| frame.velocity[i * d + k].powi(2)).sum::<f64>().sqrt(),
@@ -221,11 +245,5 @@ pub fn render(frame: &Frame, field: Field, path: &Path, width: usize) -> Result<
     img.text(bx + 30, by1 - 10, &fmt_num(lo), 2);
     img.text(margin as i64, 4, &format!("t = {}", fmt_num(frame.time)), 2);
 
-    let file = std::fs::File::create(path)?;
-    let mut enc = png::Encoder::new(std::io::BufWriter::new(file), img.w as u32, img.h as u32);
-    enc.set_color(png::ColorType::Rgb);
-    enc.set_depth(png::BitDepth::Eight);
-    let mut wr = enc.write_header().map_err(|e| Error::Output(e.to_string()))?;
-    wr.write_image_data(&img.px).map_err(|e| Error::Output(e.to_string()))?;
-    Ok(())
+    img.save(path)
 }

@@ -1,0 +1,65 @@
+#!/usr/bin/env bash
+# Regenerates the committed speed-accuracy studies in validation/studies/<name>/ (study.md, study.csv,
+# study.png) with `sph study`. Each run uses one thread (--threads 1); studies run two at a time
+# (STREAMS=1 for one). About 15-25 minutes on a 2-core machine. Not run by CI.
+#   bash validation/studies/run.sh            # all studies
+#   bash validation/studies/run.sh dam_break   # only the studies whose name starts with dam_break
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+if [[ -z "${SPH:-}" ]]; then
+  cargo build --release -p sph-cli
+  SPH=target/release/sph
+fi
+ONLY="${1:-}"
+STREAMS="${STREAMS:-2}"
+OUT=validation/studies
+KERNELS=wendland_c2,wendland_c4,cubic_spline,quintic_spline,gaussian
+
+study() { # name scene args...
+  local name=$1 scene=$2; shift 2
+  [[ -n "$ONLY" && "$name" != "$ONLY"* ]] && return 0
+  nice -n 10 "$SPH" study "cases/$scene.toml" --threads 1 --out "$OUT/$name" --title "Study: $name" "$@" \
+    > "$OUT/$name.log" 2>&1 || { echo "study $name failed (see $OUT/$name.log)"; return 1; }
+  echo "done: $name"
+}
+
+# Poiseuille: a 1 mm channel, periodic length widened to 1 mm so that L/12, L/18, L/27 all fit (three
+# kernel supports at h/dx = 2); dx with full precision so that the fill counts are exact.
+POIS=(--set "simulation.domain.min=[0.0,-5.0e-4]" --set "simulation.domain.max=[1.0e-3,1.2e-3]"
+      --set "fill[0].box.max=[1.0e-3,1.0e-3]" --set "boundary[0].box.max=[1.0e-3,1.0e-3]")
+POIS_DX=8.333333333333333e-5,5.555555555555556e-5,3.7037037037037037e-5
+# Dam break: a/20, a/20√2, a/40 (a = 0.146 m) against Martin & Moyce to T = 2.95 (t = 0.2545 s).
+DB=(--reference validation/reference/dam_break_front_si.csv)
+DB_DX=0.0073,0.005161879502661769,0.00365
+# Hydrostatic: settle until t = 1 s, sample p(0) at 1.5 and 2 s.
+HY=(--set simulation.end_time=2.0)
+HY_DX=0.04,0.028571428571428571,0.02
+# Taylor-Green: decay rate over t in [0, 1].
+TG_DX=0.04,0.02,0.01
+
+stream_a() {
+  study dam_break_resolution dam_break_2d "${DB[@]}" --vary simulation.dx=$DB_DX
+  study dam_break_kernel dam_break_2d "${DB[@]}" --set simulation.dx=0.005161879502661769 --vary simulation.kernel=$KERNELS
+  study dam_break_cfl dam_break_2d "${DB[@]}" --set simulation.dx=0.005161879502661769 --vary simulation.cfl=0.1,0.2,0.4
+  study dam_break_diffusion dam_break_2d "${DB[@]}" --set simulation.dx=0.005161879502661769 \
+    --vary 'simulation.density_diffusion=none,{ model = "fourtakas2019" }'
+  study poiseuille_resolution_kernel poiseuille_2d "${POIS[@]}" --vary simulation.dx=$POIS_DX --vary simulation.kernel=$KERNELS
+}
+stream_b() {
+  study taylor_green_resolution taylor_green_2d --vary simulation.dx=$TG_DX
+  study taylor_green_kernel taylor_green_2d --vary simulation.kernel=$KERNELS
+  study taylor_green_cfl taylor_green_2d --vary simulation.cfl=0.1,0.2,0.4
+  study taylor_green_diffusion taylor_green_2d --vary 'simulation.density_diffusion=none,{ model = "fourtakas2019" }'
+  study hydrostatic_resolution hydrostatic_2d "${HY[@]}" --vary simulation.dx=$HY_DX
+  study hydrostatic_kernel hydrostatic_2d "${HY[@]}" --set simulation.dx=0.04 --vary simulation.kernel=$KERNELS
+  study hydrostatic_cfl hydrostatic_2d "${HY[@]}" --set simulation.dx=0.04 --vary simulation.cfl=0.1,0.2,0.4
+  study hydrostatic_diffusion hydrostatic_2d "${HY[@]}" --set simulation.dx=0.04 \
+    --vary 'simulation.density_diffusion=none,{ model = "fourtakas2019" }'
+}
+if [[ "$STREAMS" == 1 ]]; then
+  stream_a; stream_b
+else
+  stream_a & a=$!
+  stream_b & b=$!
+  wait $a; wait $b
+fi
