@@ -63,3 +63,26 @@ else
   stream_b & b=$!
   wait $a; wait $b
 fi
+
+# Dam break self-convergence of the kinetic energy (the front against experiment does not converge:
+# its error is the model's, see dam_break_resolution).
+study dam_break_self_kinetic dam_break_2d --set simulation.end_time=0.2545 --metric self --quantity kinetic_energy \
+  --vary simulation.dx=$DB_DX
+
+# The quality presets on each case: the case's own dx, cfl and kernel are removed so the preset's apply.
+PRESET=(--vary simulation.dx=none --vary simulation.cfl=none --vary simulation.kernel=none --vary simulation.quality=draft,standard,fine)
+presets_a() {
+  study presets_dam_break dam_break_2d "${DB[@]}" "${PRESET[@]}"
+}
+presets_b() {
+  study presets_poiseuille poiseuille_2d "${POIS[@]}" "${PRESET[@]}"
+  study presets_taylor_green taylor_green_2d "${PRESET[@]}"
+  study presets_hydrostatic hydrostatic_2d "${HY[@]}" "${PRESET[@]}"
+}
+if [[ "$STREAMS" == 1 ]]; then
+  presets_a; presets_b
+else
+  presets_a & a=$!
+  presets_b & b=$!
+  wait $a; wait $b
+fi

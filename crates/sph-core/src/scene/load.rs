@@ -18,7 +18,7 @@ pub fn load_file(path: &std::path::Path, overrides: &[String]) -> Result<(Scene,
 
 /// Parse scene text (`file` is used in messages only).
 pub fn load_str(text: &str, file: &str, overrides: &[String]) -> Result<(Scene, String), SceneError> {
-    let text = apply_overrides(text, file, overrides)?;
+    let text = super::quality::apply(&apply_overrides(text, file, overrides)?);
     match toml::from_str::<Scene>(&text) {
         Ok(scene) => Ok((scene, text)),
         Err(e) => {

@@ -3,9 +3,11 @@
 
 mod build;
 mod load;
+mod quality;
 
 pub use build::build;
 pub use load::{load_file, load_str, locate};
+pub use quality::{Preset, Quality};
 
 use crate::equations::density_diffusion::DiffusionModel;
 use crate::equations::viscosity::LaminarForm;
@@ -60,6 +62,8 @@ fn d_delta() -> f64 {
 pub struct SimulationCfg {
     /// 2 or 3.
     pub dimension: usize,
+    /// Preset filling in dx, h/dx, kernel and cfl where the scene omits them ([`quality`]).
+    pub quality: Option<Quality>,
     /// Initial particle spacing [m].
     pub dx: f64,
     /// h/dx (default 1.3).
