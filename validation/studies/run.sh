@@ -69,6 +69,14 @@ fi
 study dam_break_self_kinetic dam_break_2d --set simulation.end_time=0.2545 --metric self --quantity kinetic_energy \
   --vary simulation.dx=$DB_DX
 
+# Poiseuille's error floor: the sound speed (c0 = 10 v0 in the case) at L/27 and L/40.
+study poiseuille_sound_speed poiseuille_2d "${POIS[@]}" --vary simulation.dx=3.7037037037037037e-5,2.5e-5 \
+  --vary fluid[0].sound_speed=2.5e-4,1.0e-3
+
+# Dam break at ratio-2 refinement a/20, a/40, a/80 against Martin & Moyce: the observed order column
+# is that of the front series itself (self-convergence), the error that against experiment.
+study dam_break_resolution_a80 dam_break_2d "${DB[@]}" --vary simulation.dx=0.0073,0.00365,0.001825
+
 # The quality presets on each case: the case's own dx, cfl and kernel are removed so the preset's apply.
 PRESET=(--vary simulation.dx=none --vary simulation.cfl=none --vary simulation.kernel=none --vary simulation.quality=draft,standard,fine)
 presets_a() {

@@ -34,8 +34,10 @@ impl Quality {
     /// The preset table.
     pub fn preset(self) -> Preset {
         match self {
-            // CFL 0.4 changed no measured error by more than 1% against 0.2 (dam break front, Taylor-Green
-            // decay) at half the steps; Wendland C2 was best or within 15% of the best kernel per unit cost.
+            // Measured (validation/studies): CFL 0.1-0.4 changed no case's error by more than 0.21
+            // percentage points, while 0.4 halves the steps of 0.2.
+            // No kernel wins everywhere; Wendland C2 is the cheapest, the best on Taylor-Green, and the
+            // default the cases were validated with (docs/choosing-settings.md has the per-case choice).
             Quality::Draft => Preset { across: 20.0, kernel: "wendland_c2", cfl: 0.4 },
             Quality::Standard => Preset { across: 40.0, kernel: "wendland_c2", cfl: 0.3 },
             Quality::Fine => Preset { across: 60.0, kernel: "wendland_c2", cfl: 0.2 },

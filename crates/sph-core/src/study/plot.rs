@@ -63,7 +63,7 @@ pub fn write(study: &Study, path: &Path) -> Result<(), Error> {
     line(&mut img, (left, top + ph), (left + pw, top + ph), BLACK);
     line(&mut img, (left, top), (left, top + ph), BLACK);
     img.text((left + pw / 2.0) as i64 - 40, h as i64 - 22, "cpu seconds", 2);
-    img.text(8, (top - 14.0) as i64, "error", 2);
+    img.text(left as i64 + 6, (top - 16.0) as i64, "error", 2);
     let front = study.pareto();
     for w in front.windows(2) {
         line(&mut img, to_px(pts[w[0]].0, pts[w[0]].1), to_px(pts[w[1]].0, pts[w[1]].1), RED);
