@@ -4,8 +4,8 @@
 //!
 //! Expected order: 2 (the Morris viscous term is second order on a lattice, and fixed wall particles
 //! on the fill lattice put the no-slip wall exactly at y = 0). Measured: errors 6.8e-3, 2.8e-3,
-//! 1.7e-3, fitted order 1.73; the finest pair (1.3) already shows the weak-compressibility error
-//! floor (c0 = 10 v0). Tolerance 1.5: a first-order error, e.g. a wall displaced by a fraction of dx,
+//! 1.7e-3, fitted order 1.73; the finest pair (1.3) already approaches the error floor of about
+//! 1.6e-3 (not the sound speed: validation/studies/poiseuille_sound_speed). Tolerance 1.5: a first-order error, e.g. a wall displaced by a fraction of dx,
 //! fails it. The periodic length is widened to 1 mm so that all three spacings fit three kernel
 //! supports, and dx carries full precision so that every fill count is exact.
 

@@ -29,6 +29,7 @@ from ._sph_rs import (
     SphError,
     __version__,
     read_output,
+    study,
 )
 from .scene import Scene
 
@@ -46,4 +47,5 @@ __all__ = [
     "SphError",
     "__version__",
     "read_output",
+    "study",
 ]

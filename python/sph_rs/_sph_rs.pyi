@@ -105,6 +105,21 @@ class FrameIter:
 def read_output(dir: _Path) -> OutputReader:
     """Open the output directory of a run (the folder holding particles.h5)."""
 
+def study(
+    scene: _Path,
+    vary: list[str],
+    metric: str | None = None,
+    reference: _Path | None = None,
+    quantity: str | None = None,
+    set: list[str] = ...,
+    out: _Path | None = None,
+    jobs: int = 1,
+) -> list[dict[str, Any]]:
+    """Run ``scene`` once per combination of ``vary`` (``"KEY=V1,V2"`` strings, as ``sph study --vary``)
+    and return one dict per run (settings, dx, particles, steps, wall_seconds, cpu_seconds,
+    particle_steps_per_second, peak_rss_bytes, error, richardson_error, status); with ``out``, also
+    write study.csv, study.md and study.png. Raises ValueError for bad arguments before any run."""
+
 class Simulation:
     """A scene built and ready to step (the engine of ``sph run``, driven from Python)."""
 

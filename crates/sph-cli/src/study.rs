@@ -24,15 +24,6 @@ fn bad(msg: impl std::fmt::Display) -> ExitCode {
     ExitCode::from(2)
 }
 
-/// The default metric: `reference` with a file, else the analytic solution the scene is named after.
-fn default_metric(a: &Args) -> String {
-    if a.reference.is_some() {
-        return "reference".into();
-    }
-    let stem = a.scene.file_stem().map(|s| s.to_string_lossy().to_string()).unwrap_or_default();
-    ["poiseuille", "taylor_green", "hydrostatic"].iter().find(|m| stem.contains(*m)).map(|m| m.to_string()).unwrap_or_else(|| "self".into())
-}
-
 fn settings(s: &[(String, String)]) -> String {
     s.iter().map(|(k, v)| format!("{k}={v}")).collect::<Vec<_>>().join(" ")
 }
@@ -57,7 +48,7 @@ pub fn run(a: Args) -> ExitCode {
             return bad(format!("--vary {} is given twice", x.key));
         }
     }
-    let name = a.metric.clone().unwrap_or_else(|| default_metric(&a));
+    let name = a.metric.clone().unwrap_or_else(|| study::metric::default_name(&a.scene, a.reference.is_some()).to_string());
     let metric = match Metric::parse(&name, a.reference.as_deref(), a.quantity.as_deref()) {
         Ok(m) => m,
         Err(e) => return bad(format!("--metric: {e}")),

@@ -6,6 +6,7 @@ mod convert;
 mod errors;
 mod frame;
 mod simulation;
+mod study;
 
 use pyo3::prelude::*;
 
@@ -18,6 +19,7 @@ fn _sph_rs(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<frame::PyOutputReader>()?;
     m.add_class::<frame::FrameIter>()?;
     m.add_function(wrap_pyfunction!(frame::read_output, m)?)?;
+    m.add_function(wrap_pyfunction!(study::study, m)?)?;
     m.add_function(wrap_pyfunction!(convert::py_toml_value, m)?)?;
     m.add_function(wrap_pyfunction!(convert::py_toml_key, m)?)?;
     m.add("SphError", py.get_type::<errors::SphError>())?;

@@ -78,6 +78,16 @@ impl Metric {
     }
 }
 
+/// The metric used when none is named: `reference` with a reference file, else the analytic solution
+/// the scene file is named after (`poiseuille`, `taylor_green`, `hydrostatic`), else `self`.
+pub fn default_name(scene: &std::path::Path, has_reference: bool) -> &'static str {
+    if has_reference {
+        return "reference";
+    }
+    let stem = scene.file_stem().map(|s| s.to_string_lossy().to_string()).unwrap_or_default();
+    ["poiseuille", "taylor_green", "hydrostatic"].into_iter().find(|m| stem.contains(m)).unwrap_or("self")
+}
+
 enum Kind {
     Reference(Quantity),
     Poiseuille(Poiseuille),
