@@ -13,6 +13,7 @@ pub fn slope(x: &[f64], y: &[f64]) -> f64 {
 
 /// Order p of `error ∝ dx^p`: the least-squares slope of ln error against ln dx. `None` with fewer
 /// than two distinct dx or a non-positive error.
+#[allow(clippy::neg_cmp_op_on_partial_ord)] // `!(e > 0.0)` also rejects NaN
 pub fn fitted_order(dx: &[f64], error: &[f64]) -> Option<f64> {
     if dx.len() < 2 || error.iter().any(|&e| !(e > 0.0) || !e.is_finite()) {
         return None;
@@ -45,6 +46,7 @@ pub struct Richardson {
 
 impl Richardson {
     /// Estimate from three levels; `None` when the differences do not shrink (no asymptotic range).
+    #[allow(clippy::neg_cmp_op_on_partial_ord)] // the negations also reject NaN
     pub fn estimate(dx: [f64; 3], q: [&[f64]; 3]) -> Option<Self> {
         let ratio = (dx[0] / dx[2]).sqrt();
         let (d12, d23) = (distance(q[0], q[1]), distance(q[1], q[2]));
