@@ -30,6 +30,7 @@ from ._sph_rs import (
     SphError,
     __version__,
     read_output,
+    study,
 )
 from .scene import Scene
 
@@ -48,4 +49,5 @@ __all__ = [
     "SphError",
     "__version__",
     "read_output",
+    "study",
 ]
