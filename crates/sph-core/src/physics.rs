@@ -1,7 +1,8 @@
 //! The physics a scene switched on, assembled once at build time.
 //!
-//! Optional terms are `Option`s: a term the scene does not name is `None`, is never evaluated in the
-//! pair loop (the test is loop-invariant, hoisted by the branch predictor), and allocates nothing.
+//! Optional terms are `Option`s: a term the scene does not name is `None` and allocates nothing;
+//! the pair loops are compiled per combination of the named pair terms (see `forces::evaluate`), so
+//! an unnamed term is not in the loop at all.
 
 use crate::dim::Dim;
 use crate::equations::density_diffusion::DiffusionModel;
