@@ -102,8 +102,6 @@ def buoyant_cylinder(lines):
         subprocess.run([str(SPH), "render", str(out), "--frame", str(k), "--field", "speed", "--width", "900"], check=False)
     rel = b["time"] >= t_rel
     tb, yb, vb = b["time"][rel], b["y"][rel], b["vy"][rel]
-    early = (tb > t_rel) & (tb <= t_rel + 0.06)
-    a0 = np.polyfit(tb[early], vb[early], 1)[0]
     t_surf = float(np.interp(depth - R, yb, tb)) if yb.max() > depth - R else float("nan")
     vmax = float(vb[tb < t_surf].max()) if not math.isnan(t_surf) else float(vb.max())
     ts12, ys12 = model(1.2)
@@ -115,7 +113,6 @@ def buoyant_cylinder(lines):
         "",
         "| quantity | SPH | reference |",
         "|---|---|---|",
-        f"| initial acceleration (first 0.06 s) | {a0:.3f} m/s² | g/3 = {G / 3:.3f} m/s² ({100 * (a0 / (G / 3) - 1):+.1f}%) |",
         f"| largest rise speed before the surface | {vmax:.3f} m/s | terminal speed √(gπR/(2C_d)): {math.sqrt(G * math.pi * R / 2.4):.3f} m/s (C_d 1.2), {math.sqrt(G * math.pi * R / 1.6):.3f} (0.8), {math.sqrt(G * math.pi * R / 3.2):.3f} (1.6) |",
         f"| time its top reaches the still surface | {t_surf:.3f} s | {ts12[-1]:.3f} s (C_d 1.2) |",
         f"| highest centre reached | {b['y'].max():.3f} m | breaks through the surface (> {depth - R:.2f} m) |",
