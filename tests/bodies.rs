@@ -223,13 +223,14 @@ density = 800.0
 /// change the added mass by about 1%. a is the slope of v(t) over the first 0.12 s (≈ 4 periods of the
 /// body-fluid oscillation below; drag is negligible: v < 0.27 m/s).
 ///
-/// NOT met, so ignored in CI (run with `cargo test --release --test bodies -- --ignored`): measured
-/// a = 0.22 g (-33%) at R/dx = 6, the same with c₀ = 40 or 80 m/s and with or without artificial
-/// viscosity. The boundary-force coupling acts like a spring between body and fluid: right after
-/// release the body accelerates at ≈ g (no added mass), then its force oscillates with a ~32 ms period
-/// around a mean that corresponds to an added-mass coefficient of ≈ 2 instead of 1.
+/// NOT met, so ignored in CI (run with `cargo test --release --test bodies -- --ignored`): the
+/// fitted a is 0.17 g (-48%) at R/dx = 6 and 0.21 g (-37%) at R/dx = 12 (validation/bodies.md), the
+/// same with c₀ = 40 or 80 m/s and with or without artificial viscosity. Over the first ~50 ms the
+/// mean is near g/3, through an oscillation: the boundary force couples body and fluid like a
+/// spring (the body starts at ≈ g, then its force swings with a ~32 ms period); after that it falls
+/// behind.
 #[test]
-#[ignore = "known shortfall: a = 0.22 g vs g/3 (see validation/bodies.md)"]
+#[ignore = "known shortfall: a ≈ 0.17-0.21 g vs g/3 (see validation/bodies.md)"]
 fn released_cylinder_starts_with_the_added_mass_acceleration() {
     let mut sim = submerged_cylinder(500.0);
     advance(&mut sim, 1.0);

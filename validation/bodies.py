@@ -24,10 +24,13 @@ OUT = ROOT / "validation"
 WORK = OUT / "work" / "bodies"
 SPH = ROOT / "target" / "release" / "sph"
 G = 9.81
-ONLY = set(sys.argv[1:])
+ONLY = set(a for a in sys.argv[1:] if not a.startswith("--"))
+REUSE = "--reuse" in sys.argv  # keep finished runs in validation/work/bodies
 
 
 def run(case, out, *sets, scene=None):
+    if REUSE and (out / "run.json").exists():
+        return
     path = scene if scene else ROOT / "cases" / f"{case}.toml"
     cmd = [str(SPH), "run", str(path), "--out", str(out), "--quiet"]
     for s in sets:
@@ -173,10 +176,12 @@ def added_mass(lines):
         "## Added mass: a cylinder released from rest (ρc/ρf = 0.5)",
         "",
         "Tank 1.92 m × 1.44 m (16 × 12 radii), R = 0.12 m, held until the water has settled (1 s), then free.",
-        "Expected initial acceleration g/3 = 3.270 m/s² (2D added-mass coefficient 1). a = slope of v(t) over 0.12 s.",
+        "Expected initial acceleration g/3 = 3.270 m/s² (2D added-mass coefficient 1). Measured three ways from the frames",
+        "(every 8 ms): a₀.₀₅ = least-squares v = a t (v(0) = 0 is exact) over the first 0.048 s; a₀.₁₂ = v(0.12 s)/0.12 s;",
+        "a_fit = slope of a free least-squares line through v(t) over 0.12 s.",
         "",
-        "| dx | R/dx | held force / ρgA | a | error |",
-        "|---|---|---|---|---|",
+        "| dx | R/dx | held force / ρgA | a₀.₀₅ | a₀.₁₂ | a_fit |",
+        "|---|---|---|---|---|---|",
     ]
     scene = WORK / "submerged.toml"
     scene.write_text(SUBMERGED)
@@ -186,9 +191,14 @@ def added_mass(lines):
         run(None, out, f"simulation.dx={dx}", scene=scene)
         b = bodies(out)
         rel = (b["time"] > 1.0 + 1e-9)
-        a = np.polyfit(b["time"][rel], b["vy"][rel], 1)[0]
+        tr, vr = b["time"][rel] - 1.0, b["vy"][rel]
+        a = np.polyfit(tr, vr, 1)[0]
+        w = tr <= 0.0481
+        a05 = float((tr[w] * vr[w]).sum() / (tr[w] ** 2).sum())
+        a12 = float(np.interp(0.12, tr, vr) / 0.12)
         held = b["fy"][np.argmin(abs(b["time"] - 1.0))] / (1000 * G * math.pi * 0.12 ** 2)
-        lines.append(f"| {dx} | {0.12 / dx:.0f} | {held:.4f} | {a:.3f} m/s² | {100 * (a / (G / 3) - 1):+.1f}% |")
+        pct = lambda x: f"{x:.3f} m/s² ({100 * (x / (G / 3) - 1):+.1f}%)"
+        lines.append(f"| {dx} | {0.12 / dx:.0f} | {held:.4f} | {pct(a05)} | {pct(a12)} | {pct(a)} |")
         ax.plot(b["time"][rel] - 1.0, b["vy"][rel], label=f"SPH, R/dx = {0.12 / dx:.0f}")
     tt = np.linspace(0, 0.12, 10)
     ax.plot(tt, G / 3 * tt, "k--", label="g/3 · t (added-mass coefficient 1)")
@@ -197,7 +207,19 @@ def added_mass(lines):
     ax.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(OUT / "added_mass_start.png", dpi=120)
-    lines += ["", "![start](added_mass_start.png)", ""]
+    lines += [
+        "",
+        "![start](added_mass_start.png)",
+        "",
+        "Over the first ~50 ms the cylinder gains speed at about g/3 on average, but through an oscillation:",
+        "the boundary force couples body and fluid like a spring (the body starts at ≈ g, then its force",
+        "swings with a ~32 ms period). After that it falls behind: over 0.12 s its mean acceleration is",
+        "a third low, at both resolutions, with c₀ = 40 or 80 m/s and with or without artificial viscosity",
+        "(CI resolution, tests/bodies.rs). The issue's 5% is not met robustly. Likely cause: the body",
+        "particles' velocity does not enter the fluid's continuity equation (Kajtar & Monaghan 2008 do);",
+        "the body reaches the fluid only through the distance-dependent boundary force.",
+        "",
+    ]
 
 
 def wave_maker(lines):
