@@ -282,9 +282,10 @@ fn elevation(sim: &Simulation, x: f64, dx: f64, depth: f64) -> f64 {
 /// H is the mean crest-to-trough height over the periods between t = 2 s (the start-up front has
 /// passed) and 5 s (before the reflection from the far wall returns).
 ///
-/// The issue asks 10%. At this CI resolution (dx = 12.5 mm: 20 particles per depth, H ≈ 3 dx) the
-/// measured wave is 20.5% low; the error falls with dx (validation/bodies.md: the 10% is reached
-/// only at finer resolution, see there). Asserted here: within 25%, and the piston exact.
+/// The issue asks 10%: NOT met. Measured 20.5% low here (dx = 12.5 mm: 20 particles per depth,
+/// H ≈ 3 dx), 20.7% at dx = 8.3 mm and 26% at a quarter of the stroke (validation/bodies.md): not
+/// resolution, not nonlinearity, but the piston–fluid coupling through boundary force particles.
+/// Asserted here: within 25%, and the piston exact.
 #[test]
 fn piston_follows_its_law_and_makes_the_biesel_wave_height() {
     let (d, period, stroke, dx) = (0.25, 1.0, 0.04, 0.0125);
