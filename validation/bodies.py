@@ -215,9 +215,10 @@ def added_mass(lines):
         "the boundary force couples body and fluid like a spring (the body starts at ≈ g, then its force",
         "swings with a ~32 ms period). After that it falls behind: over 0.12 s its mean acceleration is",
         "a third low, at both resolutions, with c₀ = 40 or 80 m/s and with or without artificial viscosity",
-        "(CI resolution, tests/bodies.rs). The issue's 5% is not met robustly. Likely cause: the body",
-        "particles' velocity does not enter the fluid's continuity equation (Kajtar & Monaghan 2008 do);",
-        "the body reaches the fluid only through the distance-dependent boundary force.",
+        "(CI resolution, tests/bodies.rs). The issue's 5% is not met robustly. Tried and ruled out:",
+        "putting the body particles' velocity into the fluid's continuity equation (Kajtar & Monaghan 2008),",
+        "each weighted as 1/β of a fluid particle, leaves it unchanged (1.71 against 1.70 m/s² at R/dx 6).",
+        "The coupling through the distance-dependent boundary force remains the suspect.",
         "",
     ]
 
