@@ -241,9 +241,7 @@ fn released_cylinder_starts_with_the_added_mass_acceleration() {
         ts.push(t);
         vs.push(body(&sim).velocity[1]);
     }
-    let n = ts.len() as f64;
-    let (mt, mv) = (ts.iter().sum::<f64>() / n, vs.iter().sum::<f64>() / n);
-    let a = ts.iter().zip(&vs).map(|(t, v)| (t - mt) * (v - mv)).sum::<f64>() / ts.iter().map(|t| (t - mt).powi(2)).sum::<f64>();
+    let a = sph_core::study::convergence::slope(&ts, &vs);
     let expected = 9.81 / 3.0;
     println!("initial acceleration {a:.4} m/s² vs g/3 = {expected:.4} ({:+.2}%)", 100.0 * (a / expected - 1.0));
     assert!((a / expected - 1.0).abs() < 0.05, "a = {a:.4} m/s²");

@@ -29,7 +29,7 @@ fn bottom_pressure_is_rho_g_h_and_water_stays_at_rest() {
         }
         let n = ys.len() as f64;
         let (my, mp) = (ys.iter().sum::<f64>() / n, ps.iter().sum::<f64>() / n);
-        let slope = ys.iter().zip(&ps).map(|(y, p)| (y - my) * (p - mp)).sum::<f64>() / ys.iter().map(|y| (y - my).powi(2)).sum::<f64>();
+        let slope = sph_core::study::convergence::slope(&ys, &ps);
         let p0 = mp - slope * my;
         speeds.sort_by(f64::total_cmp);
         let p99 = speeds[(0.99 * speeds.len() as f64) as usize];

@@ -339,7 +339,7 @@ fn at_rest(f: &Frame) -> (f64, f64, f64) {
     }
     let n = ys.len() as f64;
     let (my, mp) = (ys.iter().sum::<f64>() / n, ps.iter().sum::<f64>() / n);
-    let slope = ys.iter().zip(&ps).map(|(y, p)| (y - my) * (p - mp)).sum::<f64>() / ys.iter().map(|y| (y - my).powi(2)).sum::<f64>();
+    let slope = sph_core::study::convergence::slope(&ys, &ps);
     sp.sort_by(f64::total_cmp);
     (sp[(0.99 * sp.len() as f64) as usize], *sp.last().unwrap(), (mp - slope * my) / 9810.0)
 }

@@ -17,9 +17,7 @@ fn kinetic_energy_decays_at_the_exact_rate() {
         ts.push(t);
         ls.push(sim.diagnostics().kinetic.ln());
     }
-    let n = ts.len() as f64;
-    let (mt, ml) = (ts.iter().sum::<f64>() / n, ls.iter().sum::<f64>() / n);
-    let slope = ts.iter().zip(&ls).map(|(t, l)| (t - mt) * (l - ml)).sum::<f64>() / ts.iter().map(|t| (t - mt).powi(2)).sum::<f64>();
+    let slope = sph_core::study::convergence::slope(&ts, &ls);
     let exact = -16.0 * PI * PI / 100.0;
     println!("decay rate {slope:.4} (exact {exact:.4}): {:+.1}%", 100.0 * (slope / exact - 1.0));
     assert!((slope / exact - 1.0).abs() < 0.10, "decay rate {slope} vs {exact}");

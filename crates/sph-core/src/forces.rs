@@ -149,7 +149,7 @@ fn forces<D: Dim, K: Kernel, const PERIODIC: bool, const VISC: bool>(k: K, ps: &
     let pr2: &[f64] = &pr2;
     a.par_iter_mut().enumerate().with_min_len(256).for_each(|(i, ai)| {
         if kind[i] == Kind::Body {
-            *ai = body_reaction::<D, K, PERIODIC>(&k, i, x, m, kind, material, &strength, free_body[material[i] as usize], grid, per, inv_h);
+            *ai = body_reaction::<D, PERIODIC>(i, x, m, kind, material, &strength, free_body[material[i] as usize], grid, per, (s2, eps2, inv_h));
             return;
         }
         if kind[i] != Kind::Fluid {
@@ -203,9 +203,9 @@ fn forces<D: Dim, K: Kernel, const PERIODIC: bool, const VISC: bool>(k: K, ps: &
 /// fluid neighbour (m_j f_ji with the sign reversed, so the pair sums to zero), plus contact forces
 /// from the particles of walls and other bodies (MK2009 force with the mean strength of the pair)
 /// when the body is free (a prescribed body reports only the fluid's force).
+/// `(s2, eps2, inv_h)`: the force pass's squared support, squared minimum distance and 1/h.
 #[allow(clippy::too_many_arguments)]
-fn body_reaction<D: Dim, K: Kernel, const PERIODIC: bool>(
-    k: &K,
+fn body_reaction<D: Dim, const PERIODIC: bool>(
     i: usize,
     x: &[D::Vector],
     m: &[f64],
@@ -215,12 +215,10 @@ fn body_reaction<D: Dim, K: Kernel, const PERIODIC: bool>(
     contacts: bool,
     grid: &Grid,
     per: &Periodic<D>,
-    inv_h: f64,
+    (s2, eps2, inv_h): (f64, f64, f64),
 ) -> D::Vector {
     let (xi, mi, gi) = (x[i], m[i], material[i]);
     let s_i = strength[gi as usize];
-    let s2 = k.support() * k.support();
-    let eps2 = 1e-12 / (inv_h * inv_h);
     let mut acc = D::Vector::default();
     grid.for_each_range::<D>(grid.coords[i], |range| {
         for j in range {

@@ -151,6 +151,14 @@ impl<D: Dim> Particles<D> {
         self.material = material;
     }
 
+    /// Fill `slot` (reused, no allocation once sized) so that `slot[id]` = current index.
+    pub fn index_of_ids_into(&self, slot: &mut Vec<u32>) {
+        slot.resize(self.len(), 0);
+        for (i, &id) in self.id.iter().enumerate() {
+            slot[id as usize] = i as u32;
+        }
+    }
+
     /// Index of each id: `slot[id] = current index`.
     pub fn index_of_ids(&self) -> Vec<usize> {
         let mut slot = vec![0usize; self.len()];

@@ -168,10 +168,7 @@ impl<D: Dim> World<D> {
         self.particles.permute(&order);
         self.grid = grid;
         if !self.bodies.is_empty() {
-            self.slot.resize(self.particles.len(), 0);
-            for (i, &id) in self.particles.id.iter().enumerate() {
-                self.slot[id as usize] = i as u32;
-            }
+            self.particles.index_of_ids_into(&mut self.slot);
         }
         let h = self.physics.h;
         let (ps, grid, per, phys) = (&mut self.particles, &self.grid, &self.periodic, &self.physics);

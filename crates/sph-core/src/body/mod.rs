@@ -158,16 +158,13 @@ impl Body {
     /// State of a prescribed body at time `t`.
     fn prescribe(&mut self, t: f64) {
         if let Dynamics::Prescribed { motion, pivot, axis } = &self.dynamics {
-            let place = |t: f64| {
-                let (d, theta) = motion.at(t);
-                let q = DQuat::from_axis_angle(*axis, theta);
-                (*pivot + DVec3::from_array(d) + q * (self.center0 - *pivot), q)
-            };
-            let (c, q) = place(t);
+            let (d, theta) = motion.at(t);
+            let q = DQuat::from_axis_angle(*axis, theta);
+            let pivot_now = *pivot + DVec3::from_array(d);
+            let c = pivot_now + q * (self.center0 - *pivot);
             let (v, w) = motion.rate(t);
             let w_dir = *axis * w;
             // Velocity of the centre: translation plus rotation about the pivot.
-            let pivot_now = *pivot + DVec3::from_array(motion.at(t).0);
             self.velocity = DVec3::from_array(v) + w_dir.cross(c - pivot_now);
             self.position = c;
             self.orientation = q;

@@ -119,7 +119,7 @@ impl Shape {
             Shape::Box { min, max, dim } => {
                 let lo: Vec<f64> = (0..*dim).map(|i| min[i] + inset).collect();
                 let hi: Vec<f64> = (0..*dim).map(|i| max[i] - inset).collect();
-                geometry::box_surface(&lo, &hi, ds, &[[false; 2]; 3]).into_iter().map(to3).collect()
+                geometry::dedup(geometry::box_surface(&lo, &hi, ds, &[[false; 2]; 3]), 1e-3 * ds).into_iter().map(to3).collect()
             }
             Shape::Polygon { vertices } => {
                 let inner: Vec<Vec<f64>> = inset_polygon(vertices, inset).iter().map(|v| v.to_vec()).collect();

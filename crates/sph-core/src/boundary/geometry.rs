@@ -124,7 +124,7 @@ pub fn box_surface(lo: &[f64], hi: &[f64], ds: f64, open: &[[bool; 2]; 3]) -> Ve
             }
         }
     }
-    dedup(pts, 1e-3 * ds)
+    pts
 }
 
 /// About 4πr²/ds² nearly evenly spread points on a sphere (Fibonacci spiral).

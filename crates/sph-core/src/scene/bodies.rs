@@ -14,6 +14,11 @@ fn to3(v: &[f64]) -> [f64; 3] {
     [v[0], v.get(1).copied().unwrap_or(0.0), v.get(2).copied().unwrap_or(0.0)]
 }
 
+/// A validated D-component vector at `key`, as 3 components (z = 0 in 2D).
+fn vec3<D: Dim>(cx: &Ctx, key: &str, v: &[f64]) -> Result<DVec3, SceneError> {
+    Ok(crate::body::to3::<D>(vector::<D>(cx, key, v)?))
+}
+
 /// The shape of every body, validated.
 pub(super) fn shapes<D: Dim>(scene: &Scene, cx: &Ctx) -> Result<Vec<Shape>, SceneError> {
     scene.body.iter().enumerate().map(|(i, b)| shape::<D>(cx, &format!("body[{i}]"), b)).collect()
@@ -70,9 +75,9 @@ fn shape<D: Dim>(cx: &Ctx, key: &str, b: &BodyCfg) -> Result<Shape, SceneError> 
 }
 
 fn motion<D: Dim>(cx: &Ctx, key: &str, m: &MotionCfg) -> Result<Motion, SceneError> {
-    let vec3 = |k: &str, v: &Option<Vec<f64>>| -> Result<[f64; 3], SceneError> {
+    let optional = |k: &str, v: &Option<Vec<f64>>| -> Result<[f64; 3], SceneError> {
         match v {
-            Some(v) => Ok(to3(&D::to_vec(vector::<D>(cx, &format!("{key}.{k}"), v)?))),
+            Some(v) => Ok(vec3::<D>(cx, &format!("{key}.{k}"), v)?.to_array()),
             None => Ok([0.0; 3]),
         }
     };
@@ -82,13 +87,13 @@ fn motion<D: Dim>(cx: &Ctx, key: &str, m: &MotionCfg) -> Result<Motion, SceneErr
             if !angle_amplitude.is_finite() || !phase.is_finite() {
                 return Err(cx.err(key, "angle_amplitude and phase must be finite"));
             }
-            Motion::Sinusoid { amplitude: vec3("amplitude", amplitude)?, angle_amplitude: *angle_amplitude, period: *period, phase: *phase }
+            Motion::Sinusoid { amplitude: optional("amplitude", amplitude)?, angle_amplitude: *angle_amplitude, period: *period, phase: *phase }
         }
         MotionCfg::Ramp { velocity, angular_velocity, start, end } => {
             if !(start.is_finite() && end.is_finite() && end > start) {
                 return Err(cx.err(&format!("{key}.end"), format!("must be later than start ({start}), got {end}")));
             }
-            Motion::Ramp { velocity: vec3("velocity", velocity)?, angular_velocity: *angular_velocity, start: *start, end: *end }
+            Motion::Ramp { velocity: optional("velocity", velocity)?, angular_velocity: *angular_velocity, start: *start, end: *end }
         }
         MotionCfg::Table { time, displacement, angle } => {
             let n = time.len();
@@ -100,7 +105,7 @@ fn motion<D: Dim>(cx: &Ctx, key: &str, m: &MotionCfg) -> Result<Motion, SceneErr
                 Some(d) => d
                     .iter()
                     .enumerate()
-                    .map(|(r, v)| Ok(to3(&D::to_vec(vector::<D>(cx, &format!("{key}.displacement[{r}]"), v)?))))
+                    .map(|(r, v)| Ok(vec3::<D>(cx, &format!("{key}.displacement[{r}]"), v)?.to_array()))
                     .collect::<Result<Vec<_>, SceneError>>()?,
                 None => vec![[0.0; 3]; n],
             };
@@ -114,6 +119,11 @@ fn motion<D: Dim>(cx: &Ctx, key: &str, m: &MotionCfg) -> Result<Motion, SceneErr
             Motion::Table { time: time.clone(), displacement: disp, angle: ang }
         }
     })
+}
+
+/// The scene's name for body `i`, default `body<i>`.
+fn body_name(i: usize, b: &BodyCfg) -> String {
+    b.name.clone().unwrap_or_else(|| format!("body{i}"))
 }
 
 /// Depth whose hydrostatic load sets a body's default particle inset: that of its lowest point when
@@ -135,8 +145,8 @@ pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, shapes: &[Shape], env: &For
     let mut bodies = Vec::new();
     for (i, (b, shape)) in scene.body.iter().zip(shapes).enumerate() {
         let key = format!("body[{i}]");
-        let name = b.name.clone().unwrap_or_else(|| format!("body{i}"));
-        if scene.body[..i].iter().enumerate().any(|(j, o)| o.name.clone().unwrap_or_else(|| format!("body{j}")) == name) {
+        let name = body_name(i, b);
+        if scene.body[..i].iter().enumerate().any(|(j, o)| body_name(j, o) == name) {
             return Err(cx.err(&format!("{key}.name"), format!("body `{name}` is defined twice")));
         }
         let fp = force_setup::<D>(cx, &key, b.stiffness, b.beta, b.offset, Some(load_depth(shape, env)), env)?;
@@ -159,13 +169,13 @@ pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, shapes: &[Shape], env: &For
                     }
                 }
                 let pivot = match &b.pivot {
-                    Some(p) => DVec3::from_array(to3(&D::to_vec(vector::<D>(cx, &format!("{key}.pivot"), p)?))),
+                    Some(p) => vec3::<D>(cx, &format!("{key}.pivot"), p)?,
                     None => center,
                 };
                 let axis = match (&b.axis, D::N) {
                     (Some(_), 2) => return Err(cx.err(&format!("{key}.axis"), "2D bodies rotate about z: remove axis")),
                     (Some(a), _) => {
-                        let a = DVec3::from_array(to3(&D::to_vec(vector::<D>(cx, &format!("{key}.axis"), a)?)));
+                        let a = vec3::<D>(cx, &format!("{key}.axis"), a)?;
                         if a.length() == 0.0 {
                             return Err(cx.err(&format!("{key}.axis"), "must not be zero"));
                         }
@@ -213,7 +223,7 @@ pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, shapes: &[Shape], env: &For
         let members: Vec<u64> = (first..ps.len() as u64).collect();
         let mut body = Body::new(name, dynamics, group, members, &points, center, D::N == 2);
         let v = match &b.velocity {
-            Some(v) => DVec3::from_array(to3(&D::to_vec(vector::<D>(cx, &format!("{key}.velocity"), v)?))),
+            Some(v) => vec3::<D>(cx, &format!("{key}.velocity"), v)?,
             None => DVec3::ZERO,
         };
         let w = match b.angular_velocity.as_ref().map(|n| n.values()).as_deref() {
