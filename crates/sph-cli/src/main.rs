@@ -135,7 +135,7 @@ fn check(scene: &Path, set: &[String]) -> ExitCode {
         sim.count(Kind::Fluid),
         sim.count(Kind::Boundary),
         sim.count(Kind::Wall),
-        sim.count(Kind::Body)
+        sim.count(Kind::Body) + sim.count(Kind::Solid)
     );
     for b in sim.bodies() {
         println!(

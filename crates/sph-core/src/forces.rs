@@ -14,6 +14,9 @@ use crate::particles::{Kind, Particles};
 use crate::physics::Physics;
 use rayon::prelude::*;
 
+/// Neighbour mask of the boundary force particles, which take no part in the SPH sums.
+const NO_FORCE: u8 = 1 << Kind::Boundary as u8 | 1 << Kind::Body as u8;
+
 /// Per-material constants copied into a flat table for the hot loop.
 #[derive(Clone, Copy, Debug, Default)]
 struct Mat {
@@ -76,10 +79,12 @@ fn continuity_pass<D: Dim, K: Kernel, const PERIODIC: bool, const DIFF: bool>(k:
         (x, v, rho, m, kind, material);
     let vol: &[f64] = &vol;
     drho.par_iter_mut().enumerate().with_min_len(256).for_each(|(i, di)| {
-        if kind[i].is_force_particle() {
+        if kind[i].is_force_particle() || kind[i] == Kind::Solid {
             *di = 0.0;
             return;
         }
+        // Fluid sees fluid, walls and bodies' solid particles; a fixed wall does not see bodies.
+        let skip = if kind[i] == Kind::Wall { NO_FORCE | Kind::Solid.bit() } else { NO_FORCE };
         let (xi, vi, rhoi) = (x[i], v[i], rho[i]);
         let mat_i = mats[material[i] as usize];
         let diff_scale = diff.map(|d| d.delta * h * mat_i.c0).unwrap_or(0.0);
@@ -88,7 +93,7 @@ fn continuity_pass<D: Dim, K: Kernel, const PERIODIC: bool, const DIFF: bool>(k:
         grid.for_each_range::<D>(grid.coords[i], |range| {
             let (xs, ks, vs, ms, rs) = (&x[range.clone()], &kind[range.clone()], &v[range.clone()], &m[range.clone()], &rho[range.clone()]);
             for (o, (&xj, &kj)) in xs.iter().zip(ks).enumerate() {
-                if kj.is_force_particle() {
+                if kj.bit() & skip != 0 {
                     continue;
                 }
                 let r_ij = if PERIODIC { per.wrap(xi - xj) } else { xi - xj };
@@ -98,7 +103,7 @@ fn continuity_pass<D: Dim, K: Kernel, const PERIODIC: bool, const DIFF: bool>(k:
                 }
                 let fac = k.fac(r2.sqrt());
                 dr += continuity::<D>(ms[o], vi - vs[o], r_ij * fac);
-                if DIFF {
+                if DIFF && kj != Kind::Solid {
                     let j = range.start + o;
                     let mut drho_ij = rhoi - rs[o];
                     if let Some(g) = g_over_c2 {
@@ -120,10 +125,13 @@ fn forces<D: Dim, K: Kernel, const PERIODIC: bool, const VISC: bool>(k: K, ps: &
         let (p, rho, kind, material) = (&mut ps.p, &ps.rho, &ps.kind, &ps.material);
         p.par_iter_mut().enumerate().with_min_len(1024).for_each(|(i, p)| {
             *p = match kind[i] {
-                Kind::Boundary | Kind::Body => 0.0,
+                Kind::Boundary | Kind::Body | Kind::Solid => 0.0,
                 _ => mats[material[i] as usize].eos.pressure(rho[i]),
             };
         });
+    }
+    if ps.kind.contains(&Kind::Solid) {
+        solid_pressure(&k, ps, grid, per, phys);
     }
     // P/ρ² per particle, so the pair loop does no division for the pressure term.
     let pr2: Vec<f64> = ps.p.par_iter().zip(ps.rho.par_iter()).map(|(p, r)| p / (r * r)).collect();
@@ -140,23 +148,29 @@ fn forces<D: Dim, K: Kernel, const PERIODIC: bool, const VISC: bool>(k: K, ps: &
     // No-slip walls (Adami, Hu & Adams 2012, JCP 231, 7057): in the viscous term a wall particle
     // carries 2 v_wall - ṽ, ṽ the Shepard average of the fluid velocity around it, so the velocity
     // profile is mirrored through the wall surface. Built only for scenes with walls and viscosity.
-    let wall_v: Option<Vec<D::Vector>> =
-        (visc.is_some() && ps.kind.contains(&Kind::Wall)).then(|| wall_velocity(&k, ps, grid, per));
+    // Bodies' solid particles do the same with the body's velocity: no-slip bodies.
+    let wall_v: Option<Vec<D::Vector>> = (visc.is_some() && ps.kind.iter().any(|&k| k == Kind::Wall || k == Kind::Solid))
+        .then(|| wall_velocity(&k, ps, grid, per));
 
     let Particles { x, v, rho, m, kind, material, a, .. } = ps;
     let (x, v, rho, m, kind, material): (&[D::Vector], &[D::Vector], &[f64], &[f64], &[Kind], &[u16]) =
         (x, v, rho, m, kind, material);
     let pr2: &[f64] = &pr2;
+    let pair = PairEnv { mats: &mats, visc, art, wall_v: wall_v.as_deref(), h };
     a.par_iter_mut().enumerate().with_min_len(256).for_each(|(i, ai)| {
         if kind[i] == Kind::Body {
             *ai = body_reaction::<D, PERIODIC>(i, x, m, kind, material, &strength, free_body[material[i] as usize], grid, per, (s2, eps2, inv_h));
+            return;
+        }
+        if kind[i] == Kind::Solid {
+            *ai = solid_reaction::<D, K, PERIODIC, VISC>(k, i, (x, v, rho, m, kind, material, pr2), &pair, &strength, free_body[material[i] as usize], grid, per, (s2, eps2, inv_h));
             return;
         }
         if kind[i] != Kind::Fluid {
             *ai = D::Vector::default();
             return;
         }
-        let (xi, vi, rhoi, mi) = (x[i], v[i], rho[i], m[i]);
+        let (xi, mi) = (x[i], m[i]);
         let mat_i = mats[material[i] as usize];
         let pr_i = pr2[i];
         let mut acc = D::Vector::default();
@@ -176,27 +190,156 @@ fn forces<D: Dim, K: Kernel, const PERIODIC: bool, const VISC: bool>(k: K, ps: &
                 }
                 let mut pi_ij = pressure_factor(pr_i, pr2[j]);
                 if VISC {
-                    let rhoj = rho[j];
-                    let v_ij = vi - v[j];
-                    let vr = D::dot(v_ij, r_ij);
-                    if let Some(vs) = visc {
-                        let (nu_j, vr) = match (&wall_v, kind[j]) {
-                            (Some(wv), Kind::Wall) => (mat_i.nu, D::dot(vi - wv[j], r_ij)),
-                            _ => (mats[material[j] as usize].nu, vr),
-                        };
-                        let nr = viscosity::mixed_nu_over_rho(mat_i.nu, rhoi, nu_j, rhoj);
-                        pi_ij += viscosity::laminar(vs.form, vs.c, nr, vr, r, r2, h);
-                    }
-                    if let Some(av) = art {
-                        let c_mean = 0.5 * (mat_i.c0 + mats[material[j] as usize].c0);
-                        pi_ij += viscosity::artificial(av.alpha, c_mean, 0.5 * (rhoi + rhoj), vr, r2, h);
-                    }
+                    pi_ij += pair.pi(i, j, mat_i, (v, rho, kind, material), r_ij, r, r2);
                 }
                 acc -= r_ij * (k.fac(r) * m[j] * pi_ij);
             }
         });
         *ai = acc + gravity;
     });
+}
+
+/// What the viscous pair terms need besides the two particles.
+struct PairEnv<'a, D: Dim> {
+    mats: &'a [Mat],
+    visc: Option<crate::physics::Viscosity>,
+    art: Option<crate::physics::ArtificialViscosity>,
+    /// Mirrored velocity of wall and solid particles for the laminar term (no-slip).
+    wall_v: Option<&'a [D::Vector]>,
+    h: f64,
+}
+
+impl<D: Dim> PairEnv<'_, D> {
+    /// Π_ij of fluid particle `i` (constants `mat_i`) and partner `j` (fluid, wall or a body's
+    /// solid particle): laminar viscosity, seed eq. 10/11, with the partner's mirrored velocity when
+    /// it is a wall or solid particle, plus artificial viscosity. A wall or solid partner takes the
+    /// fluid's ν and c₀. Symmetric in i and j.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn pi(&self, i: usize, j: usize, mat_i: Mat, (v, rho, kind, material): (&[D::Vector], &[f64], &[Kind], &[u16]), r_ij: D::Vector, r: f64, r2: f64) -> f64 {
+        let (rhoi, rhoj) = (rho[i], rho[j]);
+        let solid = kind[j] != Kind::Fluid;
+        let mat_j = if solid { mat_i } else { self.mats[material[j] as usize] };
+        let mut pi = 0.0;
+        let vr = D::dot(v[i] - v[j], r_ij);
+        if let Some(vs) = self.visc {
+            let vr = match (self.wall_v, solid) {
+                (Some(wv), true) => D::dot(v[i] - wv[j], r_ij),
+                _ => vr,
+            };
+            let nr = viscosity::mixed_nu_over_rho(mat_i.nu, rhoi, mat_j.nu, rhoj);
+            pi += viscosity::laminar(vs.form, vs.c, nr, vr, r, r2, self.h);
+        }
+        if let Some(av) = self.art {
+            pi += viscosity::artificial(av.alpha, 0.5 * (mat_i.c0 + mat_j.c0), 0.5 * (rhoi + rhoj), vr, r2, self.h);
+        }
+        pi
+    }
+}
+
+/// Pressure of every solid particle of a pressure-coupled body (Adami, Hu & Adams 2012, eq. 27):
+/// p_w = (Σ_f p_f W_wf + g·Σ_f ρ_f r_wf W_wf) / Σ_f W_wf over the fluid around it, so the fluid
+/// sees the hydrostatic pressure continued into the body; its density from the fluid's EOS.
+/// A solid particle with no fluid in reach gets p = 0, ρ = ρ₀.
+fn solid_pressure<D: Dim, K: Kernel>(k: &K, ps: &mut Particles<D>, grid: &Grid, per: &Periodic<D>, phys: &Physics<D>) {
+    let g = phys.gravity.unwrap_or_default();
+    let s2 = k.support() * k.support();
+    let (x, p, rho, kind, material) = (&ps.x, &ps.p, &ps.rho, &ps.kind, &ps.material);
+    let mats = &phys.materials;
+    let solid: Vec<(usize, f64, f64)> = (0..ps.len())
+        .into_par_iter()
+        .with_min_len(1024)
+        .filter(|&i| kind[i] == Kind::Solid)
+        .map(|i| {
+            let (mut sw, mut sp, mut sr, mut best) = (0.0, 0.0, D::Vector::default(), (0.0, 0usize));
+            grid.for_each_range::<D>(grid.coords[i], |range| {
+                for j in range {
+                    if kind[j] != Kind::Fluid {
+                        continue;
+                    }
+                    let r_wf = per.wrap(x[i] - x[j]);
+                    let r2 = D::norm2(r_wf);
+                    if r2 >= s2 {
+                        continue;
+                    }
+                    let w = k.w(r2.sqrt());
+                    sw += w;
+                    sp += p[j] * w;
+                    sr += r_wf * (rho[j] * w);
+                    if w > best.0 {
+                        best = (w, material[j] as usize);
+                    }
+                }
+            });
+            if sw == 0.0 {
+                return (i, 0.0, mats[0].eos.rho0);
+            }
+            let pw = (sp + D::dot(g, sr)) / sw;
+            (i, pw, mats[best.1].eos.density(pw))
+        })
+        .collect();
+    for (i, pw, rw) in solid {
+        ps.p[i] = pw;
+        ps.rho[i] = rw;
+    }
+}
+
+/// Force per unit particle mass on solid particle `i` of a pressure-coupled body: the reaction to
+/// the pressure and viscous force it exerts on each fluid neighbour (the fluid's own momentum-
+/// equation pair term with the roles swapped, so the pair sums to zero), plus contact forces from
+/// walls and other bodies as for [`body_reaction`] when the body is free.
+#[allow(clippy::too_many_arguments, clippy::type_complexity)]
+fn solid_reaction<D: Dim, K: Kernel, const PERIODIC: bool, const VISC: bool>(
+    k: K,
+    i: usize,
+    (x, v, rho, m, kind, material, pr2): (&[D::Vector], &[D::Vector], &[f64], &[f64], &[Kind], &[u16], &[f64]),
+    pair: &PairEnv<'_, D>,
+    strength: &[f64],
+    contacts: bool,
+    grid: &Grid,
+    per: &Periodic<D>,
+    (s2, eps2, inv_h): (f64, f64, f64),
+) -> D::Vector {
+    let (xi, mi, gi) = (x[i], m[i], material[i]);
+    let s_i = strength[gi as usize];
+    let mut acc = D::Vector::default();
+    grid.for_each_range::<D>(grid.coords[i], |range| {
+        for j in range {
+            let kj = kind[j];
+            if (kj.is_body() && material[j] == gi) || (!contacts && kj != Kind::Fluid) {
+                continue;
+            }
+            let r_ij = if PERIODIC { per.wrap(xi - x[j]) } else { xi - x[j] };
+            let r2 = D::norm2(r_ij);
+            if r2 >= s2 || r2 < eps2 {
+                continue;
+            }
+            let r = r2.sqrt();
+            if kj == Kind::Fluid {
+                let mut pi = pressure_factor(pr2[i], pr2[j]);
+                if VISC {
+                    // Π is symmetric: evaluate it from the fluid particle's side.
+                    pi += pair.pi(j, i, pair.mats[material[j] as usize], (v, rho, kind, material), -r_ij, r, r2);
+                }
+                acc -= r_ij * (k.fac(r) * m[j] * pi);
+            } else {
+                acc += r_ij * contact(kj, s_i, strength[material[j] as usize], r2, r, inv_h, mi, m[j]);
+            }
+        }
+    });
+    acc
+}
+
+/// Factor along r_ij of the contact acceleration of a free body's particle (strength `s_i`, mass
+/// `m_i`) from a wall, boundary or other body's particle j: the MK2009 force, with the mean strength
+/// for boundary and body particles.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn contact(kj: Kind, s_i: f64, s_j: f64, r2: f64, r: f64, inv_h: f64, m_i: f64, m_j: f64) -> f64 {
+    match kj {
+        Kind::Wall => boundary_force(s_i, r2, r, inv_h, m_i, m_j),
+        _ => boundary_force(0.5 * (s_i + s_j), r2, r, inv_h, m_i, m_j),
+    }
 }
 
 /// Force per unit particle mass on body particle `i`: the reaction to its boundary force on each
@@ -223,7 +366,7 @@ fn body_reaction<D: Dim, const PERIODIC: bool>(
     grid.for_each_range::<D>(grid.coords[i], |range| {
         for j in range {
             let kj = kind[j];
-            if (kj == Kind::Body && material[j] == gi) || (!contacts && kj != Kind::Fluid) {
+            if (kj.is_body() && material[j] == gi) || (!contacts && kj != Kind::Fluid) {
                 continue;
             }
             let r_ij = if PERIODIC { per.wrap(xi - x[j]) } else { xi - x[j] };
@@ -236,22 +379,21 @@ fn body_reaction<D: Dim, const PERIODIC: bool>(
                 * match kj {
                     // The fluid particle j feels r_ji · bf(s_i, m_j, m_i); i gets -(m_j/m_i) of that.
                     Kind::Fluid => boundary_force(s_i, r2, r, inv_h, m[j], mi) * (m[j] / mi),
-                    Kind::Wall => boundary_force(s_i, r2, r, inv_h, mi, m[j]),
-                    Kind::Boundary | Kind::Body => boundary_force(0.5 * (s_i + strength[material[j] as usize]), r2, r, inv_h, mi, m[j]),
+                    _ => contact(kj, s_i, strength[material[j] as usize], r2, r, inv_h, mi, m[j]),
                 };
         }
     });
     acc
 }
 
-/// Velocity of each wall particle for the viscous term: 2 v_wall - ṽ (zero for other kinds).
+/// Velocity of each wall or solid particle for the viscous term: 2 v_wall - ṽ (zero for other kinds).
 fn wall_velocity<D: Dim, K: Kernel>(k: &K, ps: &Particles<D>, grid: &Grid, per: &Periodic<D>) -> Vec<D::Vector> {
     let (x, v, m, rho, kind) = (&ps.x, &ps.v, &ps.m, &ps.rho, &ps.kind);
     (0..ps.len())
         .into_par_iter()
         .with_min_len(1024)
         .map(|i| {
-            if kind[i] != Kind::Wall {
+            if kind[i] != Kind::Wall && kind[i] != Kind::Solid {
                 return D::Vector::default();
             }
             let mut sw = 0.0;

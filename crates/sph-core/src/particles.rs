@@ -20,6 +20,10 @@ pub enum Kind {
     /// A boundary force particle on a rigid body (see [`crate::body`]): moves with the body and
     /// passes the reaction of its force on the fluid back to it.
     Body = 3,
+    /// A solid particle of a rigid body with pressure coupling (Adami, Hu & Adams 2012): fills the
+    /// body's skin to the kernel's depth, moves with the body, takes the pressure extrapolated from
+    /// the fluid around it, and passes the reaction of its pressure force on the fluid to the body.
+    Solid = 4,
 }
 
 impl Kind {
@@ -27,6 +31,18 @@ impl Kind {
     #[inline(always)]
     pub fn is_force_particle(self) -> bool {
         matches!(self, Kind::Boundary | Kind::Body)
+    }
+
+    /// Particles of a rigid body, of either coupling.
+    #[inline(always)]
+    pub fn is_body(self) -> bool {
+        matches!(self, Kind::Body | Kind::Solid)
+    }
+
+    /// This kind as a bit, for the neighbour masks of the pair loops.
+    #[inline(always)]
+    pub fn bit(self) -> u8 {
+        1 << self as u8
     }
 }
 

@@ -225,7 +225,7 @@ pub fn render(frame: &Frame, field: Field, path: &Path, width: usize) -> Result<
         if frame.kind[i] != 0 {
             let (px, py) = to_px(pos(i).0, pos(i).1);
             // Walls grey, rigid bodies dark red (drawn after the fluid so they stay visible).
-            if frame.kind[i] != crate::particles::Kind::Body as u8 {
+            if !is_body(frame.kind[i]) {
                 img.disc(px, py, (0.5 * r).max(1.0), [120, 120, 120]);
             }
         }
@@ -234,7 +234,7 @@ pub fn render(frame: &Frame, field: Field, path: &Path, width: usize) -> Result<
         let (px, py) = to_px(pos(i).0, pos(i).1);
         img.disc(px, py, r, colormap((value(i) - lo) / (hi - lo)));
     }
-    for i in (0..n).filter(|&i| frame.kind[i] == crate::particles::Kind::Body as u8) {
+    for i in (0..n).filter(|&i| is_body(frame.kind[i])) {
         let (px, py) = to_px(pos(i).0, pos(i).1);
         img.disc(px, py, (0.6 * r).max(1.0), [150, 30, 30]);
     }
@@ -253,4 +253,9 @@ pub fn render(frame: &Frame, field: Field, path: &Path, width: usize) -> Result<
     img.text(margin as i64, 4, &format!("t = {}", fmt_num(frame.time)), 2);
 
     img.save(path)
+}
+
+/// Body particles of either coupling, by their output code.
+fn is_body(kind: u8) -> bool {
+    kind == crate::particles::Kind::Body as u8 || kind == crate::particles::Kind::Solid as u8
 }

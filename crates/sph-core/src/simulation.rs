@@ -457,7 +457,7 @@ impl Simulation {
             n_fluid: self.count(Kind::Fluid),
             n_boundary: self.count(Kind::Boundary),
             n_wall: self.count(Kind::Wall),
-            n_body: self.count(Kind::Body),
+            n_body: self.count(Kind::Body) + self.count(Kind::Solid),
             steps: self.steps() - steps0,
             time: self.time(),
             wall_seconds: wall,

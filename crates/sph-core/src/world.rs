@@ -281,7 +281,7 @@ impl<D: Dim> World<D> {
                         *rho += drho[i] * half;
                     }
                     Kind::Wall => *rho += drho[i] * half,
-                    Kind::Boundary | Kind::Body => {}
+                    Kind::Boundary | Kind::Body | Kind::Solid => {}
                 });
         }
         if !self.bodies.is_empty() {
@@ -325,7 +325,7 @@ impl<D: Dim> World<D> {
             let Particles { rho, kind, drho, .. } = &mut self.particles;
             let (kind, drho) = (&*kind, &*drho);
             rho.par_iter_mut().enumerate().with_min_len(1024).for_each(|(i, rho)| {
-                if !kind[i].is_force_particle() {
+                if !kind[i].is_force_particle() && kind[i] != Kind::Solid {
                     *rho += drho[i] * half;
                 }
             });

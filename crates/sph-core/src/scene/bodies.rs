@@ -2,7 +2,7 @@
 //! [`Body`]s with their boundary force particles.
 
 use super::build::{force_setup, positive, vector, Ctx, ForceEnv};
-use super::{BodyCfg, MotionCfg, Scene};
+use super::{BodyCfg, Coupling, MotionCfg, Scene};
 use crate::body::{Body, Dynamics, Motion, Shape};
 use crate::dim::Dim;
 use crate::error::SceneError;
@@ -138,7 +138,20 @@ fn load_depth(shape: &Shape, env: &ForceEnv) -> f64 {
     (env.surface - reference).max(env.dx)
 }
 
-/// Push every body's particles into `ps` (kind [`Kind::Body`], one boundary group per body) and
+/// Solid particles of a pressure-coupled body: layers at spacing dx parallel to the surface, the
+/// first dx/2 inside it (the fluid's first row sits dx/2 outside), as deep as the kernel reaches
+/// from the fluid (ceil(support/dx) layers) or to the body's middle.
+fn solid_points(shape: &Shape, env: &ForceEnv) -> Vec<[f64; 3]> {
+    let layers = (env.support / env.dx).ceil() as usize;
+    (0..layers)
+        .map(|k| (k as f64 + 0.5) * env.dx)
+        .take_while(|&inset| inset < shape.half_thickness())
+        .flat_map(|inset| shape.surface_points(env.dx, inset))
+        .collect()
+}
+
+/// Push every body's particles into `ps` (kind [`Kind::Solid`] or [`Kind::Body`] by its coupling, one
+/// boundary group per body) and
 /// return the bodies.
 pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, shapes: &[Shape], env: &ForceEnv, rho0: f64, ps: &mut Particles<D>, groups: &mut Vec<BoundaryGroup>) -> Result<Vec<Body>, SceneError> {
     let vol = env.dx.powi(D::N as i32);
@@ -150,7 +163,10 @@ pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, shapes: &[Shape], env: &For
             return Err(cx.err(&format!("{key}.name"), format!("body `{name}` is defined twice")));
         }
         let fp = force_setup::<D>(cx, &key, b.stiffness, b.beta, b.offset, Some(load_depth(shape, env)), env)?;
-        if fp.offset >= shape.half_thickness() {
+        if b.coupling == Coupling::Pressure && b.offset.is_some() {
+            return Err(cx.err(&format!("{key}.offset"), "applies to coupling = \"boundary_force\" only"));
+        }
+        if b.coupling == Coupling::BoundaryForce && fp.offset >= shape.half_thickness() {
             return Err(cx.err(
                 &format!("{key}.offset"),
                 format!("the particle inset ({:.3e} m) must be smaller than the body's half-thickness ({:.3e} m): make the body larger than a few dx or set offset", fp.offset, shape.half_thickness()),
@@ -212,13 +228,19 @@ pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, shapes: &[Shape], env: &For
                 Dynamics::Free { mass, inertia, fixed_until }
             }
         };
-        let points = shape.surface_points(env.dx / b.beta, fp.offset);
+        let (points, kind, offset) = match b.coupling {
+            Coupling::BoundaryForce => (shape.surface_points(env.dx / b.beta, fp.offset), Kind::Body, fp.offset),
+            Coupling::Pressure => (solid_points(shape, env), Kind::Solid, 0.0),
+        };
+        if points.is_empty() {
+            return Err(cx.err(&key, format!("is thinner than dx = {}: it holds no solid particle", env.dx)));
+        }
         let group = groups.len() as u16;
         let free_body = matches!(dynamics, Dynamics::Free { .. });
-        groups.push(BoundaryGroup { name: key.clone(), k: fp.k, beta: b.beta, strength: fp.strength, offset: fp.offset, free_body });
+        groups.push(BoundaryGroup { name: key.clone(), k: fp.k, beta: b.beta, strength: fp.strength, offset, free_body });
         let first = ps.len() as u64;
         for p in &points {
-            ps.push(D::from_slice(p), D::Vector::default(), rho0, rho0 * vol, Kind::Body, group);
+            ps.push(D::from_slice(p), D::Vector::default(), rho0, rho0 * vol, kind, group);
         }
         let members: Vec<u64> = (first..ps.len() as u64).collect();
         let mut body = Body::new(name, dynamics, group, members, &points, center, D::N == 2);

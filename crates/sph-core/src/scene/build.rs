@@ -255,6 +255,8 @@ pub(super) struct ForceEnv {
     pub c0_max: f64,
     pub dx: f64,
     pub h: f64,
+    /// Kernel support radius [m].
+    pub support: f64,
 }
 
 /// Strength and set-back of a set of boundary force particles.
@@ -417,11 +419,13 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx) -> Result<World<D>, SceneError> 
         regions.push(reg);
     }
 
-    // Bodies displace the fluid: clear fill particles within dx/2 of a body's surface, so the first
-    // fluid row starts at the resting stand-off from the body's particles.
+    // Bodies displace the fluid: clear fill particles inside a pressure-coupled body, and within
+    // dx/2 of a boundary-force body's surface, so the first fluid row starts at the resting
+    // stand-off from its particles.
     let shapes = super::bodies::shapes::<D>(scene, cx)?;
     if !shapes.is_empty() {
-        seeds.retain(|sd| !shapes.iter().any(|s| s.contains(&sd.x[..D::N], 0.5 * dx)));
+        let margin: Vec<f64> = scene.body.iter().map(|b| if b.coupling == super::Coupling::Pressure { 0.0 } else { 0.5 * dx }).collect();
+        seeds.retain(|sd| !shapes.iter().zip(&margin).any(|(s, m)| s.contains(&sd.x[..D::N], *m)));
     }
 
     // Height along -g, for hydrostatic starts and default speeds.
@@ -461,7 +465,7 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx) -> Result<World<D>, SceneError> 
     // Boundaries.
     let rho0 = materials[0].eos.rho0;
     let surface = seeds.iter().map(|sd| height(&sd.x)).fold(f64::MIN, f64::max) + 0.5 * dx;
-    let env = ForceEnv { g_mag, up: up.clone(), surface, fluid_depth, c0_max: materials.iter().map(|m| m.eos.c0).fold(0.0, f64::max), dx, h };
+    let env = ForceEnv { g_mag, up: up.clone(), surface, fluid_depth, c0_max: materials.iter().map(|m| m.eos.c0).fold(0.0, f64::max), dx, h, support };
     let mut groups = Vec::new();
     let mut bounds_lo: Vec<f64> = vec![f64::MAX; D::N];
     let mut bounds_hi: Vec<f64> = vec![f64::MIN; D::N];

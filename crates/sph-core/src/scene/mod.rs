@@ -400,14 +400,32 @@ pub struct BodyCfg {
     pub pivot: Option<Vec<f64>>,
     /// Axis of a prescribed rotation (3D; default z).
     pub axis: Option<Vec<f64>>,
-    /// β: fluid spacing / boundary-particle spacing (default 3).
+    /// How body and fluid push on each other (default `pressure`).
+    #[serde(default)]
+    pub coupling: Coupling,
+    /// β: fluid spacing / boundary-particle spacing (default 3; `boundary_force` coupling).
     #[serde(default = "d_beta")]
     pub beta: f64,
-    /// K [m²/s²] (default as for `[[boundary]]`).
+    /// K [m²/s²] of the boundary force (default as for `[[boundary]]`): the fluid force with the
+    /// `boundary_force` coupling, the contact force with walls and other bodies with either.
     pub stiffness: Option<f64>,
     /// Inset of the particles below the true surface [m] (default: the computed equilibrium
     /// stand-off minus dx/2, as for boxes), so the fluid meets the body at its true surface.
     pub offset: Option<f64>,
+}
+
+/// `body.coupling`: how a rigid body and the fluid exert force on each other.
+#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq, Eq, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Coupling {
+    /// Solid particles filling the body's skin to the kernel's depth carry the pressure
+    /// extrapolated from the fluid (Adami, Hu & Adams 2012); the body feels the reaction of their
+    /// pressure and viscous force on the fluid (no-slip with laminar viscosity).
+    #[default]
+    Pressure,
+    /// Boundary force particles on the surface (Monaghan & Kajtar 2009; seed eq. 12): free-slip,
+    /// the force a function of distance only.
+    BoundaryForce,
 }
 
 /// `body.motion`: `type = "sinusoid" | "ramp" | "table"`.
