@@ -239,7 +239,8 @@ impl<D: Dim> PairEnv<'_, D> {
 
 /// Pressure of every solid particle of a pressure-coupled body (Adami, Hu & Adams 2012, eq. 27):
 /// p_w = (Σ_f p_f W_wf + g·Σ_f ρ_f r_wf W_wf) / Σ_f W_wf over the fluid around it, so the fluid
-/// sees the hydrostatic pressure continued into the body; its density from the fluid's EOS.
+/// sees the hydrostatic pressure continued into the body; its density from the fluid's EOS, its
+/// mass from its fixed volume.
 /// A solid particle with no fluid in reach gets p = 0, ρ = ρ₀.
 fn solid_pressure<D: Dim, K: Kernel>(k: &K, ps: &mut Particles<D>, grid: &Grid, per: &Periodic<D>, phys: &Physics<D>) {
     let g = phys.gravity.unwrap_or_default();
@@ -279,6 +280,8 @@ fn solid_pressure<D: Dim, K: Kernel>(k: &K, ps: &mut Particles<D>, grid: &Grid, 
         })
         .collect();
     for (i, pw, rw) in solid {
+        // The volume m/ρ of a solid particle is fixed (Adami 2012): its mass follows its density.
+        ps.m[i] *= rw / ps.rho[i];
         ps.p[i] = pw;
         ps.rho[i] = rw;
     }

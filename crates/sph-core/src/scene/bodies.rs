@@ -140,20 +140,59 @@ fn load_depth(shape: &Shape, env: &ForceEnv) -> f64 {
 
 /// Solid particles of a pressure-coupled body: layers at spacing dx parallel to the surface, the
 /// first dx/2 inside it (the fluid's first row sits dx/2 outside), as deep as the kernel reaches
-/// from the fluid (ceil(support/dx) layers) or to the body's middle.
-fn solid_points(shape: &Shape, env: &ForceEnv) -> Vec<[f64; 3]> {
-    let layers = (env.support / env.dx).ceil() as usize;
-    (0..layers)
-        .map(|k| (k as f64 + 0.5) * env.dx)
-        .take_while(|&inset| inset < shape.half_thickness())
-        .flat_map(|inset| shape.surface_points(env.dx, inset))
-        .collect()
+/// from the fluid (ceil(support/dx) layers) or to the body's middle. Each particle carries the
+/// volume of its share of the layer (layer measure × dx / count), so the solid is as dense, in
+/// the SPH sums, as the fluid it replaces.
+fn solid_points(shape: &Shape, env: &ForceEnv, dim: usize) -> (Vec<[f64; 3]>, Vec<f64>) {
+    let refine: f64 = std::env::var("SPH_REFINE").ok().and_then(|s| s.parse().ok()).unwrap_or(1.0);
+    let ds = env.dx / refine;
+    let layers = ((env.support + 0.5 * env.dx) / ds).ceil() as usize;
+    let (mut points, mut volumes) = (Vec::new(), Vec::new());
+    for inset in (0..layers).map(|k| (k as f64 + 0.5) * ds).take_while(|&t| t < shape.half_thickness()) {
+        let layer = shape.surface_points(ds, inset);
+        let v = shape.surface_measure(inset) * ds / layer.len() as f64;
+        // A layer that has shrunk to a few points keeps the lattice volume.
+        let v = if v.is_finite() && v > 0.0 { v } else { env.dx.powi(dim as i32) };
+        volumes.extend(std::iter::repeat_n(v, layer.len()));
+        points.extend(layer);
+    }
+    (points, volumes)
+}
+
+/// Solid particles of a pressure-coupled body on the fluid's lattice (points `origin + (k + ½) dx`):
+/// those inside the shape and less than the kernel support (plus dx/2) below its surface, each of
+/// volume dx^d.
+fn solid_lattice(shape: &Shape, origin: &[f64], env: &ForceEnv, dim: usize) -> (Vec<[f64; 3]>, Vec<f64>) {
+    let (lo, hi) = shape.bounds();
+    let depth = env.support + 0.5 * env.dx;
+    let range = |a: usize| {
+        let k0 = ((lo[a] - origin[a]) / env.dx - 0.5).floor() as i64;
+        let k1 = ((hi[a] - origin[a]) / env.dx - 0.5).ceil() as i64;
+        k0..=k1
+    };
+    let mut points = Vec::new();
+    let zs: Vec<i64> = if dim == 3 { range(2).collect() } else { vec![0] };
+    for i in range(0) {
+        for j in range(1) {
+            for &k in &zs {
+                let mut p = [0.0; 3];
+                for (a, n) in [i, j, k].iter().enumerate().take(dim) {
+                    p[a] = origin[a] + (*n as f64 + 0.5) * env.dx;
+                }
+                if shape.contains(&p, 0.0) && !shape.contains(&p, -depth) {
+                    points.push(p);
+                }
+            }
+        }
+    }
+    let n = points.len();
+    (points, vec![env.dx.powi(dim as i32); n])
 }
 
 /// Push every body's particles into `ps` (kind [`Kind::Solid`] or [`Kind::Body`] by its coupling, one
 /// boundary group per body) and
 /// return the bodies.
-pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, shapes: &[Shape], env: &ForceEnv, rho0: f64, ps: &mut Particles<D>, groups: &mut Vec<BoundaryGroup>) -> Result<Vec<Body>, SceneError> {
+pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, shapes: &[Shape], origins: &[Vec<f64>], env: &ForceEnv, rho0: f64, ps: &mut Particles<D>, groups: &mut Vec<BoundaryGroup>) -> Result<Vec<Body>, SceneError> {
     let vol = env.dx.powi(D::N as i32);
     let mut bodies = Vec::new();
     for (i, (b, shape)) in scene.body.iter().zip(shapes).enumerate() {
@@ -228,9 +267,16 @@ pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, shapes: &[Shape], env: &For
                 Dynamics::Free { mass, inertia, fixed_until }
             }
         };
-        let (points, kind, offset) = match b.coupling {
-            Coupling::BoundaryForce => (shape.surface_points(env.dx / b.beta, fp.offset), Kind::Body, fp.offset),
-            Coupling::Pressure => (solid_points(shape, env), Kind::Solid, 0.0),
+        let (points, volumes, kind, offset) = match b.coupling {
+            Coupling::BoundaryForce => {
+                let pts = shape.surface_points(env.dx / b.beta, fp.offset);
+                let n = pts.len();
+                (pts, vec![vol; n], Kind::Body, fp.offset)
+            }
+            Coupling::Pressure => {
+                let (pts, vols) = if std::env::var("SPH_RINGS").is_ok() { solid_points(shape, env, D::N) } else { solid_lattice(shape, &origins[i], env, D::N) };
+                (pts, vols, Kind::Solid, 0.0)
+            }
         };
         if points.is_empty() {
             return Err(cx.err(&key, format!("is thinner than dx = {}: it holds no solid particle", env.dx)));
@@ -239,8 +285,8 @@ pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, shapes: &[Shape], env: &For
         let free_body = matches!(dynamics, Dynamics::Free { .. });
         groups.push(BoundaryGroup { name: key.clone(), k: fp.k, beta: b.beta, strength: fp.strength, offset, free_body });
         let first = ps.len() as u64;
-        for p in &points {
-            ps.push(D::from_slice(p), D::Vector::default(), rho0, rho0 * vol, kind, group);
+        for (p, v) in points.iter().zip(&volumes) {
+            ps.push(D::from_slice(p), D::Vector::default(), rho0, rho0 * v, kind, group);
         }
         let members: Vec<u64> = (first..ps.len() as u64).collect();
         let mut body = Body::new(name, dynamics, group, members, &points, center, D::N == 2);

@@ -518,7 +518,16 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx) -> Result<World<D>, SceneError> 
             ps.push(D::from_slice(&p), D::Vector::default(), rho0, rho0 * vol, kind, material);
         }
     }
-    let bodies = super::bodies::build::<D>(scene, cx, &shapes, &env, rho0, &mut ps, &mut groups)?;
+    // Each body's solid particles continue the lattice of the fill around its centroid (else the
+    // first fill), so at rest the fluid meets a solid of its own arrangement.
+    let origins: Vec<Vec<f64>> = shapes
+        .iter()
+        .map(|s| {
+            let c = s.mass_properties().centroid;
+            regions.iter().find(|r| (r.inside)(&c[..D::N])).unwrap_or(&regions[0]).lo.clone()
+        })
+        .collect();
+    let bodies = super::bodies::build::<D>(scene, cx, &shapes, &origins, &env, rho0, &mut ps, &mut groups)?;
     for s in &shapes {
         let (l, u) = s.bounds();
         for a in 0..D::N {
