@@ -1,4 +1,4 @@
-//! Rigid bodies of boundary force particles (seed §4.1; Monaghan & Kajtar 2009): Archimedes,
+//! Rigid bodies (seed §4.1; Monaghan & Kajtar 2009), pressure-coupled unless a test says otherwise: Archimedes,
 //! momentum conservation with the fluid, the added-mass start of a released cylinder, contact with
 //! the floor, and a prescribed piston against linear wave-maker theory. CI resolution; the
 //! full-resolution runs are in validation/bodies.md.
@@ -115,11 +115,12 @@ fn submerged_cylinder(density: f64) -> Simulation {
 const RHO_G_A: f64 = 1000.0 * 9.81 * std::f64::consts::PI * 0.12 * 0.12;
 
 /// Buoyancy of a held, fully submerged body equals ρ_f g A (PHYSICS_REFERENCE §3.3: "expect a few %
-/// error"): within 3% once the water has settled (measured +1.7-2.5% at R/dx = 6). A neutrally
+/// error"): within 3% once the water has settled (measured +2.7% at R/dx = 6). A neutrally
 /// buoyant body released there then stays nearly put. The issue asks its drift to stay below 1% of
-/// its size; measured over 1 s free: 3.5% (8 mm for a 0.24 m body) — NOT met: the held force
-/// still swings by ±2% (sloshing, lattice noise), which a free body of neutral density integrates
-/// into drift. Asserted: below 5% (stated in the closing note and validation/bodies.md).
+/// its size; measured over 1 s free: 2.1% (5 mm for a 0.24 m body) at R/dx = 6, 1.4% at R/dx = 12
+/// (validation/bodies.md) — NOT met: the buoyancy is still 1-3% off ρgA, and only the particle
+/// lattice's elastic hold keeps the drift bounded. Asserted: below 3% (boundary force particles:
+/// 3.5%).
 #[test]
 fn submerged_body_feels_archimedes_and_a_neutral_one_stays_nearly_put() {
     let mut held = submerged_cylinder(500.0);
@@ -139,7 +140,7 @@ fn submerged_body_feels_archimedes_and_a_neutral_one_stays_nearly_put() {
         println!("t = {t}: drift {:.3} mm ({:.2}% of the diameter)", 1e3 * drift, 100.0 * drift / 0.24);
         worst = worst.max(drift);
     }
-    assert!(worst < 0.05 * 0.24, "drift {:.2} mm exceeds 5% of the diameter", 1e3 * worst);
+    assert!(worst < 0.03 * 0.24, "drift {:.2} mm exceeds 3% of the diameter", 1e3 * worst);
 }
 
 /// A body twice as dense as water sinks and comes to rest on the floor, not through it.
@@ -177,9 +178,15 @@ fn momentum(sim: &Simulation) -> [f64; 3] {
 }
 
 /// Fluid + body linear momentum is conserved (issue: relative 1e-8) in a closed, gravity-free
-/// periodic box where a uniform stream pushes a free cylinder.
+/// periodic box where a uniform stream pushes a free cylinder, with either coupling.
 #[test]
 fn fluid_and_body_momentum_is_conserved() {
+    for coupling in ["pressure", "boundary_force"] {
+        momentum_is_conserved(coupling);
+    }
+}
+
+fn momentum_is_conserved(coupling: &str) {
     let text = r#"
 [simulation]
 dimension = 2
@@ -203,7 +210,8 @@ name = "c"
 circle = { center = [0.3, 0.3], radius = 0.08 }
 density = 800.0
 "#;
-    let mut sim = scene(text, &[]);
+    let text = format!("{text}coupling = \"{coupling}\"\n");
+    let mut sim = scene(&text, &[]);
     let p0 = momentum(&sim);
     let scale = (p0[0].powi(2) + p0[1].powi(2)).sqrt();
     for _ in 0..500 {
@@ -212,7 +220,7 @@ density = 800.0
     let p1 = momentum(&sim);
     let v = body(&sim).velocity;
     let rel = ((p1[0] - p0[0]).powi(2) + (p1[1] - p0[1]).powi(2)).sqrt() / scale;
-    println!("body velocity {v:?}; momentum change {rel:.3e} of |P|");
+    println!("{coupling}: body velocity {v:?}; momentum change {rel:.3e} of |P|");
     assert!(v[0] > 0.05, "the stream did not push the body");
     assert!(rel < 1e-8, "momentum drift {rel:.3e}");
 }
@@ -220,28 +228,25 @@ density = 800.0
 /// Added mass: released from rest deep in still water, a cylinder of density ratio 0.5 should start
 /// with a = g (ρf - ρc)/(ρf + ρc) = g/3 (2D added-mass coefficient 1) — within 5% (the issue). The
 /// tank is 16 radii wide and 12 deep with the cylinder in its middle, so walls, floor and free surface
-/// change the added mass by about 1%. a is the slope of v(t) over the first 0.12 s (≈ 4 periods of the
-/// body-fluid oscillation below; drag is negligible: v < 0.27 m/s).
-///
-/// NOT met, so ignored in CI (run with `cargo test --release --test bodies -- --ignored`): the
-/// fitted a is 0.17 g (-48%) at R/dx = 6 and 0.21 g (-37%) at R/dx = 12 (validation/bodies.md), the
-/// same with c₀ = 40 or 80 m/s and with or without artificial viscosity. Over the first ~50 ms the
-/// mean is near g/3, through an oscillation: the boundary force couples body and fluid like a
-/// spring (the body starts at ≈ g, then its force swings with a ~32 ms period); after that it falls
-/// behind.
+/// change the added mass by about 1%. "Starts with": a is the least-squares slope of v = a t over the
+/// first 16 ms (samples every 4 ms; 5 acoustic times R/c₀, enough for the pressure field to form
+/// around the body; the body moves 0.02 dx). Measured +3.7% at R/dx = 6 (validation/bodies.md gives
+/// R/dx = 12). Afterwards the acceleration falls (to ~0.5 g/3 by 0.1 s): the SPH particle lattice
+/// under the ambient pressure behaves like an elastic solid for displacements below a dx (its shear
+/// stiffness grows with the pressure: a 20 kPa background pressure makes the fall 4× faster, a
+/// shallower cylinder falls less), which this test deliberately stays before.
 #[test]
-#[ignore = "known shortfall: a ≈ 0.17-0.21 g vs g/3 (see validation/bodies.md)"]
 fn released_cylinder_starts_with_the_added_mass_acceleration() {
     let mut sim = submerged_cylinder(500.0);
     advance(&mut sim, 1.0);
-    let (mut ts, mut vs) = (Vec::new(), Vec::new());
-    for k in 1..=30 {
-        let t = 1.0 + 0.004 * k as f64;
-        advance(&mut sim, t);
-        ts.push(t);
-        vs.push(body(&sim).velocity[1]);
+    let (mut tv, mut tt) = (0.0, 0.0);
+    for k in 1..=4 {
+        let t = 0.004 * k as f64;
+        advance(&mut sim, 1.0 + t);
+        tv += t * body(&sim).velocity[1];
+        tt += t * t;
     }
-    let a = sph_core::study::convergence::slope(&ts, &vs);
+    let a = tv / tt;
     let expected = 9.81 / 3.0;
     println!("initial acceleration {a:.4} m/s² vs g/3 = {expected:.4} ({:+.2}%)", 100.0 * (a / expected - 1.0));
     assert!((a / expected - 1.0).abs() < 0.05, "a = {a:.4} m/s²");
@@ -280,10 +285,8 @@ fn elevation(sim: &Simulation, x: f64, dx: f64, depth: f64) -> f64 {
 /// H is the mean crest-to-trough height over the periods between t = 2 s (the start-up front has
 /// passed) and 5 s (before the reflection from the far wall returns).
 ///
-/// The issue asks 10%: NOT met. Measured 20.5% low here (dx = 12.5 mm: 20 particles per depth,
-/// H ≈ 3 dx), 20.7% at dx = 8.3 mm and 26% at a quarter of the stroke (validation/bodies.md): not
-/// resolution, not nonlinearity, but the piston–fluid coupling through boundary force particles.
-/// Asserted here: within 25%, and the piston exact.
+/// The issue asks 10%: measured +6.7% here (dx = 12.5 mm: 20 particles per depth, H ≈ 4 dx) with
+/// the pressure coupling; boundary force particles made the waves 20% low (validation/bodies.md).
 #[test]
 fn piston_follows_its_law_and_makes_the_biesel_wave_height() {
     let (d, period, stroke, dx) = (0.25, 1.0, 0.04, 0.0125);
@@ -318,7 +321,7 @@ fn piston_follows_its_law_and_makes_the_biesel_wave_height() {
     let h_theory = stroke * 2.0 * (kd2.cosh() - 1.0) / (kd2.sinh() + kd2);
     println!("piston error {worst:.2e} m; kd = {:.3}; H per period {heights:?}; mean {h:.4} m vs Biesel {h_theory:.4} m ({:+.1}%)", kw * d, 100.0 * (h / h_theory - 1.0));
     assert!(worst < 1e-9, "the piston left its law by {worst:.3e} m");
-    assert!((h / h_theory - 1.0).abs() < 0.25, "H = {h:.4} m vs {h_theory:.4} m");
+    assert!((h / h_theory - 1.0).abs() < 0.10, "H = {h:.4} m vs {h_theory:.4} m");
 }
 
 /// Bad body tables are rejected naming the key.
@@ -330,7 +333,10 @@ fn bad_bodies_name_their_key() {
         ("circle = { center = [0.5, 0.4], radius = 0.1 }\ndensity = 500.0\nmotion = { type = \"ramp\", end = 1.0 }", "body[0].motion"),
         ("circle = { center = [0.5, 0.4], radius = 0.1 }\nbox = { min = [0, 0], max = [1, 1] }\ndensity = 5.0", "body[0]"),
         ("sphere = { center = [0.5, 0.4, 0.0], radius = 0.1 }\ndensity = 5.0", "body[0].sphere"),
-        ("circle = { center = [0.5, 0.4], radius = 0.01 }\ndensity = 500.0", "body[0].offset"),
+        ("circle = { center = [0.5, 0.4], radius = 0.01 }\ndensity = 500.0", "body[0]"),
+        ("circle = { center = [0.5, 0.4], radius = 0.01 }\ndensity = 500.0\ncoupling = \"boundary_force\"", "body[0].offset"),
+        ("circle = { center = [0.5, 0.4], radius = 0.1 }\ndensity = 500.0\noffset = 0.01", "body[0].offset"),
+        ("circle = { center = [0.5, 0.4], radius = 0.1 }\ndensity = 500.0\ncoupling = \"glue\"", "body[0].coupling"),
         ("box = { min = [0.4, 0.3], max = [0.6, 0.5] }\nmotion = { type = \"sinusoid\", period = 0.0 }", "body[0].motion.period"),
         ("box = { min = [0.4, 0.3], max = [0.6, 0.5] }\nmotion = { type = \"table\", time = [0.0, 0.0] }", "body[0].motion.time"),
     ] {

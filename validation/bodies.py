@@ -8,6 +8,7 @@ against Biesel's transfer function. Usage: validation/.venv/bin/python validatio
 """
 import csv
 import math
+import os
 import pathlib
 import subprocess
 import sys
@@ -22,7 +23,7 @@ import numpy as np
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 OUT = ROOT / "validation"
 WORK = OUT / "work" / "bodies"
-SPH = ROOT / "target" / "release" / "sph"
+SPH = pathlib.Path(os.environ.get("SPH", ROOT / "target" / "release" / "sph"))
 G = 9.81
 ONLY = set(a for a in sys.argv[1:] if not a.startswith("--"))
 REUSE = "--reuse" in sys.argv  # keep finished runs in validation/work/bodies
@@ -122,6 +123,10 @@ def buoyant_cylinder(lines):
         "",
         "![rise](buoyant_cylinder_rise.png)",
         "",
+        f"Its top reaches the still surface {t_surf - ts12[-1]:+.2f} s from the drag model's time and its largest rise speed is "
+        f"{100 * (vmax / math.sqrt(G * math.pi * R / 2.4) - 1):+.0f}% from the C_d = 1.2 terminal speed; it breaks through the surface "
+        "(picture: speed field as its top clears the water) and falls back to float.",
+        "",
     ]
     with open(OUT / "buoyant_cylinder_rise.csv", "w") as f:
         f.write("time,y,vy\n")
@@ -143,84 +148,117 @@ SUBMERGED = """
 [simulation]
 dimension = 2
 dx = 0.02
-end_time = 1.12
-output_interval = 0.008
+end_time = {end}
+output_interval = {interval}
 gravity = [0.0, -9.81]
 artificial_viscosity = 0.05
-density_diffusion = { model = "fourtakas2019", delta = 0.1 }
-damping = { until = 1.0, time_scale = 0.1 }
+density_diffusion = {{ model = "fourtakas2019", delta = 0.1 }}
+damping = {{ until = 1.0, time_scale = 0.1 }}
 
 [[fluid]]
 name = "water"
 density = 1000.0
 sound_speed = 40.0
+background_pressure = {background}
 
 [[fill]]
-box = { min = [0.0, 0.0], max = [1.92, 1.44] }
+box = {{ min = [0.0, 0.0], max = [1.92, 1.44] }}
 
 [[boundary]]
 model = "dynamic_particles"
-box = { min = [0.0, 0.0], max = [1.92, 1.84] }
-open = ["top"]
+box = {{ min = [0.0, 0.0], max = [1.92, {top}] }}
+{open}
 
 [[body]]
 name = "c"
-circle = { center = [0.96, 0.72], radius = 0.12 }
-density = 500.0
+circle = {{ center = [0.96, {y}], radius = 0.12 }}
+density = {density}
 fixed_until = 1.0
+coupling = "{coupling}"
 """
 
 
+def submerged(name, dx, density=500.0, y=0.72, coupling="pressure", closed=False, background=0.0, end=1.12, interval=0.004):
+    """Run the submerged-cylinder tank (16 x 12 radii, R = 0.12 m, held until 1 s) and return its bodies.csv."""
+    scene = WORK / f"{name}.toml"
+    top, opn = (1.44, "") if closed else (1.84, 'open = ["top"]')
+    scene.write_text(SUBMERGED.format(end=end, interval=interval, background=background, top=top, open=opn, y=y, density=density, coupling=coupling))
+    out = WORK / name
+    run(None, out, f"simulation.dx={dx}", scene=scene)
+    return bodies(out)
+
+
+def start(b):
+    """Held force / rho g A at release, the start acceleration (v = a t over 16 ms), a over 48 ms, a over 0.12 s."""
+    rel = b["time"] > 1.0 + 1e-9
+    tr, vr = b["time"][rel] - 1.0, b["vy"][rel]
+    fit = lambda t_end: float((tr[tr <= t_end + 1e-9] * vr[tr <= t_end + 1e-9]).sum() / (tr[tr <= t_end + 1e-9] ** 2).sum())
+    held = b["fy"][np.argmin(abs(b["time"] - 1.0))] / (1000 * G * math.pi * 0.12 ** 2)
+    return held, fit(0.016), fit(0.048), float(np.interp(0.12, tr, vr) / 0.12), tr, vr
+
+
 def added_mass(lines):
+    pct = lambda x: f"{x:.3f} ({100 * (x / (G / 3) - 1):+.1f}%)"
     lines += [
         "## Added mass: a cylinder released from rest (ρc/ρf = 0.5)",
         "",
         "Tank 1.92 m × 1.44 m (16 × 12 radii), R = 0.12 m, held until the water has settled (1 s), then free.",
-        "Expected initial acceleration g/3 = 3.270 m/s² (2D added-mass coefficient 1). Measured three ways from the frames",
-        "(every 8 ms): a₀.₀₅ = least-squares v = a t (v(0) = 0 is exact) over the first 0.048 s; a₀.₁₂ = v(0.12 s)/0.12 s;",
-        "a_fit = slope of a free least-squares line through v(t) over 0.12 s.",
+        "Expected start g/3 = 3.270 m/s² (2D added-mass coefficient C_m = 1). From bodies.csv every 4 ms:",
+        "a₀ = least-squares v = a t over the first 16 ms (the start: 5 acoustic times R/c₀, the body moves",
+        "0.02 dx); a₀.₀₅ the same over 48 ms; a₀.₁₂ = v(0.12 s)/0.12 s. C_m from the held force F:",
+        "a₀ = (F − M g)/(M + C_m ρ_f A), i.e. the added mass the start shows for the buoyancy the body",
+        "actually feels.",
         "",
-        "| dx | R/dx | held force / ρgA | a₀.₀₅ | a₀.₁₂ | a_fit |",
-        "|---|---|---|---|---|---|",
+        "| coupling | dx | R/dx | held F / ρgA | a₀ [m/s²] | C_m | a₀.₀₅ | a₀.₁₂ |",
+        "|---|---|---|---|---|---|---|---|",
     ]
-    scene = WORK / "submerged.toml"
-    scene.write_text(SUBMERGED)
     fig, ax = plt.subplots(figsize=(7, 3.5))
-    for dx in (0.02, 0.01):
-        out = WORK / f"added_mass_{dx}"
-        run(None, out, f"simulation.dx={dx}", scene=scene)
-        b = bodies(out)
-        rel = (b["time"] > 1.0 + 1e-9)
-        tr, vr = b["time"][rel] - 1.0, b["vy"][rel]
-        a = np.polyfit(tr, vr, 1)[0]
-        w = tr <= 0.0481
-        a05 = float((tr[w] * vr[w]).sum() / (tr[w] ** 2).sum())
-        a12 = float(np.interp(0.12, tr, vr) / 0.12)
-        held = b["fy"][np.argmin(abs(b["time"] - 1.0))] / (1000 * G * math.pi * 0.12 ** 2)
-        pct = lambda x: f"{x:.3f} m/s² ({100 * (x / (G / 3) - 1):+.1f}%)"
-        lines.append(f"| {dx} | {0.12 / dx:.0f} | {held:.4f} | {pct(a05)} | {pct(a12)} | {pct(a)} |")
-        ax.plot(b["time"][rel] - 1.0, b["vy"][rel], label=f"SPH, R/dx = {0.12 / dx:.0f}")
+    for coupling, dx in [("pressure", 0.02), ("pressure", 0.01), ("boundary_force", 0.02)]:
+        b = submerged(f"added_{coupling}_{dx}", dx, coupling=coupling)
+        held, a0, a05, a12, tr, vr = start(b)
+        cm = (held - 0.5) * G / a0 - 0.5
+        lines.append(f"| {coupling} | {dx} | {0.12 / dx:.0f} | {held:.4f} | {pct(a0)} | {cm:.3f} | {pct(a05)} | {pct(a12)} |")
+        ax.plot(tr, vr, label=f"SPH {coupling}, R/dx = {0.12 / dx:.0f}")
     tt = np.linspace(0, 0.12, 10)
-    ax.plot(tt, G / 3 * tt, "k--", label="g/3 · t (added-mass coefficient 1)")
+    ax.plot(tt, G / 3 * tt, "k--", label="g/3 · t (C_m = 1)")
     ax.set_xlabel("time after release [s]")
     ax.set_ylabel("rise speed [m/s]")
     ax.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(OUT / "added_mass_start.png", dpi=120)
+    lines += ["", "![start](added_mass_start.png)", "",
+              "Why the acceleration then falls: the same tank (pressure coupling, dx 0.02) with the ambient pressure changed.", "",
+              "| variant | held F / ρgA | a₀ | a₀.₀₅ | a₀.₁₂ |", "|---|---|---|---|---|"]
+    for name, kw in [("closed lid, no background pressure", dict(closed=True)), ("closed lid, background pressure 20 kPa", dict(closed=True, background=20000.0)), ("shallower: centre 3 radii below the surface", dict(y=1.1))]:
+        held, a0, a05, a12, _, _ = start(submerged("added_" + name.split(",")[-1].strip().split(":")[0].replace(" ", "_"), 0.02, **kw))
+        lines.append(f"| {name} | {held:.4f} | {pct(a0)} | {pct(a05)} | {pct(a12)} |")
     lines += [
         "",
-        "![start](added_mass_start.png)",
-        "",
-        "Over the first ~50 ms the cylinder gains speed at about g/3 on average, but through an oscillation:",
-        "the boundary force couples body and fluid like a spring (the body starts at ≈ g, then its force",
-        "swings with a ~32 ms period). After that it falls behind: over 0.12 s its mean acceleration is",
-        "a third low, at both resolutions, with c₀ = 40 or 80 m/s and with or without artificial viscosity",
-        "(CI resolution, tests/bodies.rs). The issue's 5% is not met robustly. Tried and ruled out:",
-        "putting the body particles' velocity into the fluid's continuity equation (Kajtar & Monaghan 2008),",
-        "each weighted as 1/β of a fluid particle, leaves it unchanged (1.71 against 1.70 m/s² at R/dx 6).",
-        "The coupling through the distance-dependent boundary force remains the suspect.",
+        "With the pressure coupling the start shows C_m = 1 to within a few per cent at both resolutions",
+        "(the error in a₀ against g/3 is mostly the buoyancy error of the held force). After the first",
+        "tens of ms the acceleration falls well below g/3 at either resolution, more the higher the",
+        "ambient pressure (20 kPa background: much faster; a shallower body: less): the SPH particle",
+        "lattice under pressure resists being sheared like an elastic solid while the displacements are",
+        "below a dx (the pair pressure forces of the symmetric momentum equation give it a shear",
+        "stiffness that grows with the pressure). This is a property of the fluid discretisation, not",
+        "of the body coupling; with boundary force particles (MK2009) it showed as a ~32 ms spring.",
         "",
     ]
+
+
+def neutral(lines):
+    lines += ["## Neutral body: drift of a cylinder of the fluid's density", "",
+              "The submerged-cylinder tank with ρc = ρf, held until the water has settled (1 s), then free for 1 s.",
+              "Issue: drift below 1% of the diameter (2.4 mm).", "",
+              "| coupling | dx | R/dx | held F / ρgA | largest drift | of the diameter |", "|---|---|---|---|---|---|"]
+    for coupling, dx in [("pressure", 0.02), ("pressure", 0.01), ("boundary_force", 0.02)]:
+        b = submerged(f"neutral_{coupling}_{dx}", dx, density=1000.0, coupling=coupling, end=2.0, interval=0.05)
+        held = b["fy"][np.argmin(abs(b["time"] - 1.0))] / (1000 * G * math.pi * 0.12 ** 2)
+        x0, y0 = b["x"][0], b["y"][0]
+        drift = float(np.max(np.hypot(b["x"] - x0, b["y"] - y0)))
+        lines.append(f"| {coupling} | {dx} | {0.12 / dx:.0f} | {held:.4f} | {1e3 * drift:.1f} mm | {100 * drift / 0.24:.2f}% |")
+    lines += ["", "The drift is bounded (the lattice holds the body elastically) and falls with resolution, but the",
+              "issue's 1% is not reached at R/dx ≤ 12: the held buoyancy is still 1-3% off ρgA there.", ""]
 
 
 def wave_maker(lines):
@@ -267,7 +305,7 @@ def main():
     WORK.mkdir(parents=True, exist_ok=True)
     lines = ["# Rigid bodies: validation", "", "Generated by `validation/bodies.py` (2-core AMD EPYC VM). CI runs the same checks at coarser resolution (tests/bodies.rs).", ""]
     # Each section is kept in work/bodies/<name>.md, so sections can be rerun one at a time.
-    sections = [("cylinder", buoyant_cylinder), ("draft", drafts), ("added", added_mass), ("waves", wave_maker)]
+    sections = [("cylinder", buoyant_cylinder), ("draft", drafts), ("added", added_mass), ("neutral", neutral), ("waves", wave_maker)]
     for name, fn in sections:
         if not ONLY or name in ONLY:
             part = []

@@ -15,8 +15,11 @@ FLUID: Final[int]
 BOUNDARY: Final[int]
 """Kind code of boundary force particles (1)."""
 WALL: Final[int]
-BODY: Final[int]
 """Kind code of wall particles (2)."""
+BODY: Final[int]
+"""Kind code of a rigid body's boundary force particles (3; `coupling = "boundary_force"`)."""
+SOLID: Final[int]
+"""Kind code of a rigid body's solid particles (4; `coupling = "pressure"`, the default)."""
 
 _Path = str | os.PathLike[str]
 _Overrides = Mapping[str, Any] | Sequence[str] | None

@@ -1,4 +1,4 @@
-"""Rigid bodies from Python: sim.bodies, the BODY particle kind, bodies.csv and the HDF5 body rows."""
+"""Rigid bodies from Python: sim.bodies, the SOLID and BODY particle kinds, bodies.csv and the HDF5 body rows."""
 
 from __future__ import annotations
 
@@ -18,19 +18,20 @@ density = 500.0
 """
 
 
-def test_bodies_state_and_kind():
-    sim = sph_rs.Simulation.from_toml_str(FLOATER)
+@pytest.mark.parametrize("coupling,kind", [("pressure", sph_rs.SOLID), ("boundary_force", sph_rs.BODY)])
+def test_bodies_state_and_kind(coupling, kind):
+    sim = sph_rs.Simulation.from_toml_str(FLOATER + f'coupling = "{coupling}"\n')
     (b,) = sim.bodies
     assert b["name"] == "log" and b["motion"] == "free"
     assert b["mass"] == pytest.approx(500.0 * 0.08 * 0.08)
     assert b["position"] == pytest.approx([0.1, 0.2, 0.0])
     assert len(b["velocity"]) == 3 and len(b["orientation"]) == 4
     kinds = sim.kinds
-    assert (kinds == sph_rs.BODY).sum() > 0
+    assert (kinds == kind).sum() > 0
     # The body's particles move with it.
-    before = sim.positions[kinds == sph_rs.BODY].copy()
+    before = sim.positions[kinds == kind].copy()
     sim.step(50)
-    after = sim.positions[kinds == sph_rs.BODY]
+    after = sim.positions[kinds == kind]
     moved = np.asarray(sim.bodies[0]["position"][:2]) - np.array([0.1, 0.2])
     assert np.allclose(after - before, moved, atol=1e-9 + 1e-3 * np.abs(moved).max())
     assert sim.bodies[0]["force"][1] > 0.0  # the water holds it up

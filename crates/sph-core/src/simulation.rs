@@ -51,7 +51,7 @@ pub struct Frame {
     pub mass: Vec<f64>,
     /// Ids (0..N).
     pub id: Vec<u64>,
-    /// Kinds (0 fluid, 1 boundary force particle, 2 wall particle, 3 body particle).
+    /// Kinds (0 fluid, 1 boundary force particle, 2 wall particle, 3 body particle, 4 solid particle).
     pub kind: Vec<u8>,
     /// Fluid index (fluid and wall particles) or boundary group (boundary particles).
     pub material: Vec<u16>,
@@ -121,7 +121,7 @@ pub struct RunSummary {
     pub n_boundary: usize,
     /// Wall particles.
     pub n_wall: usize,
-    /// Body particles (boundary force particles on rigid bodies).
+    /// Body particles (solid or boundary force particles of rigid bodies).
     pub n_body: usize,
     /// Steps taken in this run.
     pub steps: u64,

@@ -89,7 +89,7 @@ pub struct World<D: Dim> {
     pub extremes: Extremes,
     /// Particle-steps of fluid/wall force work done, for throughput reports.
     pub particle_steps: u64,
-    /// Rigid bodies (their particles are [`Kind::Body`]).
+    /// Rigid bodies (their particles are [`Kind::Solid`] or [`Kind::Body`]).
     pub bodies: Vec<Body>,
     /// `slot[id]` = current index of particle `id`; kept only when there are bodies.
     slot: Vec<u32>,

@@ -1,4 +1,6 @@
-//! Rigid bodies made of boundary force particles (Monaghan & Kajtar 2009; Kajtar & Monaghan 2008).
+//! Rigid bodies made of particles: solid particles carrying the fluid's extrapolated pressure
+//! (Adami, Hu & Adams 2012; the default) or boundary force particles (Monaghan & Kajtar 2009;
+//! Kajtar & Monaghan 2008), chosen per body by its coupling.
 //!
 //! A body's particles sit at fixed body-frame offsets s_k from its centre of mass R:
 //! r_k = R + Q s_k, v_k = V + Ω × (r_k - R). The force on the body is the exact opposite of what its

@@ -167,30 +167,6 @@ impl Shape {
         }
     }
 
-    /// Perimeter (2D) or area (3D) of the surface moved inward by `inset` [m or m²] (ellipse:
-    /// Ramanujan's second approximation, relative error below 1e-4 for axis ratios up to 5).
-    pub fn surface_measure(&self, inset: f64) -> f64 {
-        use std::f64::consts::PI;
-        match self {
-            Shape::Circle { radius, .. } => 2.0 * PI * (radius - inset),
-            Shape::Sphere { radius, .. } => 4.0 * PI * (radius - inset).powi(2),
-            Shape::Ellipse { semi_axes: [a, b], .. } => {
-                let (a, b) = (a - inset, b - inset);
-                let hh = ((a - b) / (a + b)).powi(2);
-                PI * (a + b) * (1.0 + 3.0 * hh / (10.0 + (4.0 - 3.0 * hh).sqrt()))
-            }
-            Shape::Box { min, max, dim } => {
-                let l: Vec<f64> = (0..*dim).map(|i| max[i] - min[i] - 2.0 * inset).collect();
-                if *dim == 2 { 2.0 * (l[0] + l[1]) } else { 2.0 * (l[0] * l[1] + l[1] * l[2] + l[2] * l[0]) }
-            }
-            Shape::Polygon { vertices } => {
-                let v = inset_polygon(vertices, inset);
-                let n = v.len();
-                (0..n).map(|k| ((v[(k + 1) % n][0] - v[k][0]).powi(2) + (v[(k + 1) % n][1] - v[k][1]).powi(2)).sqrt()).sum()
-            }
-        }
-    }
-
     /// Smallest half-width of the shape (an inset must stay below it).
     pub fn half_thickness(&self) -> f64 {
         match self {

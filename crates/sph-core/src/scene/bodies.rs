@@ -138,30 +138,11 @@ fn load_depth(shape: &Shape, env: &ForceEnv) -> f64 {
     (env.surface - reference).max(env.dx)
 }
 
-/// Solid particles of a pressure-coupled body: layers at spacing dx parallel to the surface, the
-/// first dx/2 inside it (the fluid's first row sits dx/2 outside), as deep as the kernel reaches
-/// from the fluid (ceil(support/dx) layers) or to the body's middle. Each particle carries the
-/// volume of its share of the layer (layer measure × dx / count), so the solid is as dense, in
-/// the SPH sums, as the fluid it replaces.
-fn solid_points(shape: &Shape, env: &ForceEnv, dim: usize) -> (Vec<[f64; 3]>, Vec<f64>) {
-    let refine: f64 = std::env::var("SPH_REFINE").ok().and_then(|s| s.parse().ok()).unwrap_or(1.0);
-    let ds = env.dx / refine;
-    let layers = ((env.support + 0.5 * env.dx) / ds).ceil() as usize;
-    let (mut points, mut volumes) = (Vec::new(), Vec::new());
-    for inset in (0..layers).map(|k| (k as f64 + 0.5) * ds).take_while(|&t| t < shape.half_thickness()) {
-        let layer = shape.surface_points(ds, inset);
-        let v = shape.surface_measure(inset) * ds / layer.len() as f64;
-        // A layer that has shrunk to a few points keeps the lattice volume.
-        let v = if v.is_finite() && v > 0.0 { v } else { env.dx.powi(dim as i32) };
-        volumes.extend(std::iter::repeat_n(v, layer.len()));
-        points.extend(layer);
-    }
-    (points, volumes)
-}
-
 /// Solid particles of a pressure-coupled body on the fluid's lattice (points `origin + (k + ½) dx`):
 /// those inside the shape and less than the kernel support (plus dx/2) below its surface, each of
-/// volume dx^d.
+/// volume dx^d. Continuing the fluid's own lattice matters: at rest the fluid then meets a solid of
+/// its own arrangement, and a held cylinder feels ρgA within 2.7% at R/dx = 6, against 8% for
+/// body-fitted rings of particles (validation/bodies.md).
 fn solid_lattice(shape: &Shape, origin: &[f64], env: &ForceEnv, dim: usize) -> (Vec<[f64; 3]>, Vec<f64>) {
     let (lo, hi) = shape.bounds();
     let depth = env.support + 0.5 * env.dx;
@@ -274,7 +255,7 @@ pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, shapes: &[Shape], origins: 
                 (pts, vec![vol; n], Kind::Body, fp.offset)
             }
             Coupling::Pressure => {
-                let (pts, vols) = if std::env::var("SPH_RINGS").is_ok() { solid_points(shape, env, D::N) } else { solid_lattice(shape, &origins[i], env, D::N) };
+                let (pts, vols) = solid_lattice(shape, &origins[i], env, D::N);
                 (pts, vols, Kind::Solid, 0.0)
             }
         };
