@@ -104,11 +104,11 @@ fn floating_cylinder_settles_to_the_archimedes_draft() {
     assert!(err.abs() < 0.03, "draft error {:.2}%", 100.0 * err);
 }
 
-/// Submerged cylinder (R = 0.12 m, R/dx = 6, density 500) held in a 1.92 m × 1.44 m tank; the water settles
+/// Submerged cylinder (R = 0.12 m, density 500) held in a 1.92 m × 1.44 m tank; the water settles
 /// (relaxation until 1 s) and `fixed_until` then releases it.
-fn submerged_cylinder(density: f64) -> Simulation {
+fn submerged_cylinder(density: f64, dx: f64) -> Simulation {
     let body = format!("circle = {{ center = [0.96, 0.72], radius = 0.12 }}\ndensity = {density}\nfixed_until = 1.0");
-    let text = tank(1.92, 1.44, 0.02, &body, "damping = { until = 1.0, time_scale = 0.1 }");
+    let text = tank(1.92, 1.44, dx, &body, "damping = { until = 1.0, time_scale = 0.1 }");
     scene(&text, &["fluid[0].sound_speed=40.0"])
 }
 
@@ -123,13 +123,13 @@ const RHO_G_A: f64 = 1000.0 * 9.81 * std::f64::consts::PI * 0.12 * 0.12;
 /// 3.5%).
 #[test]
 fn submerged_body_feels_archimedes_and_a_neutral_one_stays_nearly_put() {
-    let mut held = submerged_cylinder(500.0);
+    let mut held = submerged_cylinder(500.0, 0.02);
     advance(&mut held, 1.0);
     let f = body(&held).force[1] / RHO_G_A;
     println!("held buoyancy {f:.4} ρgA");
     assert!((f - 1.0).abs() < 0.03, "buoyancy {f:.4} ρ g A");
 
-    let mut sim = submerged_cylinder(1000.0);
+    let mut sim = submerged_cylinder(1000.0, 0.02);
     advance(&mut sim, 1.0);
     let start = body(&sim).position;
     let mut worst: f64 = 0.0;
@@ -230,15 +230,17 @@ density = 800.0
 /// tank is 16 radii wide and 12 deep with the cylinder in its middle, so walls, floor and free surface
 /// change the added mass by about 1%. "Starts with": a is the least-squares slope of v = a t over the
 /// first 16 ms (samples every 4 ms; 5 acoustic times R/c₀, enough for the pressure field to form
-/// around the body; the body moves 0.02 dx). Measured +3.7% at R/dx = 6 (validation/bodies.md gives
-/// R/dx = 12). Afterwards the acceleration falls (to ~0.5 g/3 by 0.1 s): the SPH particle lattice
+/// around the body; the body moves 0.02 dx), at R/dx = 12: measured -0.8% (C_m = 1.02 for the
+/// buoyancy the held body feels). At R/dx = 6 the start is +5.4% (C_m = 1.00: the 2.7% buoyancy
+/// error of the held body is what shows; validation/bodies.md). Afterwards the acceleration falls (to ~0.5 g/3 by 0.1 s): the SPH particle lattice
 /// under the ambient pressure behaves like an elastic solid for displacements below a dx (its shear
 /// stiffness grows with the pressure: a 20 kPa background pressure makes the fall 4× faster, a
 /// shallower cylinder falls less), which this test deliberately stays before.
 #[test]
 fn released_cylinder_starts_with_the_added_mass_acceleration() {
-    let mut sim = submerged_cylinder(500.0);
+    let mut sim = submerged_cylinder(500.0, 0.01);
     advance(&mut sim, 1.0);
+    let held = body(&sim).force[1] / RHO_G_A;
     let (mut tv, mut tt) = (0.0, 0.0);
     for k in 1..=4 {
         let t = 0.004 * k as f64;
@@ -248,8 +250,10 @@ fn released_cylinder_starts_with_the_added_mass_acceleration() {
     }
     let a = tv / tt;
     let expected = 9.81 / 3.0;
-    println!("initial acceleration {a:.4} m/s² vs g/3 = {expected:.4} ({:+.2}%)", 100.0 * (a / expected - 1.0));
+    let cm = (held - 0.5) * 9.81 / a - 0.5;
+    println!("initial acceleration {a:.4} m/s² vs g/3 = {expected:.4} ({:+.2}%); held force {held:.4} ρgA, so C_m = {cm:.3}", 100.0 * (a / expected - 1.0));
     assert!((a / expected - 1.0).abs() < 0.05, "a = {a:.4} m/s²");
+    assert!((cm - 1.0).abs() < 0.05, "added-mass coefficient {cm:.3}");
 }
 
 /// The seed's figure 1: the buoyant cylinder rises from near the floor, reaches the free surface and

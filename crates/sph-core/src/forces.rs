@@ -14,9 +14,6 @@ use crate::particles::{Kind, Particles};
 use crate::physics::Physics;
 use rayon::prelude::*;
 
-/// Neighbour mask of the boundary force particles, which take no part in the SPH sums.
-const NO_FORCE: u8 = 1 << Kind::Boundary as u8 | 1 << Kind::Body as u8;
-
 /// Per-material constants copied into a flat table for the hot loop.
 #[derive(Clone, Copy, Debug, Default)]
 struct Mat {
@@ -29,6 +26,37 @@ impl Mat {
     fn table<D: Dim>(phys: &Physics<D>) -> Vec<Mat> {
         phys.materials.iter().map(|m| Mat { nu: m.nu, c0: m.eos.c0, rho0: m.eos.rho0 }).collect()
     }
+}
+
+/// Π_ij of fluid particle i (constants `$mat_i`, velocity `$vi`, density `$rhoi`) and partner `$j`
+/// (fluid, wall or a body's solid particle): laminar viscosity, seed eq. 10/11, with the partner's
+/// mirrored velocity (`$wall_v`, an `&Option<Vec<_>>`) when it is a wall or solid particle, plus
+/// artificial viscosity. A solid partner takes the fluid's c₀ (its `material` is its body's group).
+/// Symmetric in i and j. A macro, not a function: written inline the fluid loop with artificial
+/// viscosity runs 21.45 M instructions/step on the bench/terms.sh scene, through an
+/// `#[inline(always)]` function 22.72-23.03 M.
+macro_rules! viscous_pi {
+    ($visc:expr, $art:expr, $wall_v:expr, $mats:expr, $h:expr, $mat_i:expr, $vi:expr, $rhoi:expr, $j:expr, ($v:expr, $rho:expr, $kind:expr, $material:expr), $r_ij:expr, $r:expr, $r2:expr) => {{
+        let (mat_i, vi, rhoi, j, r_ij): (Mat, D::Vector, f64, usize, D::Vector) = ($mat_i, $vi, $rhoi, $j, $r_ij);
+        let (kj, rhoj) = ($kind[j], $rho[j]);
+        let vr = D::dot(vi - $v[j], r_ij);
+        let mut pi = 0.0;
+        if let Some(vs) = $visc {
+            // With viscosity, walls and solids always have a mirrored velocity, so the second arm
+            // sees fluid partners only.
+            let (nu_j, vr) = match ($wall_v, kj) {
+                (Some(wv), Kind::Wall | Kind::Solid) => (mat_i.nu, D::dot(vi - wv[j], r_ij)),
+                _ => ($mats[$material[j] as usize].nu, vr),
+            };
+            let nr = viscosity::mixed_nu_over_rho(mat_i.nu, rhoi, nu_j, rhoj);
+            pi += viscosity::laminar(vs.form, vs.c, nr, vr, $r, $r2, $h);
+        }
+        if let Some(av) = $art {
+            let c_j = if kj == Kind::Solid { mat_i.c0 } else { $mats[$material[j] as usize].c0 };
+            pi += viscosity::artificial(av.alpha, 0.5 * (mat_i.c0 + c_j), 0.5 * (rhoi + rhoj), vr, $r2, $h);
+        }
+        pi
+    }};
 }
 
 /// Which sums a pass evaluates.
@@ -62,6 +90,8 @@ pub fn evaluate<D: Dim, K: Kernel>(k: K, ps: &mut Particles<D>, grid: &Grid, per
 }
 
 /// dρ/dt of every fluid and wall particle: continuity (seed eq. 8) plus optional density diffusion.
+/// Bodies' solid particles take part as neighbours with their body's velocity (their own density
+/// comes from the extrapolated pressure instead).
 fn continuity_pass<D: Dim, K: Kernel, const PERIODIC: bool, const DIFF: bool>(k: K, ps: &mut Particles<D>, grid: &Grid, per: &Periodic<D>, phys: &Physics<D>) {
     let mats = Mat::table(phys);
     let h = phys.h;
@@ -83,8 +113,6 @@ fn continuity_pass<D: Dim, K: Kernel, const PERIODIC: bool, const DIFF: bool>(k:
             *di = 0.0;
             return;
         }
-        // Fluid sees fluid, walls and bodies' solid particles; a fixed wall does not see bodies.
-        let skip = if kind[i] == Kind::Wall { NO_FORCE | Kind::Solid.bit() } else { NO_FORCE };
         let (xi, vi, rhoi) = (x[i], v[i], rho[i]);
         let mat_i = mats[material[i] as usize];
         let diff_scale = diff.map(|d| d.delta * h * mat_i.c0).unwrap_or(0.0);
@@ -93,7 +121,7 @@ fn continuity_pass<D: Dim, K: Kernel, const PERIODIC: bool, const DIFF: bool>(k:
         grid.for_each_range::<D>(grid.coords[i], |range| {
             let (xs, ks, vs, ms, rs) = (&x[range.clone()], &kind[range.clone()], &v[range.clone()], &m[range.clone()], &rho[range.clone()]);
             for (o, (&xj, &kj)) in xs.iter().zip(ks).enumerate() {
-                if kj.bit() & skip != 0 {
+                if kj.is_force_particle() {
                     continue;
                 }
                 let r_ij = if PERIODIC { per.wrap(xi - xj) } else { xi - xj };
@@ -103,7 +131,7 @@ fn continuity_pass<D: Dim, K: Kernel, const PERIODIC: bool, const DIFF: bool>(k:
                 }
                 let fac = k.fac(r2.sqrt());
                 dr += continuity::<D>(ms[o], vi - vs[o], r_ij * fac);
-                if DIFF && kj != Kind::Solid {
+                if DIFF {
                     let j = range.start + o;
                     let mut drho_ij = rhoi - rs[o];
                     if let Some(g) = g_over_c2 {
@@ -130,7 +158,7 @@ fn forces<D: Dim, K: Kernel, const PERIODIC: bool, const VISC: bool>(k: K, ps: &
             };
         });
     }
-    if ps.kind.contains(&Kind::Solid) {
+    if phys.solid_bodies {
         solid_pressure(&k, ps, grid, per, phys);
     }
     // P/ρ² per particle, so the pair loop does no division for the pressure term.
@@ -149,28 +177,30 @@ fn forces<D: Dim, K: Kernel, const PERIODIC: bool, const VISC: bool>(k: K, ps: &
     // carries 2 v_wall - ṽ, ṽ the Shepard average of the fluid velocity around it, so the velocity
     // profile is mirrored through the wall surface. Built only for scenes with walls and viscosity.
     // Bodies' solid particles do the same with the body's velocity: no-slip bodies.
-    let wall_v: Option<Vec<D::Vector>> = (visc.is_some() && ps.kind.iter().any(|&k| k == Kind::Wall || k == Kind::Solid))
+    let wall_v: Option<Vec<D::Vector>> = (visc.is_some() && (phys.solid_bodies || ps.kind.contains(&Kind::Wall)))
         .then(|| wall_velocity(&k, ps, grid, per));
 
     let Particles { x, v, rho, m, kind, material, a, .. } = ps;
     let (x, v, rho, m, kind, material): (&[D::Vector], &[D::Vector], &[f64], &[f64], &[Kind], &[u16]) =
         (x, v, rho, m, kind, material);
     let pr2: &[f64] = &pr2;
-    let pair = PairEnv { mats: &mats, visc, art, wall_v: wall_v.as_deref(), h };
     a.par_iter_mut().enumerate().with_min_len(256).for_each(|(i, ai)| {
-        if kind[i] == Kind::Body {
-            *ai = body_reaction::<D, PERIODIC>(i, x, m, kind, material, &strength, free_body[material[i] as usize], grid, per, (s2, eps2, inv_h));
-            return;
+        match kind[i] {
+            Kind::Fluid => {}
+            Kind::Body => {
+                *ai = body_reaction::<D, PERIODIC>(i, x, m, kind, material, &strength, free_body[material[i] as usize], grid, per, (s2, eps2, inv_h));
+                return;
+            }
+            Kind::Solid => {
+                *ai = solid_reaction::<D, K, PERIODIC, VISC>(k, i, (x, v, rho, m, kind, material, pr2), (visc, art, &wall_v, &mats, h), &strength, free_body[material[i] as usize], grid, per, (s2, eps2, inv_h));
+                return;
+            }
+            Kind::Boundary | Kind::Wall => {
+                *ai = D::Vector::default();
+                return;
+            }
         }
-        if kind[i] == Kind::Solid {
-            *ai = solid_reaction::<D, K, PERIODIC, VISC>(k, i, (x, v, rho, m, kind, material, pr2), &pair, &strength, free_body[material[i] as usize], grid, per, (s2, eps2, inv_h));
-            return;
-        }
-        if kind[i] != Kind::Fluid {
-            *ai = D::Vector::default();
-            return;
-        }
-        let (xi, mi) = (x[i], m[i]);
+        let (xi, vi, rhoi, mi) = (x[i], v[i], rho[i], m[i]);
         let mat_i = mats[material[i] as usize];
         let pr_i = pr2[i];
         let mut acc = D::Vector::default();
@@ -190,7 +220,7 @@ fn forces<D: Dim, K: Kernel, const PERIODIC: bool, const VISC: bool>(k: K, ps: &
                 }
                 let mut pi_ij = pressure_factor(pr_i, pr2[j]);
                 if VISC {
-                    pi_ij += pair.pi(i, j, mat_i, (v, rho, kind, material), r_ij, r, r2);
+                    pi_ij += viscous_pi!(visc, art, &wall_v, mats, h, mat_i, vi, rhoi, j, (v, rho, kind, material), r_ij, r, r2);
                 }
                 acc -= r_ij * (k.fac(r) * m[j] * pi_ij);
             }
@@ -199,43 +229,9 @@ fn forces<D: Dim, K: Kernel, const PERIODIC: bool, const VISC: bool>(k: K, ps: &
     });
 }
 
-/// What the viscous pair terms need besides the two particles.
-struct PairEnv<'a, D: Dim> {
-    mats: &'a [Mat],
-    visc: Option<crate::physics::Viscosity>,
-    art: Option<crate::physics::ArtificialViscosity>,
-    /// Mirrored velocity of wall and solid particles for the laminar term (no-slip).
-    wall_v: Option<&'a [D::Vector]>,
-    h: f64,
-}
-
-impl<D: Dim> PairEnv<'_, D> {
-    /// Π_ij of fluid particle `i` (constants `mat_i`) and partner `j` (fluid, wall or a body's
-    /// solid particle): laminar viscosity, seed eq. 10/11, with the partner's mirrored velocity when
-    /// it is a wall or solid particle, plus artificial viscosity. A wall or solid partner takes the
-    /// fluid's ν and c₀. Symmetric in i and j.
-    #[inline(always)]
-    #[allow(clippy::too_many_arguments)]
-    fn pi(&self, i: usize, j: usize, mat_i: Mat, (v, rho, kind, material): (&[D::Vector], &[f64], &[Kind], &[u16]), r_ij: D::Vector, r: f64, r2: f64) -> f64 {
-        let (rhoi, rhoj) = (rho[i], rho[j]);
-        let solid = kind[j] != Kind::Fluid;
-        let mat_j = if solid { mat_i } else { self.mats[material[j] as usize] };
-        let mut pi = 0.0;
-        let vr = D::dot(v[i] - v[j], r_ij);
-        if let Some(vs) = self.visc {
-            let vr = match (self.wall_v, solid) {
-                (Some(wv), true) => D::dot(v[i] - wv[j], r_ij),
-                _ => vr,
-            };
-            let nr = viscosity::mixed_nu_over_rho(mat_i.nu, rhoi, mat_j.nu, rhoj);
-            pi += viscosity::laminar(vs.form, vs.c, nr, vr, r, r2, self.h);
-        }
-        if let Some(av) = self.art {
-            pi += viscosity::artificial(av.alpha, 0.5 * (mat_i.c0 + mat_j.c0), 0.5 * (rhoi + rhoj), vr, r2, self.h);
-        }
-        pi
-    }
-}
+/// The constants of the viscous pair terms: laminar and artificial viscosity, the mirrored wall and
+/// solid velocities, the material table and h.
+type ViscEnv<'a, D> = (Option<crate::physics::Viscosity>, Option<crate::physics::ArtificialViscosity>, &'a Option<Vec<<D as Dim>::Vector>>, &'a [Mat], f64);
 
 /// Pressure of every solid particle of a pressure-coupled body (Adami, Hu & Adams 2012, eq. 27):
 /// p_w = (Σ_f p_f W_wf + g·Σ_f ρ_f r_wf W_wf) / Σ_f W_wf over the fluid around it, so the fluid
@@ -292,11 +288,12 @@ fn solid_pressure<D: Dim, K: Kernel>(k: &K, ps: &mut Particles<D>, grid: &Grid, 
 /// equation pair term with the roles swapped, so the pair sums to zero), plus contact forces from
 /// walls and other bodies as for [`body_reaction`] when the body is free.
 #[allow(clippy::too_many_arguments, clippy::type_complexity)]
+#[inline(never)]
 fn solid_reaction<D: Dim, K: Kernel, const PERIODIC: bool, const VISC: bool>(
     k: K,
     i: usize,
     (x, v, rho, m, kind, material, pr2): (&[D::Vector], &[D::Vector], &[f64], &[f64], &[Kind], &[u16], &[f64]),
-    pair: &PairEnv<'_, D>,
+    (visc, art, wall_v, mats, h): ViscEnv<'_, D>,
     strength: &[f64],
     contacts: bool,
     grid: &Grid,
@@ -322,7 +319,7 @@ fn solid_reaction<D: Dim, K: Kernel, const PERIODIC: bool, const VISC: bool>(
                 let mut pi = pressure_factor(pr2[i], pr2[j]);
                 if VISC {
                     // Π is symmetric: evaluate it from the fluid particle's side.
-                    pi += pair.pi(j, i, pair.mats[material[j] as usize], (v, rho, kind, material), -r_ij, r, r2);
+                    pi += viscous_pi!(visc, art, wall_v, mats, h, mats[material[j] as usize], v[j], rho[j], i, (v, rho, kind, material), -r_ij, r, r2);
                 }
                 acc -= r_ij * (k.fac(r) * m[j] * pi);
             } else {
@@ -351,6 +348,7 @@ fn contact(kj: Kind, s_i: f64, s_j: f64, r2: f64, r: f64, inv_h: f64, m_i: f64, 
 /// when the body is free (a prescribed body reports only the fluid's force).
 /// `(s2, eps2, inv_h)`: the force pass's squared support, squared minimum distance and 1/h.
 #[allow(clippy::too_many_arguments)]
+#[inline(never)]
 fn body_reaction<D: Dim, const PERIODIC: bool>(
     i: usize,
     x: &[D::Vector],

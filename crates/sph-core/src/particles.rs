@@ -38,12 +38,6 @@ impl Kind {
     pub fn is_body(self) -> bool {
         matches!(self, Kind::Body | Kind::Solid)
     }
-
-    /// This kind as a bit, for the neighbour masks of the pair loops.
-    #[inline(always)]
-    pub fn bit(self) -> u8 {
-        1 << self as u8
-    }
 }
 
 /// Structure-of-arrays particle state.

@@ -97,6 +97,8 @@ pub struct Physics<D: Dim> {
     pub damping: Option<(f64, f64)>,
     /// Initial particle spacing [m].
     pub dx: f64,
+    /// Some body is pressure-coupled (its solid particles need the pressure pass).
+    pub solid_bodies: bool,
 }
 
 impl<D: Dim> Physics<D> {

@@ -593,6 +593,7 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx) -> Result<World<D>, SceneError> 
     }
 
     let physics = Physics {
+        solid_bodies: ps.kind.contains(&Kind::Solid),
         kernel: s.kernel,
         h,
         gravity: if g_mag > 0.0 { Some(gravity) } else { None },
