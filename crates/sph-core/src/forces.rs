@@ -283,22 +283,22 @@ fn solid_pressure<D: Dim, K: Kernel>(k: &K, ps: &mut Particles<D>, grid: &Grid, 
     }
 }
 
-/// Force per unit particle mass on solid particle `i` of a pressure-coupled body: the reaction to
-/// the pressure and viscous force it exerts on each fluid neighbour (the fluid's own momentum-
-/// equation pair term with the roles swapped, so the pair sums to zero), plus contact forces from
-/// walls and other bodies as for [`body_reaction`] when the body is free.
-#[allow(clippy::too_many_arguments, clippy::type_complexity)]
-#[inline(never)]
-fn solid_reaction<D: Dim, K: Kernel, const PERIODIC: bool, const VISC: bool>(
-    k: K,
+/// Force per unit particle mass on particle `i` of a rigid body: `fluid(j, r_ij, r, r²)` for each
+/// fluid neighbour j (the reaction to what i exerts on it), plus contact forces from the particles
+/// of walls and other bodies (MK2009 force, the mean strength of the pair) when the body is free (a
+/// prescribed body reports only the fluid's force). `(s2, eps2, inv_h)`: the force pass's squared
+/// support, squared minimum distance and 1/h.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn body_particle_reaction<D: Dim, const PERIODIC: bool>(
     i: usize,
-    (x, v, rho, m, kind, material, pr2): (&[D::Vector], &[D::Vector], &[f64], &[f64], &[Kind], &[u16], &[f64]),
-    (visc, art, wall_v, mats, h): ViscEnv<'_, D>,
+    (x, m, kind, material): (&[D::Vector], &[f64], &[Kind], &[u16]),
     strength: &[f64],
     contacts: bool,
     grid: &Grid,
     per: &Periodic<D>,
     (s2, eps2, inv_h): (f64, f64, f64),
+    fluid: impl Fn(usize, D::Vector, f64, f64) -> D::Vector,
 ) -> D::Vector {
     let (xi, mi, gi) = (x[i], m[i], material[i]);
     let s_i = strength[gi as usize];
@@ -315,38 +315,44 @@ fn solid_reaction<D: Dim, K: Kernel, const PERIODIC: bool, const VISC: bool>(
                 continue;
             }
             let r = r2.sqrt();
-            if kj == Kind::Fluid {
-                let mut pi = pressure_factor(pr2[i], pr2[j]);
-                if VISC {
-                    // Π is symmetric: evaluate it from the fluid particle's side.
-                    pi += viscous_pi!(visc, art, wall_v, mats, h, mats[material[j] as usize], v[j], rho[j], i, (v, rho, kind, material), -r_ij, r, r2);
-                }
-                acc -= r_ij * (k.fac(r) * m[j] * pi);
-            } else {
-                acc += r_ij * contact(kj, s_i, strength[material[j] as usize], r2, r, inv_h, mi, m[j]);
-            }
+            acc += match kj {
+                Kind::Fluid => fluid(j, r_ij, r, r2),
+                // Contact: the MK2009 force; a wall particle takes the body's own strength.
+                Kind::Wall => r_ij * boundary_force(s_i, r2, r, inv_h, mi, m[j]),
+                _ => r_ij * boundary_force(0.5 * (s_i + strength[material[j] as usize]), r2, r, inv_h, mi, m[j]),
+            };
         }
     });
     acc
 }
 
-/// Factor along r_ij of the contact acceleration of a free body's particle (strength `s_i`, mass
-/// `m_i`) from a wall, boundary or other body's particle j: the MK2009 force, with the mean strength
-/// for boundary and body particles.
-#[inline(always)]
-#[allow(clippy::too_many_arguments)]
-fn contact(kj: Kind, s_i: f64, s_j: f64, r2: f64, r: f64, inv_h: f64, m_i: f64, m_j: f64) -> f64 {
-    match kj {
-        Kind::Wall => boundary_force(s_i, r2, r, inv_h, m_i, m_j),
-        _ => boundary_force(0.5 * (s_i + s_j), r2, r, inv_h, m_i, m_j),
-    }
+/// Reaction on solid particle `i` of a pressure-coupled body: the fluid's own momentum-equation
+/// pair term (pressure and viscous) with the roles swapped, so each pair sums to zero.
+#[allow(clippy::too_many_arguments, clippy::type_complexity)]
+#[inline(never)]
+fn solid_reaction<D: Dim, K: Kernel, const PERIODIC: bool, const VISC: bool>(
+    k: K,
+    i: usize,
+    (x, v, rho, m, kind, material, pr2): (&[D::Vector], &[D::Vector], &[f64], &[f64], &[Kind], &[u16], &[f64]),
+    (visc, art, wall_v, mats, h): ViscEnv<'_, D>,
+    strength: &[f64],
+    contacts: bool,
+    grid: &Grid,
+    per: &Periodic<D>,
+    limits: (f64, f64, f64),
+) -> D::Vector {
+    body_particle_reaction::<D, PERIODIC>(i, (x, m, kind, material), strength, contacts, grid, per, limits, |j, r_ij, r, r2| {
+        let mut pi = pressure_factor(pr2[i], pr2[j]);
+        if VISC {
+            // Π is symmetric: evaluate it from the fluid particle's side.
+            pi += viscous_pi!(visc, art, wall_v, mats, h, mats[material[j] as usize], v[j], rho[j], i, (v, rho, kind, material), -r_ij, r, r2);
+        }
+        r_ij * (-k.fac(r) * m[j] * pi)
+    })
 }
 
-/// Force per unit particle mass on body particle `i`: the reaction to its boundary force on each
-/// fluid neighbour (m_j f_ji with the sign reversed, so the pair sums to zero), plus contact forces
-/// from the particles of walls and other bodies (MK2009 force with the mean strength of the pair)
-/// when the body is free (a prescribed body reports only the fluid's force).
-/// `(s2, eps2, inv_h)`: the force pass's squared support, squared minimum distance and 1/h.
+/// Reaction on boundary force particle `i` of a body: m_j f_ji with the sign reversed, per unit mass
+/// of i (the fluid particle j feels r_ji · bf(s_i, m_j, m_i)).
 #[allow(clippy::too_many_arguments)]
 #[inline(never)]
 fn body_reaction<D: Dim, const PERIODIC: bool>(
@@ -359,32 +365,12 @@ fn body_reaction<D: Dim, const PERIODIC: bool>(
     contacts: bool,
     grid: &Grid,
     per: &Periodic<D>,
-    (s2, eps2, inv_h): (f64, f64, f64),
+    limits: (f64, f64, f64),
 ) -> D::Vector {
-    let (xi, mi, gi) = (x[i], m[i], material[i]);
-    let s_i = strength[gi as usize];
-    let mut acc = D::Vector::default();
-    grid.for_each_range::<D>(grid.coords[i], |range| {
-        for j in range {
-            let kj = kind[j];
-            if (kj.is_body() && material[j] == gi) || (!contacts && kj != Kind::Fluid) {
-                continue;
-            }
-            let r_ij = if PERIODIC { per.wrap(xi - x[j]) } else { xi - x[j] };
-            let r2 = D::norm2(r_ij);
-            if r2 >= s2 || r2 < eps2 {
-                continue;
-            }
-            let r = r2.sqrt();
-            acc += r_ij
-                * match kj {
-                    // The fluid particle j feels r_ji · bf(s_i, m_j, m_i); i gets -(m_j/m_i) of that.
-                    Kind::Fluid => boundary_force(s_i, r2, r, inv_h, m[j], mi) * (m[j] / mi),
-                    _ => contact(kj, s_i, strength[material[j] as usize], r2, r, inv_h, mi, m[j]),
-                };
-        }
-    });
-    acc
+    let (mi, s_i, inv_h) = (m[i], strength[material[i] as usize], limits.2);
+    body_particle_reaction::<D, PERIODIC>(i, (x, m, kind, material), strength, contacts, grid, per, limits, |j, r_ij, r, r2| {
+        r_ij * (boundary_force(s_i, r2, r, inv_h, m[j], mi) * (m[j] / mi))
+    })
 }
 
 /// Velocity of each wall or solid particle for the viscous term: 2 v_wall - ṽ (zero for other kinds).
