@@ -90,8 +90,9 @@ pub fn evaluate<D: Dim, K: Kernel>(k: K, ps: &mut Particles<D>, grid: &Grid, per
 }
 
 /// dρ/dt of every fluid and wall particle: continuity (seed eq. 8) plus optional density diffusion.
-/// Bodies' solid particles take part as neighbours with their body's velocity (their own density
-/// comes from the extrapolated pressure instead).
+/// Bodies' solid particles take part in continuity as neighbours with their body's velocity, not
+/// in the diffusion: their density is the extrapolated one, and diffusing the fluid towards it
+/// damped a piston's waves from +3.4% to -13.6% of Biesel's height (tests/bodies.rs).
 fn continuity_pass<D: Dim, K: Kernel, const PERIODIC: bool, const DIFF: bool>(k: K, ps: &mut Particles<D>, grid: &Grid, per: &Periodic<D>, phys: &Physics<D>) {
     let mats = Mat::table(phys);
     let h = phys.h;
@@ -131,7 +132,7 @@ fn continuity_pass<D: Dim, K: Kernel, const PERIODIC: bool, const DIFF: bool>(k:
                 }
                 let fac = k.fac(r2.sqrt());
                 dr += continuity::<D>(ms[o], vi - vs[o], r_ij * fac);
-                if DIFF {
+                if DIFF && kj != Kind::Solid {
                     let j = range.start + o;
                     let mut drho_ij = rhoi - rs[o];
                     if let Some(g) = g_over_c2 {
