@@ -257,8 +257,9 @@ def neutral(lines):
         x0, y0 = b["x"][0], b["y"][0]
         drift = float(np.max(np.hypot(b["x"] - x0, b["y"] - y0)))
         lines.append(f"| {coupling} | {dx} | {0.12 / dx:.0f} | {held:.4f} | {1e3 * drift:.1f} mm | {100 * drift / 0.24:.2f}% |")
-    lines += ["", "The drift is bounded (the lattice holds the body elastically) and falls with resolution, but the",
-              "issue's 1% is not reached at R/dx ≤ 12: the held buoyancy is still 1-3% off ρgA there.", ""]
+    lines += ["", "The drift stays bounded (the particle lattice holds the body elastically, so it does not run away",
+              "with the 1-3% buoyancy error of the held body), but the issue's 1% is not reached, and finer",
+              "resolution does not bring it down here: the drift follows the lattice noise around the body.", ""]
 
 
 def wave_maker(lines):
@@ -280,9 +281,10 @@ def wave_maker(lines):
                 g = f["frames"][name]
                 x, kk = g["position"][:], g["kind"][:]
                 fl = x[kk == 0]
-                near = fl[abs(fl[:, 0] - 1.0) < 0.5 * dx]
+                near = fl[abs(fl[:, 0] - 1.0) < 1.5 * dx]
                 ts.append(g.attrs["time"])
-                eta.append(near[:, 1].max() + 0.5 * dx - d)
+                # Mean of the three highest particles within 1.5 dx (tests/bodies.rs does the same).
+                eta.append(np.sort(near[:, 1])[-3:].mean() + 0.5 * dx - d)
         ts, eta = np.array(ts), np.array(eta)
         ax.plot(ts, eta, label=f"dx = {dx} m")
         hs = []
@@ -298,7 +300,12 @@ def wave_maker(lines):
     ax.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(OUT / "wave_maker_elevation.png", dpi=120)
-    lines += ["", "![elevation](wave_maker_elevation.png)", ""]
+    lines += ["", "![elevation](wave_maker_elevation.png)", "",
+              "Surface at x = 1 m: mean of the three highest fluid particles within 1.5 dx, plus dx/2. The piston",
+              "follows its law exactly, but the waves are lower than Biesel's and not closer at the finer",
+              "resolution: the issue's 10% is NOT met with the pressure coupling either (boundary force",
+              "particles: about 20% low). The single highest particle within dx/2, the measure used before,",
+              "swings by ±15% between periods and had read +3.4% at dx 0.0125.", ""]
 
 
 def main():
