@@ -189,11 +189,24 @@ fn forces<D: Dim, K: Kernel, const PERIODIC: bool, const VISC: bool>(k: K, ps: &
         match kind[i] {
             Kind::Fluid => {}
             Kind::Body => {
-                *ai = body_reaction::<D, PERIODIC>(i, x, m, kind, material, &strength, free_body[material[i] as usize], grid, per, (s2, eps2, inv_h));
+                // Boundary force particle: m_j f_ji with the sign reversed, per unit mass of i
+                // (the fluid particle j feels r_ji · bf(s_i, m_j, m_i)).
+                let (mi, s_i) = (m[i], strength[material[i] as usize]);
+                *ai = body_particle_reaction::<D, PERIODIC>(i, (x, m, kind, material), &strength, free_body[material[i] as usize], grid, per, (s2, eps2, inv_h), |j, r_ij, r, r2| {
+                    r_ij * (boundary_force(s_i, r2, r, inv_h, m[j], mi) * (m[j] / mi))
+                });
                 return;
             }
             Kind::Solid => {
-                *ai = solid_reaction::<D, K, PERIODIC, VISC>(k, i, (x, v, rho, m, kind, material, pr2), (visc, art, &wall_v, &mats, h), &strength, free_body[material[i] as usize], grid, per, (s2, eps2, inv_h));
+                // Solid particle: the fluid's own pair term (pressure and viscous) with the roles
+                // swapped; Π is symmetric, so it is evaluated from the fluid particle's side.
+                *ai = body_particle_reaction::<D, PERIODIC>(i, (x, m, kind, material), &strength, free_body[material[i] as usize], grid, per, (s2, eps2, inv_h), |j, r_ij, r, r2| {
+                    let mut pi = pressure_factor(pr2[i], pr2[j]);
+                    if VISC {
+                        pi += viscous_pi!(visc, art, &wall_v, mats, h, mats[material[j] as usize], v[j], rho[j], i, (v, rho, kind, material), -r_ij, r, r2);
+                    }
+                    r_ij * (-k.fac(r) * m[j] * pi)
+                });
                 return;
             }
             Kind::Boundary | Kind::Wall => {
@@ -229,10 +242,6 @@ fn forces<D: Dim, K: Kernel, const PERIODIC: bool, const VISC: bool>(k: K, ps: &
         *ai = acc + gravity;
     });
 }
-
-/// The constants of the viscous pair terms: laminar and artificial viscosity, the mirrored wall and
-/// solid velocities, the material table and h.
-type ViscEnv<'a, D> = (Option<crate::physics::Viscosity>, Option<crate::physics::ArtificialViscosity>, &'a Option<Vec<<D as Dim>::Vector>>, &'a [Mat], f64);
 
 /// Pressure of every solid particle of a pressure-coupled body (Adami, Hu & Adams 2012, eq. 27):
 /// p_w = (Σ_f p_f W_wf + g·Σ_f ρ_f r_wf W_wf) / Σ_f W_wf over the fluid around it, so the fluid
@@ -290,7 +299,7 @@ fn solid_pressure<D: Dim, K: Kernel>(k: &K, ps: &mut Particles<D>, grid: &Grid, 
 /// prescribed body reports only the fluid's force). `(s2, eps2, inv_h)`: the force pass's squared
 /// support, squared minimum distance and 1/h.
 #[allow(clippy::too_many_arguments)]
-#[inline(always)]
+#[inline(never)]
 fn body_particle_reaction<D: Dim, const PERIODIC: bool>(
     i: usize,
     (x, m, kind, material): (&[D::Vector], &[f64], &[Kind], &[u16]),
@@ -325,53 +334,6 @@ fn body_particle_reaction<D: Dim, const PERIODIC: bool>(
         }
     });
     acc
-}
-
-/// Reaction on solid particle `i` of a pressure-coupled body: the fluid's own momentum-equation
-/// pair term (pressure and viscous) with the roles swapped, so each pair sums to zero.
-#[allow(clippy::too_many_arguments, clippy::type_complexity)]
-#[inline(never)]
-fn solid_reaction<D: Dim, K: Kernel, const PERIODIC: bool, const VISC: bool>(
-    k: K,
-    i: usize,
-    (x, v, rho, m, kind, material, pr2): (&[D::Vector], &[D::Vector], &[f64], &[f64], &[Kind], &[u16], &[f64]),
-    (visc, art, wall_v, mats, h): ViscEnv<'_, D>,
-    strength: &[f64],
-    contacts: bool,
-    grid: &Grid,
-    per: &Periodic<D>,
-    limits: (f64, f64, f64),
-) -> D::Vector {
-    body_particle_reaction::<D, PERIODIC>(i, (x, m, kind, material), strength, contacts, grid, per, limits, |j, r_ij, r, r2| {
-        let mut pi = pressure_factor(pr2[i], pr2[j]);
-        if VISC {
-            // Π is symmetric: evaluate it from the fluid particle's side.
-            pi += viscous_pi!(visc, art, wall_v, mats, h, mats[material[j] as usize], v[j], rho[j], i, (v, rho, kind, material), -r_ij, r, r2);
-        }
-        r_ij * (-k.fac(r) * m[j] * pi)
-    })
-}
-
-/// Reaction on boundary force particle `i` of a body: m_j f_ji with the sign reversed, per unit mass
-/// of i (the fluid particle j feels r_ji · bf(s_i, m_j, m_i)).
-#[allow(clippy::too_many_arguments)]
-#[inline(never)]
-fn body_reaction<D: Dim, const PERIODIC: bool>(
-    i: usize,
-    x: &[D::Vector],
-    m: &[f64],
-    kind: &[Kind],
-    material: &[u16],
-    strength: &[f64],
-    contacts: bool,
-    grid: &Grid,
-    per: &Periodic<D>,
-    limits: (f64, f64, f64),
-) -> D::Vector {
-    let (mi, s_i, inv_h) = (m[i], strength[material[i] as usize], limits.2);
-    body_particle_reaction::<D, PERIODIC>(i, (x, m, kind, material), strength, contacts, grid, per, limits, |j, r_ij, r, r2| {
-        r_ij * (boundary_force(s_i, r2, r, inv_h, m[j], mi) * (m[j] / mi))
-    })
 }
 
 /// Velocity of each wall or solid particle for the viscous term: 2 v_wall - ṽ (zero for other kinds).
