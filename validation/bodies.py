@@ -39,6 +39,15 @@ def run(case, out, *sets, scene=None):
     subprocess.run(cmd, check=True)
 
 
+def save(fig, ax, xlabel, ylabel, png):
+    """Label the axes, add the legend and write validation/<png>."""
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(OUT / png, dpi=120)
+
+
 def bodies(out):
     rows = list(csv.DictReader(open(out / "bodies.csv")))
     return {k: np.array([float(r[k]) for r in rows]) for k in rows[0] if k != "body"}
@@ -94,12 +103,8 @@ def buoyant_cylinder(lines):
         ax.plot(ts, ys, style, label=f"added mass + drag, C_d = {cd}")
     ax.axhline(depth - R, color="grey", lw=0.8)
     ax.text(0.35, depth - R + 0.01, "top of the cylinder reaches the still surface", fontsize=8)
-    ax.set_xlabel("t [s]")
-    ax.set_ylabel("centre height [m]")
     ax.set_title("Buoyant cylinder (ρc/ρf = 0.5, R = 0.1 m) rising in a basin")
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(OUT / "buoyant_cylinder_rise.png", dpi=120)
+    save(fig, ax, "t [s]", "centre height [m]", "buoyant_cylinder_rise.png")
     subprocess.run([str(SPH), "render", str(out), "--field", "speed", "--width", "900"], check=False)
     for t_pic in (1.0, 1.4):
         k = int(round(t_pic / 0.02))
@@ -221,11 +226,7 @@ def added_mass(lines):
         ax.plot(tr, vr, label=f"SPH {coupling}, R/dx = {0.12 / dx:.0f}")
     tt = np.linspace(0, 0.12, 10)
     ax.plot(tt, G / 3 * tt, "k--", label="g/3 · t (C_m = 1)")
-    ax.set_xlabel("time after release [s]")
-    ax.set_ylabel("rise speed [m/s]")
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(OUT / "added_mass_start.png", dpi=120)
+    save(fig, ax, "time after release [s]", "rise speed [m/s]", "added_mass_start.png")
     lines += ["", "![start](added_mass_start.png)", "",
               "Why the acceleration then falls: the same tank (pressure coupling, dx 0.02) with the ambient pressure changed.", "",
               "| variant | held F / ρgA | a₀ | a₀.₀₅ | a₀.₁₂ |", "|---|---|---|---|---|"]
@@ -295,11 +296,7 @@ def wave_maker(lines):
         lines.append(f"| {dx} | {H:.4f} m | {100 * (H / H_th - 1):+.1f}% |")
     ax.axhline(H_th / 2, color="grey", ls="--", lw=0.8, label="±H/2 (Biesel)")
     ax.axhline(-H_th / 2, color="grey", ls="--", lw=0.8)
-    ax.set_xlabel("t [s]")
-    ax.set_ylabel("η at x = 1 m [m]")
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(OUT / "wave_maker_elevation.png", dpi=120)
+    save(fig, ax, "t [s]", "η at x = 1 m [m]", "wave_maker_elevation.png")
     lines += ["", "![elevation](wave_maker_elevation.png)", "",
               "Surface at x = 1 m: mean of the three highest fluid particles within 1.5 dx, plus dx/2. The piston",
               "follows its law exactly, but the waves are lower than Biesel's and not closer at the finer",
