@@ -155,9 +155,12 @@ fn check(scene: &Path, set: &[String]) -> ExitCode {
         let (dt, limit) = w.next_dt();
         println!("first dt: {dt:.6e} s ({limit:?} limit)");
         println!("end time: {} s, output every {} s", sim.end_time(), sim.output_interval);
-        println!("physics:");
-        print!("{p}");
     });
+    println!("kernel: {}", sim.scene.simulation.kernel.name());
+    println!("pipeline:");
+    for line in sim.pipeline() {
+        println!("  {line}");
+    }
     ExitCode::SUCCESS
 }
 

@@ -4,9 +4,8 @@
 //! (de = P/ρ² dρ). Without dissipation and walls, E is conserved to second order in dt.
 
 use crate::dim::Dim;
-use crate::particles::Kind;
+use crate::particles::SetKind;
 use crate::world::World;
-use rayon::prelude::*;
 use serde::Serialize;
 
 /// One diagnostics row.
@@ -61,60 +60,43 @@ impl Diagnostics {
     }
 }
 
-/// Measure the diagnostics of a world.
+/// Measure the diagnostics of a world (sums in a fixed order: the same on any thread count).
 pub fn measure<D: Dim>(w: &World<D>) -> Diagnostics {
     let ps = &w.particles;
-    let mats = &w.physics.materials;
     let g = w.physics.gravity.unwrap_or_default();
-    #[derive(Default, Clone, Copy)]
-    struct Acc {
-        n: usize,
-        ke: f64,
-        pe: f64,
-        ie: f64,
-        mom: [f64; 3],
-        vmax: f64,
-        derr: f64,
-    }
-    let acc = (0..ps.len())
-        .into_par_iter()
-        .filter(|&i| ps.kind[i] == Kind::Fluid)
-        .fold(Acc::default, |mut a, i| {
-            let m = ps.m[i];
-            let v = ps.v[i];
-            let eos = &mats[ps.material[i] as usize].eos;
-            let v2 = D::norm2(v);
-            a.n += 1;
-            a.ke += 0.5 * m * v2;
-            a.pe -= m * D::dot(g, ps.x[i]);
-            a.ie += m * eos.internal_energy(ps.rho[i]);
-            for k in 0..D::N {
-                a.mom[k] += m * D::get(v, k);
+    let (mut n, mut sums, mut vmax, mut derr) = (0, [0.0; 6], 0.0f64, 0.0f64);
+    for k in w.fluid_sets() {
+        let SetKind::Fluid { fluid } = w.sets[k].kind else { continue };
+        let eos = w.physics.materials[fluid].eos;
+        let range = w.sets[k].range.clone();
+        n += range.len();
+        let s = w.reduce.sum(range.clone(), |i| {
+            let (m, v) = (ps.m[i], ps.v[i]);
+            let mut mom = [0.0; 3];
+            for (a, c) in mom.iter_mut().enumerate().take(D::N) {
+                *c = m * D::get(v, a);
             }
-            a.vmax = a.vmax.max(v2.sqrt());
-            a.derr = a.derr.max((ps.rho[i] / eos.rho0 - 1.0).abs());
-            a
-        })
-        .reduce(Acc::default, |a, b| Acc {
-            n: a.n + b.n,
-            ke: a.ke + b.ke,
-            pe: a.pe + b.pe,
-            ie: a.ie + b.ie,
-            mom: [a.mom[0] + b.mom[0], a.mom[1] + b.mom[1], a.mom[2] + b.mom[2]],
-            vmax: a.vmax.max(b.vmax),
-            derr: a.derr.max(b.derr),
+            [0.5 * m * D::norm2(v), -m * D::dot(g, ps.x[i]), m * eos.internal_energy(ps.rho[i]), mom[0], mom[1], mom[2]]
         });
+        for (t, x) in sums.iter_mut().zip(s) {
+            *t += x;
+        }
+        let [v, d] = w.reduce.max_n(range, |i| [D::norm2(ps.v[i]).sqrt(), (ps.rho[i] / eos.rho0 - 1.0).abs()]);
+        vmax = vmax.max(v);
+        derr = derr.max(d);
+    }
+    let [ke, pe, ie, mx, my, mz] = sums;
     Diagnostics {
         step: w.steps,
         time: w.time,
         dt: w.dt,
-        n_fluid: acc.n,
-        kinetic: acc.ke,
-        potential: acc.pe,
-        internal: acc.ie,
-        total: acc.ke + acc.pe + acc.ie,
-        momentum: acc.mom,
-        max_speed: acc.vmax,
-        max_density_error: acc.derr,
+        n_fluid: n,
+        kinetic: ke,
+        potential: pe,
+        internal: ie,
+        total: ke + pe + ie,
+        momentum: [mx, my, mz],
+        max_speed: vmax,
+        max_density_error: derr,
     }
 }

@@ -6,8 +6,10 @@
 //! particles, rigid and prescribed-motion bodies ([`body`]), and symplectic drift-kick-drift time
 //! stepping. One source serves 2D and 3D ([`dim`]).
 //!
-//! A scene (TOML, [`scene`]) is assembled into a [`World`]: only the terms the scene names are
-//! built ([`physics`]), and [`forces`] sums them in one neighbour pass per step.
+//! A scene (TOML, [`scene`]) is assembled into a [`model::Model`]: a [`World`] (particle sets,
+//! bodies, time) and the [`scheme`] that steps it. Only the terms the scene names are built
+//! ([`terms::registry`]); each pass of a step walks the neighbours once ([`neighbours`]) for all
+//! the terms bound to a pair of particle sets. `docs/architecture.md` describes the shape.
 
 #![warn(missing_docs)]
 
@@ -17,22 +19,26 @@ pub mod diagnostics;
 pub mod dim;
 pub mod equations;
 pub mod error;
-pub mod forces;
-pub mod grid;
 pub mod io;
 pub mod kernel;
+pub mod model;
+pub mod neighbours;
 pub mod particles;
 pub mod physics;
 pub mod probe;
+pub mod reduce;
 pub mod render;
 pub mod scene;
+pub mod scheme;
 pub mod simulation;
 pub mod study;
+pub mod terms;
 pub mod world;
 
 pub use dim::{Dim, D2, D3};
 pub use error::{Error, SceneError, StepError};
 pub use io::Output;
 pub use particles::Kind;
-pub use simulation::{Frame, PeakDensityError, Progress, RunSummary, Simulation, DENSITY_WARNING};
+pub use io::{Frame, RunSummary};
+pub use simulation::{PeakDensityError, Progress, Simulation, DENSITY_WARNING};
 pub use world::World;

@@ -1,15 +1,12 @@
-//! The physics a scene switched on, assembled once at build time.
-//!
-//! Optional terms are `Option`s: a term the scene does not name is `None` and allocates nothing;
-//! the pair loops are compiled per combination of the named pair terms (see `forces::evaluate`), so
-//! an unnamed term is not in the loop at all.
+//! The physics a scene switched on, assembled once at build time: materials, boundary groups and
+//! the optional terms' constants. Optional terms are `Option`s: a term the scene does not name is
+//! `None`, and [`crate::terms::registry`] then builds no term object for it.
 
 use crate::dim::Dim;
 use crate::equations::density_diffusion::DiffusionModel;
 use crate::equations::eos::Tait;
 use crate::equations::viscosity::LaminarForm;
 use crate::kernel::KernelKind;
-use std::fmt;
 
 /// Per-fluid material constants.
 #[derive(Clone, Debug, PartialEq)]
@@ -22,7 +19,7 @@ pub struct Material {
     pub nu: f64,
 }
 
-/// Laminar viscosity (seed eqs. 10-11), active when any fluid has ν > 0.
+/// Laminar viscosity (Monaghan, "Applications of SPH to engineering fluid dynamics", eqs. 10-11), active when any fluid has ν > 0.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Viscosity {
     /// Which formula.
@@ -115,57 +112,5 @@ impl<D: Dim> Physics<D> {
     /// Largest kinematic viscosity among the fluids.
     pub fn nu_max(&self) -> f64 {
         self.materials.iter().map(|m| m.nu).fold(0.0, f64::max)
-    }
-
-    /// The enabled terms, one per line, for `sph check` and logs.
-    pub fn terms(&self) -> Vec<String> {
-        let mut t = vec![
-            format!("kernel: {} (h = {:.6e} m, support {:.6e} m)", self.kernel.name(), self.h, self.support()),
-            "continuity: dρ/dt = Σ m_b v_ab·∇W (seed eq. 8)".to_string(),
-            format!(
-                "pressure: Tait EOS (γ = {}) + momentum eq. 7",
-                self.materials.first().map(|m| m.eos.gamma).unwrap_or(7.0)
-            ),
-        ];
-        if let Some(v) = &self.viscosity {
-            let nus: Vec<String> = self.materials.iter().map(|m| format!("{} ν={:e}", m.name, m.nu)).collect();
-            t.push(format!(
-                "viscosity: {} (seed eq. 11, C = {:.4}; {})",
-                match v.form {
-                    LaminarForm::Laminar => "laminar, h|r| form",
-                    LaminarForm::LaminarR2 => "laminar_r2, r²+0.01h² form",
-                },
-                v.c,
-                nus.join(", ")
-            ));
-        }
-        if let Some(a) = &self.artificial_viscosity {
-            t.push(format!("artificial_viscosity: Monaghan 1992, α = {}", a.alpha));
-        }
-        if let Some(d) = &self.density_diffusion {
-            t.push(format!("density_diffusion: {:?}, δ = {}", d.model, d.delta));
-        }
-        if let Some(sh) = &self.shifting {
-            t.push(format!("shifting: Lind 2012 / Skillen 2013, A = {}", sh.coefficient));
-        }
-        if let Some((until, tau)) = self.damping {
-            t.push(format!("damping: velocities relax with time scale {tau} s until t = {until} s"));
-        }
-        for g in &self.boundary_groups {
-            t.push(format!("boundary_force: {} (Monaghan & Kajtar 2009, K = {:.4e} m²/s², β = {}, set back {:.3e} m)", g.name, g.k, g.beta, g.offset));
-        }
-        if let Some(g) = self.gravity {
-            t.push(format!("gravity: {:?} m/s²", D::to_vec(g)));
-        }
-        t
-    }
-}
-
-impl<D: Dim> fmt::Display for Physics<D> {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        for line in self.terms() {
-            writeln!(f, "  {line}")?;
-        }
-        Ok(())
     }
 }

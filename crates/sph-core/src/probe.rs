@@ -1,9 +1,9 @@
-//! Probes: Shepard-normalised SPH interpolation at fixed points (seed eq. 6),
+//! Probes: Shepard-normalised SPH interpolation at fixed points (kernel estimation; Monaghan,
+//! "Applications of SPH to engineering fluid dynamics", eq. 6),
 //! A(r) ≈ Σ_b (m_b/ρ_b) A_b W(r - r_b) / Σ_b (m_b/ρ_b) W(r - r_b), over fluid particles.
 
 use crate::dim::Dim;
 use crate::kernel::Kernel;
-use crate::particles::Kind;
 use crate::world::World;
 
 /// A named sampling point.
@@ -32,21 +32,22 @@ pub fn sample<D: Dim>(w: &World<D>, x: D::Vector) -> Sample {
     let ps = &w.particles;
     let (mut sw, mut sp, mut sr) = (0.0, 0.0, 0.0);
     let mut sv = D::Vector::default();
-    w.grid.for_each_range::<D>(w.grid.coords_of::<D>(x), |range| {
-        for j in range {
-            if ps.kind[j] != Kind::Fluid {
-                continue;
+    let c = w.lattice.cell_of::<D>(x);
+    for f in w.fluid_sets() {
+        let base = w.sets[f].range.start;
+        w.grids[f].for_each_range(&w.lattice, c, |range| {
+            for j in (base + range.start)..(base + range.end) {
+                let r = D::norm2(w.periodic.wrap(x - ps.x[j])).sqrt();
+                let wv = k.w(r) * ps.m[j] / ps.rho[j];
+                if wv > 0.0 {
+                    sw += wv;
+                    sp += wv * ps.p[j];
+                    sr += wv * ps.rho[j];
+                    sv += ps.v[j] * wv;
+                }
             }
-            let r = D::norm2(w.periodic.wrap(x - ps.x[j])).sqrt();
-            let wv = k.w(r) * ps.m[j] / ps.rho[j];
-            if wv > 0.0 {
-                sw += wv;
-                sp += wv * ps.p[j];
-                sr += wv * ps.rho[j];
-                sv += ps.v[j] * wv;
-            }
-        }
-    });
+        });
+    }
     if sw <= 0.0 {
         return Sample::default();
     }

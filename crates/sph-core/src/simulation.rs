@@ -1,97 +1,21 @@
 //! A simulation of either dimension, as the CLI and the Python module see it: stepping toward
 //! output times, frames in stable id order, diagnostics, probes, and the run loop with output.
+//! This is the top of the engine: it sits above the model (world and scheme), the scene assembly
+//! and the writers, and none of them imports it.
 
 use crate::diagnostics::{self, Diagnostics};
-use crate::dim::{Dim, D2, D3};
+use crate::dim::Dim;
 use crate::error::{Error, StepError};
-use crate::io::Output;
+pub use crate::io::{Frame, RunSummary};
+use crate::io::{Column, FrameSource, Output};
+pub use crate::body::BodyState;
+pub use crate::model::AnyWorld;
+use crate::model::Model;
 use crate::particles::Kind;
 pub use crate::probe::Probe;
 use crate::probe::{self, Sample};
 use crate::scene::Scene;
-use crate::world::World;
-
-/// A world in 2D or 3D.
-#[derive(Clone, Debug)]
-#[allow(missing_docs)]
-pub enum AnyWorld {
-    D2(World<D2>),
-    D3(World<D3>),
-}
-
-/// Call `$body` with `$w` bound to the world inside an [`AnyWorld`], whatever its dimension.
-#[macro_export]
-macro_rules! with_world {
-    ($any:expr, |$w:ident| $body:expr) => {
-        match $any {
-            $crate::simulation::AnyWorld::D2($w) => $body,
-            $crate::simulation::AnyWorld::D3($w) => $body,
-        }
-    };
-}
-
-/// Particle data of one frame, in id order (row i is particle id i).
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct Frame {
-    /// Spatial dimension.
-    pub dimension: usize,
-    /// Time [s].
-    pub time: f64,
-    /// Step.
-    pub step: u64,
-    /// Positions, N × D row-major.
-    pub position: Vec<f64>,
-    /// Velocities, N × D row-major.
-    pub velocity: Vec<f64>,
-    /// Densities.
-    pub density: Vec<f64>,
-    /// Pressures.
-    pub pressure: Vec<f64>,
-    /// Masses.
-    pub mass: Vec<f64>,
-    /// Ids (0..N).
-    pub id: Vec<u64>,
-    /// Kinds (0 fluid, 1 boundary force particle, 2 wall particle, 3 body particle, 4 solid particle).
-    pub kind: Vec<u8>,
-    /// Fluid index (fluid and wall particles) or boundary group (boundary particles).
-    pub material: Vec<u16>,
-}
-
-impl Frame {
-    /// Number of particles.
-    pub fn len(&self) -> usize {
-        self.id.len()
-    }
-    /// True when empty.
-    pub fn is_empty(&self) -> bool {
-        self.id.is_empty()
-    }
-}
-
-/// The state of one rigid body (3 components; z is 0 in 2D).
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
-pub struct BodyState {
-    /// Scene name.
-    pub name: String,
-    /// `free` or `prescribed`.
-    pub motion: &'static str,
-    /// Mass [kg] (per metre in 2D; infinite for prescribed bodies).
-    pub mass: f64,
-    /// Centre of mass [m].
-    pub position: [f64; 3],
-    /// Velocity [m/s].
-    pub velocity: [f64; 3],
-    /// Rotation angle about z [rad].
-    pub angle: f64,
-    /// Orientation quaternion (w, x, y, z).
-    pub orientation: [f64; 4],
-    /// Angular velocity [rad/s].
-    pub angular_velocity: [f64; 3],
-    /// Force from the fluid and contacts, gravity excluded [N] (per metre in 2D).
-    pub force: [f64; 3],
-    /// Torque about the centre of mass [N m].
-    pub torque: [f64; 3],
-}
+use crate::with_world;
 
 /// Progress of a run, passed to the callback after every step.
 #[derive(Clone, Copy, Debug)]
@@ -106,44 +30,6 @@ pub struct Progress {
     pub dt: f64,
     /// Particles.
     pub particles: usize,
-}
-
-/// What a finished run reports (also `run.json`).
-#[derive(Clone, Debug, serde::Serialize)]
-pub struct RunSummary {
-    /// `completed`, `unstable` or `interrupted`.
-    pub status: String,
-    /// Error message when not completed.
-    pub message: Option<String>,
-    /// Particles by kind.
-    pub n_fluid: usize,
-    /// Boundary force particles.
-    pub n_boundary: usize,
-    /// Wall particles.
-    pub n_wall: usize,
-    /// Body particles (solid or boundary force particles of rigid bodies).
-    pub n_body: usize,
-    /// Steps taken in this run.
-    pub steps: u64,
-    /// Simulated time reached [s].
-    pub time: f64,
-    /// Wall-clock seconds of the stepping loop.
-    pub wall_seconds: f64,
-    /// Particles × steps / wall seconds.
-    pub particle_steps_per_second: f64,
-    /// Rayon threads.
-    pub threads: usize,
-    /// Frames written.
-    pub frames: usize,
-    /// Peak resident memory of the process [bytes] (Linux; 0 elsewhere).
-    pub peak_rss_bytes: u64,
-    /// sph-core version.
-    pub version: String,
-    /// Largest max |ρ/ρ₀ − 1| over the fluid seen since the simulation was built (every step).
-    pub max_density_error: f64,
-    /// Warnings about the run's accuracy (e.g. density error above [`DENSITY_WARNING`]); the CLI
-    /// prints them to stderr, Python raises them as `RuntimeWarning`s.
-    pub warnings: Vec<String>,
 }
 
 /// Weak compressibility: a density error above this fraction (1%, the seed's design target for
@@ -237,13 +123,19 @@ impl Simulation {
     /// Build from TOML text.
     pub fn from_toml_str(text: &str, file: &str, overrides: &[String]) -> Result<Self, crate::SceneError> {
         let (scene, text) = crate::scene::load_str(text, file, overrides)?;
-        crate::scene::build(scene, &text, file)
+        Self::build(scene, text, file)
     }
 
     /// Build from a TOML file.
     pub fn from_toml_file(path: &std::path::Path, overrides: &[String]) -> Result<Self, crate::SceneError> {
         let (scene, text) = crate::scene::load_file(path, overrides)?;
-        crate::scene::build(scene, &text, &path.display().to_string())
+        Self::build(scene, text, &path.display().to_string())
+    }
+
+    /// Assemble a parsed scene.
+    pub fn build(scene: Scene, text: String, file: &str) -> Result<Self, crate::SceneError> {
+        let b = crate::scene::build(&scene, &text, file)?;
+        Ok(Self::new(b.world, scene, text, b.output_interval, b.probes))
     }
 
     /// 2 or 3.
@@ -271,7 +163,7 @@ impl Simulation {
     }
     /// Count of one kind.
     pub fn count(&self, kind: Kind) -> usize {
-        with_world!(&self.world, |w| w.particles.count(kind))
+        with_world!(&self.world, |w| w.count(kind))
     }
     /// End time of the scene [s].
     pub fn end_time(&self) -> f64 {
@@ -291,58 +183,63 @@ impl Simulation {
 
     /// The state of every rigid body, in scene order.
     pub fn bodies(&self) -> Vec<BodyState> {
-        with_world!(&self.world, |w| w
-            .bodies
-            .iter()
-            .map(|b| BodyState {
-                name: b.name.clone(),
-                motion: match b.dynamics {
-                    crate::body::Dynamics::Free { .. } => "free",
-                    crate::body::Dynamics::Prescribed { .. } => "prescribed",
-                },
-                mass: b.mass(),
-                position: b.position.to_array(),
-                velocity: b.velocity.to_array(),
-                angle: b.angle(),
-                orientation: [b.orientation.w, b.orientation.x, b.orientation.y, b.orientation.z],
-                angular_velocity: b.omega.to_array(),
-                force: b.force.to_array(),
-                torque: b.torque.to_array(),
-            })
-            .collect())
+        with_world!(&self.world, |w| w.bodies.iter().map(BodyState::from).collect())
+    }
+
+    /// The assembled pipeline (scheme and stages with their terms and particle sets), one line per
+    /// entry, as `sph check` prints it.
+    pub fn pipeline(&self) -> Vec<String> {
+        fn lines<D: Dim>(m: &Model<D>) -> Vec<String> {
+            let mut out = vec![format!("scheme: {}", m.scheme.name())];
+            out.push("particle sets:".into());
+            for s in &m.sets {
+                out.push(format!("  {} ({:?}, {} particles)", s.name, s.output_kind(), s.len()));
+            }
+            for st in m.stages() {
+                out.push(format!("stage {}:", st.name));
+                out.extend(st.lines.iter().map(|l| format!("  {l}")));
+            }
+            out
+        }
+        with_world!(&self.world, |w| lines(w))
     }
 
     /// Diagnostics of the current state.
     pub fn diagnostics(&self) -> Diagnostics {
-        with_world!(&self.world, |w| diagnostics::measure(w))
+        with_world!(&self.world, |w| diagnostics::measure(&w.world))
     }
 
     /// Samples at the probes.
     pub fn sample_probes(&self) -> Vec<Sample> {
-        fn at<D: Dim>(w: &World<D>, probes: &[Probe]) -> Vec<Sample> {
-            probes.iter().map(|p| probe::sample(w, D::from_slice(&p.position))).collect()
+        fn at<D: Dim>(w: &Model<D>, probes: &[Probe]) -> Vec<Sample> {
+            probes.iter().map(|p| probe::sample(&w.world, D::from_slice(&p.position))).collect()
         }
         with_world!(&self.world, |w| at(w, &self.probes))
     }
 
     /// One column of the current state in id order (`position`, `velocity`, `density`,
     /// `pressure`, `mass`, `id`, `kind`, `material`).
-    pub fn column(&self, field: &str) -> crate::io::hdf5_io::Column {
-        use crate::io::hdf5_io::Column;
-        fn get<D: Dim>(w: &World<D>, field: &str) -> Column {
+    pub fn column(&self, field: &str) -> Column {
+        fn get<D: Dim>(w: &Model<D>, field: &str) -> Column {
             let ps = &w.particles;
-            let slot = ps.index_of_ids();
-            let vectors = |a: &[D::Vector]| Column::Vectors(slot.iter().flat_map(|&i| D::to_vec(a[i])).collect(), D::N);
-            let scalars = |a: &[f64]| Column::Scalars(slot.iter().map(|&i| a[i]).collect());
+            let order = ps.id_order();
+            let vectors = |a: &[D::Vector]| Column::Vectors(order.iter().flat_map(|&i| D::to_vec(a[i])).collect(), D::N);
+            let scalars = |a: &[f64]| Column::Scalars(order.iter().map(|&i| a[i]).collect());
             match field {
                 "position" => vectors(&ps.x),
                 "velocity" => vectors(&ps.v),
                 "density" => scalars(&ps.rho),
                 "pressure" => scalars(&ps.p),
                 "mass" => scalars(&ps.m),
-                "id" => Column::Ids(slot.iter().map(|&i| ps.id[i]).collect()),
-                "kind" => Column::Kinds(slot.iter().map(|&i| ps.kind[i] as u8).collect()),
-                _ => Column::Materials(slot.iter().map(|&i| ps.material[i]).collect()),
+                "id" => Column::Ids(order.iter().map(|&i| ps.id[i]).collect()),
+                "kind" => {
+                    let set = w.set_of_each();
+                    Column::Kinds(order.iter().map(|&i| w.sets[set[i]].output_kind() as u8).collect())
+                }
+                _ => {
+                    let set = w.set_of_each();
+                    Column::Materials(order.iter().map(|&i| w.sets[set[i]].material()).collect())
+                }
             }
         }
         with_world!(&self.world, |w| get(w, field))
@@ -350,7 +247,6 @@ impl Simulation {
 
     /// The current state in id order.
     pub fn frame(&self) -> Frame {
-        use crate::io::hdf5_io::Column;
         let mut f = Frame { dimension: self.dimension(), time: self.time(), step: self.steps(), ..Default::default() };
         for field in ["position", "velocity", "density", "pressure", "mass", "id", "kind", "material"] {
             match (field, self.column(field)) {
@@ -371,9 +267,10 @@ impl Simulation {
     /// Overwrite positions or velocities of fluid particles (id order, N × D row-major); other
     /// kinds must keep their values. Validates shape and finiteness; re-evaluates forces.
     pub fn set_fluid_state(&mut self, position: Option<&[f64]>, velocity: Option<&[f64]>) -> Result<(), String> {
-        fn set<D: Dim>(w: &mut World<D>, position: Option<&[f64]>, velocity: Option<&[f64]>) -> Result<(), String> {
+        fn set<D: Dim>(w: &mut Model<D>, position: Option<&[f64]>, velocity: Option<&[f64]>) -> Result<(), String> {
             let n = w.len();
-            let slot = w.particles.index_of_ids();
+            let slot = w.particles.id_order();
+            let set_of = w.set_of_each();
             for (name, data) in [("positions", position), ("velocities", velocity)] {
                 let Some(d) = data else { continue };
                 if d.len() != n * D::N {
@@ -385,7 +282,7 @@ impl Simulation {
                 for (id, &i) in slot.iter().enumerate() {
                     let row = D::from_slice(&d[id * D::N..(id + 1) * D::N]);
                     let cur = if name == "positions" { w.particles.x[i] } else { w.particles.v[i] };
-                    if w.particles.kind[i] != Kind::Fluid && row != cur {
+                    if !w.sets[set_of[i]].is_fluid() && row != cur {
                         return Err(format!("{name}: particle {id} is not a fluid particle and cannot be changed"));
                     }
                 }
@@ -496,4 +393,37 @@ pub fn peak_rss_bytes() -> u64 {
         })
         .map(|kb| kb * 1024)
         .unwrap_or(0)
+}
+
+impl FrameSource for Simulation {
+    fn dimension(&self) -> usize {
+        Simulation::dimension(self)
+    }
+    fn time(&self) -> f64 {
+        Simulation::time(self)
+    }
+    fn steps(&self) -> u64 {
+        Simulation::steps(self)
+    }
+    fn n_particles(&self) -> usize {
+        Simulation::n_particles(self)
+    }
+    fn column(&self, field: &str) -> Column {
+        Simulation::column(self, field)
+    }
+    fn bodies(&self) -> Vec<BodyState> {
+        Simulation::bodies(self)
+    }
+    fn diagnostics(&self) -> Diagnostics {
+        Simulation::diagnostics(self)
+    }
+    fn probe_names(&self) -> Vec<String> {
+        self.probes.iter().map(|p| p.name.clone()).collect()
+    }
+    fn sample_probes(&self) -> Vec<Sample> {
+        Simulation::sample_probes(self)
+    }
+    fn scene_text(&self) -> &str {
+        &self.scene_text
+    }
 }

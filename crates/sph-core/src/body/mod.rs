@@ -10,9 +10,13 @@
 //! drift-kick-drift scheme (drift R and Q with V and Ω, kick V and L with the mid-step F and T), so
 //! fluid + body momentum is conserved to round-off. A prescribed body follows a [`Motion`].
 
+pub mod constraints;
+pub mod state;
 pub mod motion;
 pub mod shape;
 
+pub use constraints::{Constraints, Unconstrained};
+pub use state::BodyState;
 pub use motion::Motion;
 pub use shape::Shape;
 
@@ -52,8 +56,10 @@ pub struct Body {
     pub dynamics: Dynamics,
     /// Boundary group of its particles (their `material`).
     pub group: u16,
-    /// Particle ids of its boundary force particles.
+    /// Global ids of its particles (in member order).
     pub members: Vec<u64>,
+    /// Storage indices of its particles (its particle set), member k at `particles.start + k`.
+    pub particles: std::ops::Range<usize>,
     /// Body-frame offsets of those particles from the centre of mass [m].
     pub local: Vec<DVec3>,
     /// Centre of mass at t = 0 [m].
@@ -108,6 +114,7 @@ impl Body {
             dynamics,
             group,
             members,
+            particles: 0..0,
             local,
             center0: center,
             position: center,
@@ -228,13 +235,12 @@ impl Body {
         }
     }
 
-    /// Put the body's particles where its state says (`slot[id]` = current index), with their
-    /// rigid velocity, and their rigid acceleration in `a` (read by the solid pressure pass before
-    /// the force pass replaces it with the reaction).
-    pub fn place<D: Dim>(&self, ps: &mut Particles<D>, slot: &[u32]) {
+    /// Put the body's particles where its state says, with their rigid velocity, and their rigid
+    /// acceleration in `a` (read by the solid pressure pass before the force pass replaces it with
+    /// the reaction).
+    pub fn place<D: Dim>(&self, ps: &mut Particles<D>) {
         let (w, alpha) = (self.omega, self.angular_acceleration);
-        for (id, s) in self.members.iter().zip(&self.local) {
-            let i = slot[*id as usize] as usize;
+        for (i, s) in self.particles.clone().zip(&self.local) {
             let arm = self.orientation * *s;
             ps.x[i] = from3::<D>(self.position + arm);
             ps.v[i] = from3::<D>(self.velocity + w.cross(arm));
@@ -243,10 +249,9 @@ impl Body {
     }
 
     /// Sum the reactions on the body's particles (in `ps.a`, per unit particle mass) into force and torque.
-    pub fn gather<D: Dim>(&mut self, ps: &Particles<D>, slot: &[u32]) {
+    pub fn gather<D: Dim>(&mut self, ps: &Particles<D>) {
         let (mut f, mut t) = (DVec3::ZERO, DVec3::ZERO);
-        for (id, s) in self.members.iter().zip(&self.local) {
-            let i = slot[*id as usize] as usize;
+        for (i, s) in self.particles.clone().zip(&self.local) {
             let fk = to3::<D>(ps.a[i]) * ps.m[i];
             f += fk;
             t += (self.orientation * *s).cross(fk);

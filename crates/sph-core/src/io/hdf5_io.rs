@@ -3,7 +3,8 @@
 //! `material` and attributes `time`, `step`. The file is flushed after each frame.
 
 use crate::error::Error;
-use crate::simulation::Frame;
+use super::Frame;
+use crate::body::BodyState;
 use hdf5::types::VarLenUnicode;
 use std::path::{Path, PathBuf};
 
@@ -63,10 +64,10 @@ impl FrameWriter {
     /// Add the bodies' state to frame `name`: datasets `body_position`, `body_velocity`,
     /// `body_orientation` (w, x, y, z), `body_angular_velocity`, `body_force`, `body_torque`
     /// (one row of 3 or 4 per body) and the attribute `body_names` (comma-separated).
-    pub fn write_bodies(&mut self, name: &str, bodies: &[crate::simulation::BodyState]) -> Result<(), Error> {
+    pub fn write_bodies(&mut self, name: &str, bodies: &[BodyState]) -> Result<(), Error> {
         let g = self.frames.group(name)?;
         let n = bodies.len();
-        let rows3 = |f: &dyn Fn(&crate::simulation::BodyState) -> [f64; 3]| -> Vec<f64> { bodies.iter().flat_map(f).collect() };
+        let rows3 = |f: &dyn Fn(&BodyState) -> [f64; 3]| -> Vec<f64> { bodies.iter().flat_map(f).collect() };
         for (field, data) in [
             ("body_position", rows3(&|b| b.position)),
             ("body_velocity", rows3(&|b| b.velocity)),

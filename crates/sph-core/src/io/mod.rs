@@ -1,20 +1,51 @@
 //! Output of a run: `particles.h5` (+ `particles.xdmf` for ParaView), `diagnostics.csv`,
 //! `probes.csv`, `bodies.csv`, `run.json`. Layout in `docs/output.md`.
 
+mod frame;
 pub mod hdf5_io;
 pub mod mesh;
+mod summary;
 mod xdmf;
 
-pub use hdf5_io::{read_output, OutputReader};
+pub use frame::Frame;
+pub use hdf5_io::{read_output, Column, OutputReader};
+pub use summary::RunSummary;
 
+use crate::body::BodyState;
+use crate::diagnostics::Diagnostics;
 use crate::error::Error;
-use crate::simulation::{RunSummary, Simulation};
+use crate::probe::Sample;
 use std::fs::File;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
 /// Columns of `bodies.csv`: one row per body per frame.
 pub const BODY_HEADER: &str = "time,body,x,y,z,vx,vy,vz,angle,omega_x,omega_y,omega_z,fx,fy,fz,torque_x,torque_y,torque_z";
+
+/// What the writers read from a running simulation (implemented by
+/// [`crate::simulation::Simulation`]; the run loop sits above the writers, which know nothing of it).
+pub trait FrameSource {
+    /// 2 or 3.
+    fn dimension(&self) -> usize;
+    /// Simulated time [s].
+    fn time(&self) -> f64;
+    /// Steps taken.
+    fn steps(&self) -> u64;
+    /// Number of particles.
+    fn n_particles(&self) -> usize;
+    /// One column of the current state in id order.
+    fn column(&self, field: &str) -> Column;
+    /// The bodies' state.
+    fn bodies(&self) -> Vec<BodyState>;
+    /// The diagnostics row of the current state.
+    fn diagnostics(&self) -> Diagnostics;
+    /// Probe names, in order.
+    fn probe_names(&self) -> Vec<String>;
+    /// Samples at the probes.
+    fn sample_probes(&self) -> Vec<Sample>;
+    /// The scene TOML as run.
+    fn scene_text(&self) -> &str;
+}
 
 /// An output directory being written.
 pub struct Output {
@@ -29,21 +60,22 @@ pub struct Output {
 
 impl Output {
     /// Create (or overwrite) the output files in `dir` for `sim`.
-    pub fn create(dir: &Path, sim: &Simulation) -> Result<Self, Error> {
+    pub fn create(dir: &Path, sim: &dyn FrameSource) -> Result<Self, Error> {
         std::fs::create_dir_all(dir)?;
-        let h5 = hdf5_io::FrameWriter::create(&dir.join("particles.h5"), sim.dimension(), &sim.scene_text)?;
+        let h5 = hdf5_io::FrameWriter::create(&dir.join("particles.h5"), sim.dimension(), sim.scene_text())?;
         let mut diagnostics = File::create(dir.join("diagnostics.csv"))?;
         writeln!(diagnostics, "{}", crate::diagnostics::Diagnostics::CSV_HEADER)?;
-        let probes = if sim.probes.is_empty() {
+        let probe_names = sim.probe_names();
+        let probes = if probe_names.is_empty() {
             None
         } else {
             let mut f = File::create(dir.join("probes.csv"))?;
             let mut cols = vec!["time".to_string()];
-            for p in &sim.probes {
-                cols.push(format!("{}_pressure", p.name));
-                cols.push(format!("{}_density", p.name));
+            for name in &probe_names {
+                cols.push(format!("{name}_pressure"));
+                cols.push(format!("{name}_density"));
                 for axis in ["x", "y", "z"].iter().take(sim.dimension()) {
-                    cols.push(format!("{}_velocity_{axis}", p.name));
+                    cols.push(format!("{name}_velocity_{axis}"));
                 }
             }
             writeln!(f, "{}", cols.join(","))?;
@@ -70,7 +102,7 @@ impl Output {
     }
 
     /// Append the current state as a frame, a diagnostics row and a probes row; flush all.
-    pub fn write_frame(&mut self, sim: &Simulation) -> Result<(), Error> {
+    pub fn write_frame(&mut self, sim: &dyn FrameSource) -> Result<(), Error> {
         let name = format!("{:06}", self.frames.len());
         let bodies = sim.bodies();
         self.h5.write_columns(&name, sim.time(), sim.steps(), |field| sim.column(field))?;

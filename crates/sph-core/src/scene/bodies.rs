@@ -1,12 +1,13 @@
 //! `[[body]]` entries → [`Shape`]s (checked first, so fluid can be cleared from them) and
 //! [`Body`]s with their boundary force particles.
 
-use super::build::{force_setup, positive, vector, Ctx, ForceEnv};
+use super::assemble::{force_setup, ForceEnv};
+use super::validate::{positive, vector, Ctx};
 use super::{BodyCfg, Coupling, MotionCfg, Scene};
 use crate::body::{Body, Dynamics, Motion, Shape};
 use crate::dim::Dim;
 use crate::error::SceneError;
-use crate::particles::{Kind, Particles};
+use crate::particles::{ParticleSet, Particles, SetKind};
 use crate::physics::BoundaryGroup;
 use glam::DVec3;
 
@@ -184,10 +185,10 @@ fn lattice_volume(shape: &Shape, origin: &[f64], dx: f64, dim: usize) -> f64 {
     lattice_points(shape, origin, dx, dim, |p| shape.contains(p, 0.0)).len() as f64 * dx.powi(dim as i32)
 }
 
-/// Push every body's particles into `ps` (kind [`Kind::Solid`] or [`Kind::Body`] by its coupling, one
-/// boundary group per body) and
-/// return the bodies.
-pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, shapes: &[Shape], origins: &[Vec<f64>], env: &ForceEnv, rho0: f64, ps: &mut Particles<D>, groups: &mut Vec<BoundaryGroup>) -> Result<Vec<Body>, SceneError> {
+/// Push every body's particles into `ps` as one set per body (solid particles or boundary force
+/// particles by its coupling, one boundary group per body) and return the bodies.
+#[allow(clippy::too_many_arguments)]
+pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, shapes: &[Shape], origins: &[Vec<f64>], env: &ForceEnv, rho0: f64, ps: &mut Particles<D>, sets: &mut Vec<ParticleSet>, groups: &mut Vec<BoundaryGroup>) -> Result<Vec<Body>, SceneError> {
     let vol = env.dx.powi(D::N as i32);
     let mut bodies = Vec::new();
     for (i, (b, shape)) in scene.body.iter().zip(shapes).enumerate() {
@@ -265,15 +266,15 @@ pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, shapes: &[Shape], origins: 
                 Dynamics::Free { mass, inertia, fixed_until }
             }
         };
-        let (points, volumes, kind, offset) = match b.coupling {
+        let (points, volumes, solid, offset) = match b.coupling {
             Coupling::BoundaryForce => {
                 let pts = shape.surface_points(env.dx / b.beta, fp.offset);
                 let n = pts.len();
-                (pts, vec![vol; n], Kind::Body, fp.offset)
+                (pts, vec![vol; n], false, fp.offset)
             }
             Coupling::Pressure => {
                 let (pts, vols) = solid_lattice(shape, &origins[i], env, D::N);
-                (pts, vols, Kind::Solid, 0.0)
+                (pts, vols, true, 0.0)
             }
         };
         if points.is_empty() {
@@ -284,9 +285,10 @@ pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, shapes: &[Shape], origins: 
         groups.push(BoundaryGroup { name: key.clone(), k: fp.k, beta: b.beta, strength: fp.strength, offset, free_body });
         let first = ps.len() as u64;
         for (p, v) in points.iter().zip(&volumes) {
-            ps.push(D::from_slice(p), D::Vector::default(), rho0, rho0 * v, kind, group);
+            ps.push(ps.len() as u64, D::from_slice(p), D::Vector::default(), rho0, rho0 * v);
         }
         let members: Vec<u64> = (first..ps.len() as u64).collect();
+        sets.push(ParticleSet { name: format!("body {name}"), kind: SetKind::Body { body: bodies.len(), group: group as usize, solid }, range: first as usize..ps.len() });
         let mut body = Body::new(name, dynamics, group, members, &points, center, D::N == 2);
         let v = match &b.velocity {
             Some(v) => vec3::<D>(cx, &format!("{key}.velocity"), v)?,

@@ -1,12 +1,14 @@
 //! Scene files (TOML): the serde types, with units and defaults. `docs/scenes.md` is the
 //! user-facing copy of this contract; every struct denies unknown keys.
 
+mod assemble;
 mod bodies;
-mod build;
+mod geometry;
 mod load;
 mod quality;
+mod validate;
 
-pub use build::build;
+pub use assemble::{build, Built};
 pub use load::{load_file, load_str, locate};
 pub use quality::{Preset, Quality};
 
@@ -63,6 +65,9 @@ fn d_delta() -> f64 {
 pub struct SimulationCfg {
     /// 2 or 3.
     pub dimension: usize,
+    /// Time-stepping scheme (default `wcsph`).
+    #[serde(default)]
+    pub scheme: SchemeKind,
     /// Preset filling in dx, h/dx, kernel and cfl where the scene omits them ([`quality`]).
     pub quality: Option<Quality>,
     /// Initial particle spacing [m].
@@ -104,6 +109,16 @@ pub struct SimulationCfg {
     pub shifting: Option<ShiftingCfg>,
     /// Initial relaxation: velocities decay as exp(-t/time_scale) until `until` (absent: off).
     pub damping: Option<DampingCfg>,
+}
+
+/// `simulation.scheme`: what advances the state each step.
+#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq, Eq, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum SchemeKind {
+    /// Weakly compressible SPH: Tait equation of state, continuity density, drift-kick-drift
+    /// (Monaghan, "Applications of SPH to engineering fluid dynamics").
+    #[default]
+    Wcsph,
 }
 
 /// `simulation.damping`: an initial relaxation phase (e.g. to settle a tank before measuring).

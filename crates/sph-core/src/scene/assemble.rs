@@ -1,39 +1,39 @@
-//! The one mapping from a validated [`Scene`] to a [`World`]: particles from fills and boundaries,
-//! materials, the assembled [`Physics`]. Every rejection names its TOML key and line.
+//! The one mapping from a validated [`Scene`] to a built model: particles from fills and
+//! boundaries laid out in particle sets (each fluid, each boundary, each body), materials, the
+//! assembled [`Physics`], and the scheme. Every rejection names its TOML key and line.
 
-use super::{BoundaryCfg, BoundaryModel, FillCfg, Scene};
+use super::geometry::{boundary_points, region};
+use super::validate::{memory_budget_particles, positive, vector, Ctx};
+use super::{BoundaryModel, Scene, SchemeKind};
 use crate::boundary::geometry;
 use crate::dim::{Dim, D2, D3};
 use crate::equations::eos::Tait;
 use crate::error::SceneError;
-use crate::particles::{Kind, Particles};
+use crate::model::{AnyWorld, Model};
+use crate::particles::{ParticleSet, Particles, SetKind};
 use crate::physics::{ArtificialViscosity, BoundaryGroup, DensityDiffusion, Material, Physics, Viscosity};
-use crate::simulation::{AnyWorld, Probe, Simulation};
+use crate::probe::Probe;
+use crate::scheme::wcsph::Wcsph;
 use crate::world::{Settings, World};
 
-pub(super) struct Ctx<'a> {
-    text: &'a str,
-    file: &'a str,
+/// A scene built and ready to step.
+pub struct Built {
+    /// The model (world and scheme).
+    pub world: AnyWorld,
+    /// Probes.
+    pub probes: Vec<Probe>,
+    /// Frame interval [s].
+    pub output_interval: f64,
 }
 
-impl Ctx<'_> {
-    pub(super) fn err(&self, key: &str, message: impl Into<String>) -> SceneError {
-        SceneError {
-            file: self.file.to_string(),
-            line: super::locate(self.text, key),
-            key: key.to_string(),
-            message: message.into(),
-        }
-    }
-}
 
 /// Validate `scene` (whose TOML text is `text`, read from `file`) and build the simulation.
-pub fn build(scene: Scene, text: &str, file: &str) -> Result<Simulation, SceneError> {
+pub fn build(scene: &Scene, text: &str, file: &str) -> Result<Built, SceneError> {
     let cx = Ctx { text, file };
     let s = &scene.simulation;
     let world = match s.dimension {
-        2 => AnyWorld::D2(build_world::<D2>(&scene, &cx)?),
-        3 => AnyWorld::D3(build_world::<D3>(&scene, &cx)?),
+        2 => AnyWorld::D2(build_world::<D2>(scene, &cx)?),
+        3 => AnyWorld::D3(build_world::<D3>(scene, &cx)?),
         d => return Err(cx.err("simulation.dimension", format!("must be 2 or 3, got {d}"))),
     };
     let probes = scene
@@ -43,207 +43,7 @@ pub fn build(scene: Scene, text: &str, file: &str) -> Result<Simulation, SceneEr
         .map(|(i, p)| Probe { name: p.name.clone().unwrap_or_else(|| format!("probe{i}")), position: p.position.clone() })
         .collect();
     let output_interval = s.output_interval.unwrap_or(s.end_time / 50.0);
-    Ok(Simulation::new(world, scene.clone(), text.to_string(), output_interval, probes))
-}
-
-pub(super) fn positive(cx: &Ctx, key: &str, v: f64) -> Result<(), SceneError> {
-    if v.is_finite() && v > 0.0 {
-        Ok(())
-    } else {
-        Err(cx.err(key, format!("must be a positive number, got {v}")))
-    }
-}
-
-pub(super) fn vector<D: Dim>(cx: &Ctx, key: &str, v: &[f64]) -> Result<D::Vector, SceneError> {
-    if v.len() != D::N {
-        return Err(cx.err(key, format!("needs {} components (simulation.dimension = {}), got {}", D::N, D::N, v.len())));
-    }
-    if v.iter().any(|c| !c.is_finite()) {
-        return Err(cx.err(key, "components must be finite numbers"));
-    }
-    Ok(D::from_slice(v))
-}
-
-/// Region of one fill: an inside test and a bounding box.
-struct Region {
-    lo: Vec<f64>,
-    hi: Vec<f64>,
-    inside: Box<dyn Fn(&[f64]) -> bool>,
-}
-
-fn region<D: Dim>(cx: &Ctx, key: &str, f: &FillCfg) -> Result<Region, SceneError> {
-    let count = [f.box_.is_some(), f.circle.is_some(), f.sphere.is_some(), f.polygon.is_some()]
-        .iter()
-        .filter(|&&b| b)
-        .count();
-    if count != 1 {
-        return Err(cx.err(key, format!("needs exactly one shape of box, circle, sphere, polygon (found {count})")));
-    }
-    if let Some(b) = &f.box_ {
-        vector::<D>(cx, &format!("{key}.box.min"), &b.min)?;
-        vector::<D>(cx, &format!("{key}.box.max"), &b.max)?;
-        if b.min.iter().zip(&b.max).any(|(a, c)| c <= a) {
-            return Err(cx.err(&format!("{key}.box"), "max must exceed min on every axis"));
-        }
-        let (lo, hi) = (b.min.clone(), b.max.clone());
-        let (l2, h2) = (lo.clone(), hi.clone());
-        return Ok(Region { lo, hi, inside: Box::new(move |p| p.iter().enumerate().all(|(i, &c)| c >= l2[i] && c <= h2[i])) });
-    }
-    if let Some(c) = f.circle.as_ref().or(f.sphere.as_ref()) {
-        let name = if f.circle.is_some() { "circle" } else { "sphere" };
-        if (name == "circle") != (D::N == 2) {
-            return Err(cx.err(&format!("{key}.{name}"), format!("a {name} needs dimension {}", if name == "circle" { 2 } else { 3 })));
-        }
-        vector::<D>(cx, &format!("{key}.{name}.center"), &c.center)?;
-        positive(cx, &format!("{key}.{name}.radius"), c.radius)?;
-        let (center, r) = (c.center.clone(), c.radius);
-        let lo = center.iter().map(|x| x - r).collect();
-        let hi = center.iter().map(|x| x + r).collect();
-        return Ok(Region {
-            lo,
-            hi,
-            inside: Box::new(move |p| p.iter().zip(&center).map(|(a, b)| (a - b) * (a - b)).sum::<f64>() <= r * r),
-        });
-    }
-    let poly = f.polygon.clone().unwrap_or_default();
-    let pkey = format!("{key}.polygon");
-    if D::N != 2 {
-        return Err(cx.err(&pkey, "a polygon fill needs dimension 2"));
-    }
-    if poly.len() < 3 || poly.iter().any(|v| v.len() != 2) {
-        return Err(cx.err(&pkey, "needs at least 3 vertices of 2 components"));
-    }
-    let lo = vec![poly.iter().map(|v| v[0]).fold(f64::MAX, f64::min), poly.iter().map(|v| v[1]).fold(f64::MAX, f64::min)];
-    let hi = vec![poly.iter().map(|v| v[0]).fold(f64::MIN, f64::max), poly.iter().map(|v| v[1]).fold(f64::MIN, f64::max)];
-    Ok(Region { lo, hi, inside: Box::new(move |p| geometry::inside_polygon(p, &poly)) })
-}
-
-/// How many particles fit in the available memory at ~400 B each (build transients included);
-/// 1e9 when /proc/meminfo is unreadable.
-fn memory_budget_particles() -> f64 {
-    let kb = std::fs::read_to_string("/proc/meminfo").ok().and_then(|s| {
-        s.lines().find(|l| l.starts_with("MemAvailable:")).and_then(|l| l.split_whitespace().nth(1)?.parse::<f64>().ok())
-    });
-    kb.map(|kb| kb * 1024.0 / 400.0).unwrap_or(1e9)
-}
-
-const SIDES: [[&str; 2]; 3] = [["left", "right"], ["bottom", "top"], ["back", "front"]];
-
-fn side_index(name: &str) -> Option<(usize, usize)> {
-    let alt = [["x-", "x+"], ["y-", "y+"], ["z-", "z+"]];
-    for axis in 0..3 {
-        for end in 0..2 {
-            if SIDES[axis][end] == name || alt[axis][end] == name {
-                return Some((axis, end));
-            }
-        }
-    }
-    None
-}
-
-/// Points of a boundary's geometry: force particles at spacing dx/β, or wall-particle layers.
-fn boundary_points<D: Dim>(cx: &Ctx, key: &str, b: &BoundaryCfg, dx: f64, support: f64, offset: f64) -> Result<Vec<Vec<f64>>, SceneError> {
-    let count = [b.box_.is_some(), b.polyline.is_some(), b.circle.is_some(), b.mesh.is_some()].iter().filter(|&&x| x).count();
-    if count != 1 {
-        return Err(cx.err(key, format!("needs exactly one shape of box, polyline, circle, mesh (found {count})")));
-    }
-    let mut open = [[false; 2]; 3];
-    for (i, s) in b.open.iter().enumerate() {
-        match side_index(s) {
-            Some((axis, end)) if axis < D::N => open[axis][end] = true,
-            _ => return Err(cx.err(&format!("{key}.open[{i}]"), format!("unknown side `{s}` (use left, right, bottom, top{})", if D::N == 3 { ", back, front" } else { "" }))),
-        }
-    }
-    if b.model == BoundaryModel::DynamicParticles {
-        let Some(bx) = &b.box_ else {
-            return Err(cx.err(&format!("{key}.model"), "dynamic_particles walls are built along a box only"));
-        };
-        // Default: the kernel's reach (a wall thinner than the support lets fluid leak at h = 2 dx).
-        let layers = b.layers.unwrap_or(((support / dx) - 1e-9).ceil().max(1.0) as usize);
-        if layers == 0 {
-            return Err(cx.err(&format!("{key}.layers"), "needs at least 1 layer"));
-        }
-        vector::<D>(cx, &format!("{key}.box.min"), &bx.min)?;
-        vector::<D>(cx, &format!("{key}.box.max"), &bx.max)?;
-        let depth = layers as f64 * dx;
-        let mut pts = Vec::new();
-        for axis in 0..D::N {
-            for end in 0..2 {
-                if open[axis][end] {
-                    continue;
-                }
-                let mut lo = bx.min.clone();
-                let mut hi = bx.max.clone();
-                for j in 0..axis {
-                    if !open[j][0] {
-                        lo[j] -= depth;
-                    }
-                    if !open[j][1] {
-                        hi[j] += depth;
-                    }
-                }
-                if end == 0 {
-                    hi[axis] = bx.min[axis];
-                    lo[axis] = bx.min[axis] - depth;
-                } else {
-                    lo[axis] = bx.max[axis];
-                    hi[axis] = bx.max[axis] + depth;
-                }
-                pts.extend(geometry::lattice(&lo, &hi, dx).into_iter().map(|p| p[..D::N].to_vec()));
-            }
-        }
-        return Ok(pts);
-    }
-    if b.beta < 1.0 || !b.beta.is_finite() {
-        return Err(cx.err(&format!("{key}.beta"), format!("must be ≥ 1, got {}", b.beta)));
-    }
-    let ds = dx / b.beta;
-    let pts = if let Some(bx) = &b.box_ {
-        let lo = vector::<D>(cx, &format!("{key}.box.min"), &bx.min)?;
-        let hi = vector::<D>(cx, &format!("{key}.box.max"), &bx.max)?;
-        let (mut lo, mut hi) = (D::to_vec(lo), D::to_vec(hi));
-        if lo.iter().zip(&hi).any(|(a, c)| c <= a) {
-            return Err(cx.err(&format!("{key}.box"), "max must exceed min on every axis"));
-        }
-        for a in 0..D::N {
-            lo[a] -= offset;
-            hi[a] += offset;
-        }
-        geometry::box_surface(&lo, &hi, ds, &open)
-    } else if let Some(poly) = &b.polyline {
-        if D::N != 2 {
-            return Err(cx.err(&format!("{key}.polyline"), "a polyline boundary needs dimension 2 (use box or mesh in 3D)"));
-        }
-        if poly.len() < 2 || poly.iter().any(|v| v.len() != 2) {
-            return Err(cx.err(&format!("{key}.polyline"), "needs at least 2 vertices of 2 components"));
-        }
-        geometry::polyline(poly, b.closed, ds)
-    } else if let Some(c) = &b.circle {
-        if D::N != 2 {
-            return Err(cx.err(&format!("{key}.circle"), "a circle boundary needs dimension 2"));
-        }
-        vector::<D>(cx, &format!("{key}.circle.center"), &c.center)?;
-        positive(cx, &format!("{key}.circle.radius"), c.radius)?;
-        if offset >= c.radius {
-            return Err(cx.err(&format!("{key}.offset"), "must be smaller than the circle radius"));
-        }
-        geometry::circle(&c.center, c.radius - offset, ds)
-    } else {
-        let m = b.mesh.as_ref().expect("one shape");
-        if D::N != 3 {
-            return Err(cx.err(&format!("{key}.mesh"), "a mesh boundary needs dimension 3"));
-        }
-        let base = std::path::Path::new(cx.file).parent().unwrap_or(std::path::Path::new("."));
-        let tris = crate::io::mesh::read(&base.join(&m.file)).map_err(|e| cx.err(&format!("{key}.mesh.file"), e))?;
-        let scale = m.scale.unwrap_or(1.0);
-        let offset = match &m.offset {
-            Some(o) => D::to_vec(vector::<D>(cx, &format!("{key}.mesh.offset"), o)?),
-            None => vec![0.0; 3],
-        };
-        let tf = |p: &[f64; 3]| -> Vec<f64> { (0..3).map(|i| p[i] * scale + offset[i]).collect() };
-        tris.iter().flat_map(|t| geometry::triangle(&tf(&t[0]), &tf(&t[1]), &tf(&t[2]), ds)).collect()
-    };
-    Ok(geometry::dedup(pts, 1e-3 * ds))
+    Ok(Built { world, probes, output_interval })
 }
 
 /// What the default strength and set-back of boundary force particles depend on.
@@ -305,7 +105,7 @@ pub(super) fn force_setup<D: Dim>(cx: &Ctx, key: &str, stiffness: Option<f64>, b
     Ok(ForceSetup { k, strength, offset })
 }
 
-fn build_world<D: Dim>(scene: &Scene, cx: &Ctx) -> Result<World<D>, SceneError> {
+fn build_world<D: Dim>(scene: &Scene, cx: &Ctx) -> Result<Model<D>, SceneError> {
     let s = &scene.simulation;
     positive(cx, "simulation.dx", s.dx)?;
     positive(cx, "simulation.end_time", s.end_time)?;
@@ -492,33 +292,46 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx) -> Result<World<D>, SceneError> 
             BoundaryModel::ForceParticles => {
                 let gi = groups.len() as u16;
                 groups.push(BoundaryGroup { name: key.clone(), k, beta: b.beta, strength, offset, free_body: false });
-                boundary_sets.push((pts, Kind::Boundary, gi));
+                boundary_sets.push((key.clone(), pts, SetKind::BoundaryForce { group: gi as usize }));
             }
-            BoundaryModel::DynamicParticles => boundary_sets.push((pts, Kind::Wall, 0)),
+            BoundaryModel::DynamicParticles => boundary_sets.push((key.clone(), pts, SetKind::Wall { fluid: 0 })),
         }
     }
 
-    // Particles: fluid first (ids 0..n_fluid), then walls, in arrays reserved to their exact size
-    // (grown by doubling they could hold twice the memory).
+    // Particles in sets: each fluid (ids in fill order, 0..n_fluid), then each boundary, then
+    // each body, in arrays reserved to their exact size (grown by doubling they could hold twice
+    // the memory).
     let mut ps = Particles::<D>::default();
-    ps.reserve(seeds.len() + boundary_sets.iter().map(|b| b.0.len()).sum::<usize>());
+    ps.reserve(seeds.len() + boundary_sets.iter().map(|b| b.1.len()).sum::<usize>());
+    let mut sets: Vec<ParticleSet> = Vec::new();
     let mut tops = vec![f64::MIN; scene.fill.len()];
     for sd in &seeds {
         tops[sd.fill] = tops[sd.fill].max(height(&sd.x) + 0.5 * dx);
     }
-    for sd in &seeds {
-        let eos = materials[sd.fluid].eos;
-        let rho = if let Some(p) = sd.p {
-            eos.density(p)
-        } else if fill_hydro[sd.fill] { eos.density(eos.background + eos.rho0 * g_mag * (tops[sd.fill] - height(&sd.x))) } else { eos.rho0 };
-        ps.push(D::from_slice(&sd.x), D::from_slice(&sd.v), rho, rho * vol, Kind::Fluid, sd.fluid as u16);
-    }
-
-    drop(seeds);
-    for (pts, kind, material) in boundary_sets {
-        for p in pts {
-            ps.push(D::from_slice(&p), D::Vector::default(), rho0, rho0 * vol, kind, material);
+    for (f, mat) in materials.iter().enumerate() {
+        let start = ps.len();
+        for (id, sd) in seeds.iter().enumerate().filter(|(_, sd)| sd.fluid == f) {
+            let eos = mat.eos;
+            let rho = if let Some(p) = sd.p {
+                eos.density(p)
+            } else if fill_hydro[sd.fill] {
+                eos.density(eos.background + eos.rho0 * g_mag * (tops[sd.fill] - height(&sd.x)))
+            } else {
+                eos.rho0
+            };
+            ps.push(id as u64, D::from_slice(&sd.x), D::from_slice(&sd.v), rho, rho * vol);
         }
+        if ps.len() > start {
+            sets.push(ParticleSet { name: mat.name.clone(), kind: SetKind::Fluid { fluid: f }, range: start..ps.len() });
+        }
+    }
+    drop(seeds);
+    for (name, pts, kind) in boundary_sets {
+        let start = ps.len();
+        for p in pts {
+            ps.push(ps.len() as u64, D::from_slice(&p), D::Vector::default(), rho0, rho0 * vol);
+        }
+        sets.push(ParticleSet { name, kind, range: start..ps.len() });
     }
     // Each body's solid particles continue the lattice of the fill around its centroid (else the
     // first fill), so at rest the fluid meets a solid of its own arrangement.
@@ -529,7 +342,7 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx) -> Result<World<D>, SceneError> 
             regions.iter().find(|r| (r.inside)(&c[..D::N])).unwrap_or(&regions[0]).lo.clone()
         })
         .collect();
-    let bodies = super::bodies::build::<D>(scene, cx, &shapes, &origins, &env, rho0, &mut ps, &mut groups)?;
+    let bodies = super::bodies::build::<D>(scene, cx, &shapes, &origins, &env, rho0, &mut ps, &mut sets, &mut groups)?;
     for s in &shapes {
         let (l, u) = s.bounds();
         for a in 0..D::N {
@@ -595,7 +408,7 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx) -> Result<World<D>, SceneError> 
     }
 
     let physics = Physics {
-        solid_bodies: ps.kind.contains(&Kind::Solid),
+        solid_bodies: sets.iter().any(|s| matches!(s.kind, SetKind::Body { solid: true, .. })),
         kernel: s.kernel,
         h,
         gravity: if g_mag > 0.0 { Some(gravity) } else { None },
@@ -639,5 +452,9 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx) -> Result<World<D>, SceneError> 
         boundary_groups: groups,
     };
     let settings = Settings { cfl: s.cfl, fixed_dt: s.dt, max_density_error: s.max_density_error, periodic: per };
-    Ok(World::with_bodies(ps, physics, settings, (lo, hi), bodies))
+    let world = World::new(ps, sets, physics, settings, (lo, hi), bodies);
+    let scheme = match s.scheme {
+        SchemeKind::Wcsph => Box::new(Wcsph::new(&world)),
+    };
+    Ok(Model::new(world, scheme))
 }

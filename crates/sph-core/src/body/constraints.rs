@@ -1,0 +1,45 @@
+//! The body-dynamics hook of a step: between gathering the forces on the bodies and their kick, a
+//! [`Constraints`] object may couple bodies (joints solved with Lagrange multipliers, springs)
+//! before it kicks them. Without joints every body kicks on its own ([`Unconstrained`]).
+
+use super::Body;
+use glam::DVec3;
+use std::fmt::Debug;
+
+/// Kicks the bodies of a world after their forces are gathered, and corrects them after the drift.
+pub trait Constraints: Send + Sync + Debug {
+    /// One line for `sph check`.
+    fn describe(&self) -> String;
+    /// Kick every body by `dt` with its gathered force and torque plus gravity `g` (velocities
+    /// scaled by `damp`, the optional initial relaxation); `t` is the time at the start of the step.
+    fn kick(&mut self, bodies: &mut [Body], dt: f64, g: DVec3, damp: f64, t: f64) -> Result<(), String>;
+    /// Called after the bodies' second drift (e.g. to project positions back onto the constraints).
+    fn after_drift(&mut self, _bodies: &mut [Body], _t: f64) {}
+    /// A boxed copy.
+    fn boxed(&self) -> Box<dyn Constraints>;
+}
+
+impl Clone for Box<dyn Constraints> {
+    fn clone(&self) -> Self {
+        self.boxed()
+    }
+}
+
+/// No joints: each body is kicked alone.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Unconstrained;
+
+impl Constraints for Unconstrained {
+    fn describe(&self) -> String {
+        "bodies: each kicked alone (no joints)".into()
+    }
+    fn kick(&mut self, bodies: &mut [Body], dt: f64, g: DVec3, damp: f64, t: f64) -> Result<(), String> {
+        for b in bodies {
+            b.kick(dt, g, damp, t);
+        }
+        Ok(())
+    }
+    fn boxed(&self) -> Box<dyn Constraints> {
+        Box::new(*self)
+    }
+}

@@ -1,0 +1,130 @@
+//! Particle storage: one structure of arrays for every particle, partitioned into named
+//! [`ParticleSet`]s (each fluid phase, each wall or boundary group, each body) that occupy
+//! contiguous index ranges. Pair terms are bound to pairs of sets, so no inner loop asks what
+//! kind a particle is.
+//!
+//! Moving fluid sets are re-ordered by neighbour cell every step (see [`crate::neighbours`]);
+//! `id` is the stable global label (u64, independent of the index) that output uses to keep frames
+//! comparable. Body sets keep their member order (a body finds its particles by position in its
+//! set, not through an id map).
+
+mod set;
+
+pub use set::{Kind, ParticleSet, SetKind};
+
+use crate::dim::Dim;
+use rayon::prelude::*;
+use std::ops::Range;
+
+/// Structure-of-arrays particle state.
+#[derive(Clone, Debug)]
+pub struct Particles<D: Dim> {
+    /// Position [m].
+    pub x: Vec<D::Vector>,
+    /// Velocity [m/s] (during a force evaluation: the predicted end-of-step velocity).
+    pub v: Vec<D::Vector>,
+    /// Density [kg/m³].
+    pub rho: Vec<f64>,
+    /// Pressure [Pa], from the equation of state (or extrapolated, for solid particles).
+    pub p: Vec<f64>,
+    /// Mass [kg].
+    pub m: Vec<f64>,
+    /// Stable global label.
+    pub id: Vec<u64>,
+    /// Acceleration [m/s²] from the last force evaluation (body particles: the reaction per unit
+    /// particle mass that they pass to their body).
+    pub a: Vec<D::Vector>,
+    /// Density rate [kg/m³/s] from the last continuity evaluation.
+    pub drho: Vec<f64>,
+    /// Velocity at the start of the step (drift-kick-drift scratch; `v` then holds the prediction
+    /// used by velocity-dependent terms).
+    pub v_start: Vec<D::Vector>,
+    scratch_vec: Vec<D::Vector>,
+    scratch_f64: Vec<f64>,
+    scratch_u64: Vec<u64>,
+}
+
+impl<D: Dim> Default for Particles<D> {
+    fn default() -> Self {
+        Self {
+            x: Vec::new(),
+            v: Vec::new(),
+            rho: Vec::new(),
+            p: Vec::new(),
+            m: Vec::new(),
+            id: Vec::new(),
+            a: Vec::new(),
+            drho: Vec::new(),
+            v_start: Vec::new(),
+            scratch_vec: Vec::new(),
+            scratch_f64: Vec::new(),
+            scratch_u64: Vec::new(),
+        }
+    }
+}
+
+impl<D: Dim> Particles<D> {
+    /// Number of particles.
+    pub fn len(&self) -> usize {
+        self.x.len()
+    }
+
+    /// True when there are no particles.
+    pub fn is_empty(&self) -> bool {
+        self.x.is_empty()
+    }
+
+    /// Reserve room for `n` more particles in every array.
+    pub fn reserve(&mut self, n: usize) {
+        self.x.reserve_exact(n);
+        self.v.reserve_exact(n);
+        self.rho.reserve_exact(n);
+        self.p.reserve_exact(n);
+        self.m.reserve_exact(n);
+        self.id.reserve_exact(n);
+        self.a.reserve_exact(n);
+        self.drho.reserve_exact(n);
+        self.v_start.reserve_exact(n);
+    }
+
+    /// Append one particle with global label `id`.
+    pub fn push(&mut self, id: u64, x: D::Vector, v: D::Vector, rho: f64, m: f64) {
+        self.id.push(id);
+        self.x.push(x);
+        self.v.push(v);
+        self.rho.push(rho);
+        self.p.push(0.0);
+        self.m.push(m);
+        self.a.push(D::Vector::default());
+        self.drho.push(0.0);
+        self.v_start.push(v);
+    }
+
+    /// Re-order the particles of `range` by `order` (new position `range.start + k` takes old
+    /// position `range.start + order[k]`). Accelerations and rates are not carried: they are
+    /// recomputed right after a re-sort.
+    pub fn permute(&mut self, range: Range<usize>, order: &[u32]) {
+        debug_assert_eq!(order.len(), range.len());
+        // Gather each array's slice into a reused scratch buffer and copy back: no allocation per
+        // step (per-step allocations of this size fragment the heap and inflate RSS).
+        fn gather<T: Copy + Send + Sync>(src: &mut [T], scratch: &mut Vec<T>, order: &[u32]) {
+            scratch.clear();
+            scratch.par_extend(order.par_iter().map(|&k| src[k as usize]));
+            src.copy_from_slice(scratch);
+        }
+        let r = range;
+        gather(&mut self.x[r.clone()], &mut self.scratch_vec, order);
+        gather(&mut self.v[r.clone()], &mut self.scratch_vec, order);
+        gather(&mut self.v_start[r.clone()], &mut self.scratch_vec, order);
+        gather(&mut self.rho[r.clone()], &mut self.scratch_f64, order);
+        gather(&mut self.m[r.clone()], &mut self.scratch_f64, order);
+        gather(&mut self.id[r], &mut self.scratch_u64, order);
+    }
+
+    /// Indices of the particles in ascending id order (the row order of output frames).
+    pub fn id_order(&self) -> Vec<usize> {
+        let mut order: Vec<usize> = (0..self.len()).collect();
+        order.sort_unstable_by_key(|&i| self.id[i]);
+        order
+    }
+}

@@ -1,0 +1,183 @@
+//! Geometry of fills and boundaries: the region a fill covers, and the points of a boundary's
+//! particles (force particles along its shape, or wall-particle layers).
+
+use super::validate::{positive, vector, Ctx};
+use super::{BoundaryCfg, BoundaryModel, FillCfg};
+use crate::boundary::geometry;
+use crate::dim::Dim;
+use crate::error::SceneError;
+
+pub(super) struct Region {
+    pub(super) lo: Vec<f64>,
+    pub(super) hi: Vec<f64>,
+    pub(super) inside: Box<dyn Fn(&[f64]) -> bool>,
+}
+
+pub(super) fn region<D: Dim>(cx: &Ctx, key: &str, f: &FillCfg) -> Result<Region, SceneError> {
+    let count = [f.box_.is_some(), f.circle.is_some(), f.sphere.is_some(), f.polygon.is_some()]
+        .iter()
+        .filter(|&&b| b)
+        .count();
+    if count != 1 {
+        return Err(cx.err(key, format!("needs exactly one shape of box, circle, sphere, polygon (found {count})")));
+    }
+    if let Some(b) = &f.box_ {
+        vector::<D>(cx, &format!("{key}.box.min"), &b.min)?;
+        vector::<D>(cx, &format!("{key}.box.max"), &b.max)?;
+        if b.min.iter().zip(&b.max).any(|(a, c)| c <= a) {
+            return Err(cx.err(&format!("{key}.box"), "max must exceed min on every axis"));
+        }
+        let (lo, hi) = (b.min.clone(), b.max.clone());
+        let (l2, h2) = (lo.clone(), hi.clone());
+        return Ok(Region { lo, hi, inside: Box::new(move |p| p.iter().enumerate().all(|(i, &c)| c >= l2[i] && c <= h2[i])) });
+    }
+    if let Some(c) = f.circle.as_ref().or(f.sphere.as_ref()) {
+        let name = if f.circle.is_some() { "circle" } else { "sphere" };
+        if (name == "circle") != (D::N == 2) {
+            return Err(cx.err(&format!("{key}.{name}"), format!("a {name} needs dimension {}", if name == "circle" { 2 } else { 3 })));
+        }
+        vector::<D>(cx, &format!("{key}.{name}.center"), &c.center)?;
+        positive(cx, &format!("{key}.{name}.radius"), c.radius)?;
+        let (center, r) = (c.center.clone(), c.radius);
+        let lo = center.iter().map(|x| x - r).collect();
+        let hi = center.iter().map(|x| x + r).collect();
+        return Ok(Region {
+            lo,
+            hi,
+            inside: Box::new(move |p| p.iter().zip(&center).map(|(a, b)| (a - b) * (a - b)).sum::<f64>() <= r * r),
+        });
+    }
+    let poly = f.polygon.clone().unwrap_or_default();
+    let pkey = format!("{key}.polygon");
+    if D::N != 2 {
+        return Err(cx.err(&pkey, "a polygon fill needs dimension 2"));
+    }
+    if poly.len() < 3 || poly.iter().any(|v| v.len() != 2) {
+        return Err(cx.err(&pkey, "needs at least 3 vertices of 2 components"));
+    }
+    let lo = vec![poly.iter().map(|v| v[0]).fold(f64::MAX, f64::min), poly.iter().map(|v| v[1]).fold(f64::MAX, f64::min)];
+    let hi = vec![poly.iter().map(|v| v[0]).fold(f64::MIN, f64::max), poly.iter().map(|v| v[1]).fold(f64::MIN, f64::max)];
+    Ok(Region { lo, hi, inside: Box::new(move |p| geometry::inside_polygon(p, &poly)) })
+}
+
+/// How many particles fit in the available memory at ~400 B each (build transients included);
+/// 1e9 when /proc/meminfo is unreadable.
+const SIDES: [[&str; 2]; 3] = [["left", "right"], ["bottom", "top"], ["back", "front"]];
+
+fn side_index(name: &str) -> Option<(usize, usize)> {
+    let alt = [["x-", "x+"], ["y-", "y+"], ["z-", "z+"]];
+    for axis in 0..3 {
+        for end in 0..2 {
+            if SIDES[axis][end] == name || alt[axis][end] == name {
+                return Some((axis, end));
+            }
+        }
+    }
+    None
+}
+
+/// Points of a boundary's geometry: force particles at spacing dx/β, or wall-particle layers.
+pub(super) fn boundary_points<D: Dim>(cx: &Ctx, key: &str, b: &BoundaryCfg, dx: f64, support: f64, offset: f64) -> Result<Vec<Vec<f64>>, SceneError> {
+    let count = [b.box_.is_some(), b.polyline.is_some(), b.circle.is_some(), b.mesh.is_some()].iter().filter(|&&x| x).count();
+    if count != 1 {
+        return Err(cx.err(key, format!("needs exactly one shape of box, polyline, circle, mesh (found {count})")));
+    }
+    let mut open = [[false; 2]; 3];
+    for (i, s) in b.open.iter().enumerate() {
+        match side_index(s) {
+            Some((axis, end)) if axis < D::N => open[axis][end] = true,
+            _ => return Err(cx.err(&format!("{key}.open[{i}]"), format!("unknown side `{s}` (use left, right, bottom, top{})", if D::N == 3 { ", back, front" } else { "" }))),
+        }
+    }
+    if b.model == BoundaryModel::DynamicParticles {
+        let Some(bx) = &b.box_ else {
+            return Err(cx.err(&format!("{key}.model"), "dynamic_particles walls are built along a box only"));
+        };
+        // Default: the kernel's reach (a wall thinner than the support lets fluid leak at h = 2 dx).
+        let layers = b.layers.unwrap_or(((support / dx) - 1e-9).ceil().max(1.0) as usize);
+        if layers == 0 {
+            return Err(cx.err(&format!("{key}.layers"), "needs at least 1 layer"));
+        }
+        vector::<D>(cx, &format!("{key}.box.min"), &bx.min)?;
+        vector::<D>(cx, &format!("{key}.box.max"), &bx.max)?;
+        let depth = layers as f64 * dx;
+        let mut pts = Vec::new();
+        for axis in 0..D::N {
+            for end in 0..2 {
+                if open[axis][end] {
+                    continue;
+                }
+                let mut lo = bx.min.clone();
+                let mut hi = bx.max.clone();
+                for j in 0..axis {
+                    if !open[j][0] {
+                        lo[j] -= depth;
+                    }
+                    if !open[j][1] {
+                        hi[j] += depth;
+                    }
+                }
+                if end == 0 {
+                    hi[axis] = bx.min[axis];
+                    lo[axis] = bx.min[axis] - depth;
+                } else {
+                    lo[axis] = bx.max[axis];
+                    hi[axis] = bx.max[axis] + depth;
+                }
+                pts.extend(geometry::lattice(&lo, &hi, dx).into_iter().map(|p| p[..D::N].to_vec()));
+            }
+        }
+        return Ok(pts);
+    }
+    if b.beta < 1.0 || !b.beta.is_finite() {
+        return Err(cx.err(&format!("{key}.beta"), format!("must be ≥ 1, got {}", b.beta)));
+    }
+    let ds = dx / b.beta;
+    let pts = if let Some(bx) = &b.box_ {
+        let lo = vector::<D>(cx, &format!("{key}.box.min"), &bx.min)?;
+        let hi = vector::<D>(cx, &format!("{key}.box.max"), &bx.max)?;
+        let (mut lo, mut hi) = (D::to_vec(lo), D::to_vec(hi));
+        if lo.iter().zip(&hi).any(|(a, c)| c <= a) {
+            return Err(cx.err(&format!("{key}.box"), "max must exceed min on every axis"));
+        }
+        for a in 0..D::N {
+            lo[a] -= offset;
+            hi[a] += offset;
+        }
+        geometry::box_surface(&lo, &hi, ds, &open)
+    } else if let Some(poly) = &b.polyline {
+        if D::N != 2 {
+            return Err(cx.err(&format!("{key}.polyline"), "a polyline boundary needs dimension 2 (use box or mesh in 3D)"));
+        }
+        if poly.len() < 2 || poly.iter().any(|v| v.len() != 2) {
+            return Err(cx.err(&format!("{key}.polyline"), "needs at least 2 vertices of 2 components"));
+        }
+        geometry::polyline(poly, b.closed, ds)
+    } else if let Some(c) = &b.circle {
+        if D::N != 2 {
+            return Err(cx.err(&format!("{key}.circle"), "a circle boundary needs dimension 2"));
+        }
+        vector::<D>(cx, &format!("{key}.circle.center"), &c.center)?;
+        positive(cx, &format!("{key}.circle.radius"), c.radius)?;
+        if offset >= c.radius {
+            return Err(cx.err(&format!("{key}.offset"), "must be smaller than the circle radius"));
+        }
+        geometry::circle(&c.center, c.radius - offset, ds)
+    } else {
+        let m = b.mesh.as_ref().expect("one shape");
+        if D::N != 3 {
+            return Err(cx.err(&format!("{key}.mesh"), "a mesh boundary needs dimension 3"));
+        }
+        let base = std::path::Path::new(cx.file).parent().unwrap_or(std::path::Path::new("."));
+        let tris = crate::io::mesh::read(&base.join(&m.file)).map_err(|e| cx.err(&format!("{key}.mesh.file"), e))?;
+        let scale = m.scale.unwrap_or(1.0);
+        let offset = match &m.offset {
+            Some(o) => D::to_vec(vector::<D>(cx, &format!("{key}.mesh.offset"), o)?),
+            None => vec![0.0; 3],
+        };
+        let tf = |p: &[f64; 3]| -> Vec<f64> { (0..3).map(|i| p[i] * scale + offset[i]).collect() };
+        tris.iter().flat_map(|t| geometry::triangle(&tf(&t[0]), &tf(&t[1]), &tf(&t[2]), ds)).collect()
+    };
+    Ok(geometry::dedup(pts, 1e-3 * ds))
+}
+

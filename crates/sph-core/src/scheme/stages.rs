@@ -1,0 +1,177 @@
+//! Stages that several schemes share: the equation of state, the pressure of solid particles
+//! extrapolated from the fluid (Adami, Hu & Adams 2012), the mirrored velocity of wall and solid
+//! particles for no-slip viscous terms, and particle shifting. Each runs the shared neighbour walk.
+
+use super::pass::BLOCK;
+use crate::dim::Dim;
+use crate::equations::shifting::{surface_threshold, tensile_factor};
+use crate::kernel::Kernel;
+use crate::neighbours::pairs::{collect, Source};
+use crate::neighbours::{Pairs, Walk};
+use crate::particles::SetKind;
+use crate::world::World;
+use rayon::prelude::*;
+use std::ops::AddAssign;
+
+/// Sum `add(acc, j, w, fac, r_ij)` over the neighbours in sets `srcs` of every particle of set
+/// `dst`, in a fixed order; one result per particle of `dst`.
+#[allow(clippy::too_many_arguments)]
+pub fn neighbour_sums<D: Dim, K: Kernel, O: Copy + Default + Send + Sync, const PERIODIC: bool>(
+    k: &K,
+    walk: &Walk<'_, D>,
+    x: &[D::Vector],
+    dst: usize,
+    srcs: &[usize],
+    add: impl Fn(&mut O, usize, usize, f64, f64, D::Vector) + Sync + Send,
+) -> Vec<O> {
+    let range = walk.sets[dst].range.clone();
+    let mut out = vec![O::default(); range.len()];
+    out.par_chunks_mut(BLOCK).enumerate().for_each_init(Pairs::<D>::default, |pairs, (c, block)| {
+        let i0 = range.start + c * BLOCK;
+        let dst_r = i0..i0 + block.len();
+        for &s in srcs {
+            let src = Source { base: walk.sets[s].range.start, grid: &walk.grids[s] };
+            collect::<D, K, PERIODIC>(k, walk.h, walk.lattice, walk.periodic, x, dst_r.clone(), &src, true, pairs);
+            for (kk, i) in dst_r.clone().enumerate() {
+                for p in pairs.of(kk) {
+                    add(&mut block[kk], i, pairs.j[p] as usize, pairs.w[p], pairs.fac[p], pairs.r_ij[p]);
+                }
+            }
+        }
+    });
+    out
+}
+
+/// Pressure from the equation of state for fluid and wall sets; zero for boundary force particles.
+pub fn equation_of_state<D: Dim>(w: &mut World<D>) {
+    for set in &w.sets {
+        let r = set.range.clone();
+        match set.kind {
+            SetKind::Fluid { fluid } | SetKind::Wall { fluid } => {
+                let eos = w.physics.materials[fluid].eos;
+                let (p, rho) = (&mut w.particles.p[r.clone()], &w.particles.rho[r]);
+                p.par_iter_mut().zip(rho.par_iter()).with_min_len(1024).for_each(|(p, &rho)| *p = eos.pressure(rho));
+            }
+            SetKind::BoundaryForce { .. } | SetKind::Body { solid: false, .. } => w.particles.p[r].fill(0.0),
+            SetKind::Body { solid: true, .. } => {}
+        }
+    }
+}
+
+/// Accumulator of the solid-pressure extrapolation: Σ W, Σ p W, Σ ρ r W per fluid.
+#[derive(Clone, Copy, Default)]
+struct Extrapolation<V> {
+    sw: f64,
+    sp: f64,
+    sr: V,
+}
+
+impl<V: AddAssign> AddAssign for Extrapolation<V> {
+    fn add_assign(&mut self, o: Self) {
+        self.sw += o.sw;
+        self.sp += o.sp;
+        self.sr += o.sr;
+    }
+}
+
+/// Pressure of every solid particle of a pressure-coupled body (Adami, Hu & Adams 2012, eq. 27):
+/// p_w = (Σ_f p_f W_wf + (g − a_w)·Σ_f ρ_f r_wf W_wf) / Σ_f W_wf over the fluid around it, so the
+/// fluid sees the hydrostatic (and, for a moving body, accelerating) pressure continued into the
+/// body; a_w is the particle's rigid acceleration, which `Body::place` leaves in `a`. Its density
+/// from the EOS of the fluid with the largest weight around it, its mass from its fixed volume. A
+/// solid particle with no fluid in reach gets p = 0, ρ = ρ₀ of the first fluid.
+pub fn solid_pressure<D: Dim, K: Kernel, const PERIODIC: bool>(k: &K, w: &mut World<D>) {
+    let g = w.physics.gravity.unwrap_or_default();
+    let fluids: Vec<usize> = w.fluid_sets().collect();
+    for s in 0..w.sets.len() {
+        if !matches!(w.sets[s].kind, SetKind::Body { solid: true, .. }) {
+            continue;
+        }
+        // One sum per fluid set, to pick the dominant fluid's EOS.
+        let per_fluid: Vec<Vec<Extrapolation<D::Vector>>> = fluids
+            .iter()
+            .map(|&f| {
+                let (p, rho) = (&w.particles.p, &w.particles.rho);
+                neighbour_sums::<D, K, Extrapolation<D::Vector>, PERIODIC>(k, &w.walk(), &w.particles.x, s, &[f], |acc, _i, j, wv, _fac, r_ij| {
+                    acc.sw += wv;
+                    acc.sp += p[j] * wv;
+                    acc.sr += r_ij * (rho[j] * wv);
+                })
+            })
+            .collect();
+        let range = w.sets[s].range.clone();
+        for (kk, i) in range.enumerate() {
+            let mut total = Extrapolation::<D::Vector>::default();
+            let mut best = (0.0, 0usize);
+            for (fi, sums) in per_fluid.iter().enumerate() {
+                total += sums[kk];
+                if sums[kk].sw > best.0 {
+                    best = (sums[kk].sw, fi);
+                }
+            }
+            let (pw, rw) = if total.sw == 0.0 {
+                (0.0, w.physics.materials[0].eos.rho0)
+            } else {
+                let SetKind::Fluid { fluid } = w.sets[fluids[best.1]].kind else { unreachable!("fluid sets") };
+                let pw = (total.sp + D::dot(g - w.particles.a[i], total.sr)) / total.sw;
+                (pw, w.physics.materials[fluid].eos.density(pw))
+            };
+            // The volume m/ρ of a solid particle is fixed (Adami 2012): its mass follows its density.
+            let ps = &mut w.particles;
+            ps.m[i] *= rw / ps.rho[i];
+            ps.p[i] = pw;
+            ps.rho[i] = rw;
+        }
+    }
+}
+
+/// Velocity of each wall or solid particle for no-slip viscous terms (Adami, Hu & Adams 2012):
+/// 2 v_wall − ṽ, ṽ the Shepard average of the fluid velocity around it; zero for other particles.
+pub fn mirrored_velocity<D: Dim, K: Kernel, const PERIODIC: bool>(k: &K, w: &World<D>, out: &mut Vec<D::Vector>) {
+    out.clear();
+    out.resize(w.len(), D::Vector::default());
+    let fluids: Vec<usize> = w.fluid_sets().collect();
+    let (v, m, rho) = (&w.particles.v, &w.particles.m, &w.particles.rho);
+    for s in 0..w.sets.len() {
+        if !matches!(w.sets[s].kind, SetKind::Wall { .. } | SetKind::Body { solid: true, .. }) {
+            continue;
+        }
+        let sums = neighbour_sums::<D, K, (f64, D::Vector), PERIODIC>(k, &w.walk(), &w.particles.x, s, &fluids, |acc, _i, j, wv, _fac, _r| {
+            let wv = wv * m[j] / rho[j];
+            acc.0 += wv;
+            acc.1 += v[j] * wv;
+        });
+        for (kk, i) in w.sets[s].range.clone().enumerate() {
+            let (sw, sv) = sums[kk];
+            let mean = if sw > 0.0 { sv * (1.0 / sw) } else { D::Vector::default() };
+            out[i] = v[i] * 2.0 - mean;
+        }
+    }
+}
+
+/// Particle shifting (Lind et al. 2012, JCP 231, 1499; Skillen et al. 2013): the displacement
+/// δr = −A h |v| dt ∇C of every fluid particle for a step `dt` (zero at free surfaces), with
+/// ∇C = Σ_j V_j [1 + R (W_ij/W(dx))ⁿ] ∇W over fluid, wall and solid neighbours. One entry per
+/// storage index (zero for other sets).
+pub fn shifting<D: Dim, K: Kernel, const PERIODIC: bool>(k: &K, w: &World<D>, coefficient: f64, dt: f64) -> Vec<D::Vector> {
+    let w_dx = k.w(w.physics.dx);
+    let threshold = surface_threshold(D::N);
+    let h = w.physics.h;
+    let mut out = vec![D::Vector::default(); w.len()];
+    let srcs: Vec<usize> = (0..w.sets.len()).filter(|&s| w.sets[s].has_pressure()).collect();
+    let (v, m, rho) = (&w.particles.v, &w.particles.m, &w.particles.rho);
+    for f in w.fluid_sets() {
+        let sums = neighbour_sums::<D, K, (D::Vector, f64), PERIODIC>(k, &w.walk(), &w.particles.x, f, &srcs, |acc, _i, j, wv, fac, r_ij| {
+            let vol = m[j] / rho[j];
+            acc.0 += r_ij * (fac * vol * tensile_factor(wv, w_dx));
+            acc.1 -= vol * D::dot(r_ij, r_ij * fac);
+        });
+        for (kk, i) in w.sets[f].range.clone().enumerate() {
+            let (grad_c, div_r) = sums[kk];
+            if div_r >= threshold {
+                out[i] = grad_c * (-coefficient * h * D::norm2(v[i]).sqrt() * dt);
+            }
+        }
+    }
+    out
+}

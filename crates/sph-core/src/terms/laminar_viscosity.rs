@@ -1,0 +1,62 @@
+//! Laminar viscosity for one or several fluids (Monaghan, "Applications of SPH to engineering fluid
+//! dynamics", eqs. 10-11; constants in [`crate::equations::viscosity`]):
+//! dv_i/dt = −Σ_j m_j Π_ij ∇_i W_ij with Π_ij = −C · 2ν_iν_j/(ν_iρ_i + ν_jρ_j) · v_ij·r_ij/(h|r_ij|).
+//!
+//! Against wall or solid particles the partner's velocity is its mirrored velocity 2 v_wall − ṽ
+//! (Adami, Hu & Adams 2012), so walls and pressure-coupled bodies are no-slip.
+
+use super::{Mirror, PairTerm, State};
+use crate::dim::Dim;
+use crate::equations::viscosity::{self, LaminarForm};
+use crate::neighbours::Pairs;
+use std::ops::Range;
+
+/// Laminar viscosity between two sets with kinematic viscosities `nu_i` (destination) and `nu_j`.
+#[derive(Clone, Copy, Debug)]
+pub struct LaminarViscosity {
+    /// Which formula.
+    pub form: LaminarForm,
+    /// Its constant C.
+    pub c: f64,
+    /// Smoothing length [m].
+    pub h: f64,
+    /// ν of the destination set [m²/s].
+    pub nu_i: f64,
+    /// ν of the source set [m²/s].
+    pub nu_j: f64,
+    /// Which side carries a mirrored velocity.
+    pub mirror: Mirror,
+}
+
+impl<D: Dim> PairTerm<D, D::Vector> for LaminarViscosity {
+    fn describe(&self) -> String {
+        let form = match self.form {
+            LaminarForm::Laminar => "laminar, h|r| form",
+            LaminarForm::LaminarR2 => "laminar_r2, r²+0.01h² form",
+        };
+        let wall = match self.mirror {
+            Mirror::None => "",
+            _ => ", no-slip (mirrored wall velocity)",
+        };
+        format!("viscosity: {form} (Monaghan eq. 11, C = {:.4}, ν {:e}/{:e} m²/s{wall})", self.c, self.nu_i, self.nu_j)
+    }
+    fn add(&self, s: &State<'_, D>, dst: Range<usize>, pairs: &Pairs<D>, out: &mut [D::Vector]) {
+        let (form, c, h) = (self.form, self.c, self.h);
+        for (k, i) in dst.enumerate() {
+            let (rho_i, v_i) = (s.rho[i], if self.mirror == Mirror::Destination { s.v_wall[i] } else { s.v[i] });
+            let mut acc = D::Vector::default();
+            for p in pairs.of(k) {
+                let j = pairs.j[p] as usize;
+                let v_j = if self.mirror == Mirror::Source { s.v_wall[j] } else { s.v[j] };
+                let (r_ij, r) = (pairs.r_ij[p], pairs.r[p]);
+                let nr = viscosity::mixed_nu_over_rho(self.nu_i, rho_i, self.nu_j, s.rho[j]);
+                let pi = viscosity::laminar(form, c, nr, D::dot(v_i - v_j, r_ij), r, r * r, h);
+                acc -= r_ij * (pairs.fac[p] * s.m[j] * pi);
+            }
+            out[k] += acc;
+        }
+    }
+    fn boxed(&self) -> Box<dyn PairTerm<D, D::Vector>> {
+        Box::new(*self)
+    }
+}

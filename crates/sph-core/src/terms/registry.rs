@@ -1,0 +1,114 @@
+//! Which terms act between which particle sets, built from the assembled [`Physics`]: the one
+//! place a new term is registered. Each function returns the terms for one (destination, source)
+//! pair of sets; an empty list means the pair does not interact in that pass.
+//!
+//! | destination ← source | forces | density rate |
+//! |---|---|---|
+//! | fluid ← fluid | pressure, viscosity, artificial viscosity | continuity, density diffusion |
+//! | fluid ← wall | pressure, viscosity (no-slip), artificial viscosity | continuity, density diffusion |
+//! | fluid ← solid (pressure-coupled body) | pressure, viscosity (no-slip), artificial viscosity | continuity |
+//! | fluid ← boundary force particles (fixed or on a body) | boundary force | — |
+//! | solid ← fluid | the reaction: pressure, viscosity, artificial viscosity | — |
+//! | body boundary force particle ← fluid | boundary force reaction | — |
+//! | free body ← wall, boundary, other bodies | contact (boundary force) | — |
+//! | wall ← fluid, wall | — | continuity, density diffusion |
+//! | wall ← solid | — | continuity |
+
+use super::artificial_viscosity::ArtificialViscosity;
+use super::boundary_force::{BoundaryForce, Role};
+use super::continuity::Continuity;
+use super::density_diffusion::DensityDiffusion;
+use super::laminar_viscosity::LaminarViscosity;
+use super::pressure::Pressure;
+use super::{Mirror, PairTerm};
+use crate::dim::Dim;
+use crate::equations::density_diffusion::DiffusionModel;
+use crate::particles::{ParticleSet, SetKind};
+use crate::physics::Physics;
+
+/// The fluid (material) whose constants a set uses, if it carries a pressure from an EOS.
+fn fluid_of(set: &ParticleSet) -> Option<usize> {
+    match set.kind {
+        SetKind::Fluid { fluid } | SetKind::Wall { fluid } => Some(fluid),
+        _ => None,
+    }
+}
+
+/// Viscous terms of a pair whose destination fluid is `a` (ν, c of the pair) and `mirror` side.
+fn viscous<D: Dim>(phys: &Physics<D>, nu: (f64, f64), c_mean: f64, mirror: Mirror, out: &mut Vec<Box<dyn PairTerm<D, D::Vector>>>) {
+    if let Some(v) = phys.viscosity {
+        out.push(Box::new(LaminarViscosity { form: v.form, c: v.c, h: phys.h, nu_i: nu.0, nu_j: nu.1, mirror }));
+    }
+    if let Some(a) = phys.artificial_viscosity {
+        out.push(Box::new(ArtificialViscosity { alpha: a.alpha, c_mean, h: phys.h }));
+    }
+}
+
+/// Terms adding to the acceleration of set `dst` from set `src`.
+pub fn force_terms<D: Dim>(phys: &Physics<D>, sets: &[ParticleSet], dst: usize, src: usize) -> Vec<Box<dyn PairTerm<D, D::Vector>>> {
+    let (d, s) = (&sets[dst], &sets[src]);
+    let mats = &phys.materials;
+    let strength = |g: usize| phys.boundary_groups[g].strength;
+    let inv_h = 1.0 / phys.h;
+    let mut t: Vec<Box<dyn PairTerm<D, D::Vector>>> = Vec::new();
+    match (d.kind, s.kind) {
+        (SetKind::Fluid { fluid: a }, _) => match s.kind {
+            SetKind::Fluid { fluid: b } | SetKind::Wall { fluid: b } => {
+                t.push(Box::new(Pressure));
+                let (nu_j, mirror) = if s.is_fluid() { (mats[b].nu, Mirror::None) } else { (mats[a].nu, Mirror::Source) };
+                viscous(phys, (mats[a].nu, nu_j), 0.5 * (mats[a].eos.c0 + mats[b].eos.c0), mirror, &mut t);
+            }
+            SetKind::Body { solid: true, .. } => {
+                t.push(Box::new(Pressure));
+                viscous(phys, (mats[a].nu, mats[a].nu), mats[a].eos.c0, Mirror::Source, &mut t);
+            }
+            SetKind::BoundaryForce { group } | SetKind::Body { solid: false, group, .. } => {
+                t.push(Box::new(BoundaryForce { strength: strength(group), inv_h, role: Role::Fluid }));
+            }
+        },
+        (SetKind::Body { solid, group, body }, _) => {
+            match s.kind {
+                SetKind::Fluid { fluid: a } if solid => {
+                    t.push(Box::new(Pressure));
+                    viscous(phys, (mats[a].nu, mats[a].nu), mats[a].eos.c0, Mirror::Destination, &mut t);
+                }
+                SetKind::Fluid { .. } => t.push(Box::new(BoundaryForce { strength: strength(group), inv_h, role: Role::Reaction })),
+                _ if !phys.boundary_groups[group].free_body => {}
+                SetKind::Wall { .. } => t.push(Box::new(BoundaryForce { strength: strength(group), inv_h, role: Role::Contact })),
+                SetKind::BoundaryForce { group: g2 } => {
+                    t.push(Box::new(BoundaryForce { strength: 0.5 * (strength(group) + strength(g2)), inv_h, role: Role::Contact }))
+                }
+                SetKind::Body { body: other, group: g2, .. } if other != body => {
+                    t.push(Box::new(BoundaryForce { strength: 0.5 * (strength(group) + strength(g2)), inv_h, role: Role::Contact }))
+                }
+                SetKind::Body { .. } => {}
+            }
+        }
+        (SetKind::Wall { .. } | SetKind::BoundaryForce { .. }, _) => {}
+    }
+    t
+}
+
+/// Terms adding to the density rate of set `dst` from set `src`.
+pub fn rate_terms<D: Dim>(phys: &Physics<D>, sets: &[ParticleSet], dst: usize, src: usize) -> Vec<Box<dyn PairTerm<D, f64>>> {
+    let (d, s) = (&sets[dst], &sets[src]);
+    let mut t: Vec<Box<dyn PairTerm<D, f64>>> = Vec::new();
+    let Some(a) = fluid_of(d) else { return t };
+    let solid_source = matches!(s.kind, SetKind::Body { solid: true, .. });
+    if fluid_of(s).is_none() && !solid_source {
+        return t;
+    }
+    t.push(Box::new(Continuity));
+    // Solid particles take no part in the diffusion: their density is the extrapolated one, and
+    // diffusing the fluid towards it damped a piston's waves from +3.4% to -13.6% of Biesel's
+    // height (tests/bodies.rs).
+    if let (Some(dd), false) = (phys.density_diffusion, solid_source) {
+        let eos = phys.materials[a].eos;
+        let hydrostatic = match (dd.model, phys.gravity) {
+            (DiffusionModel::Fourtakas2019, Some(g)) => Some(g * (eos.rho0 / (eos.c0 * eos.c0))),
+            _ => None,
+        };
+        t.push(Box::new(DensityDiffusion::<D> { model: dd.model, delta: dd.delta, scale: dd.delta * phys.h * eos.c0, hydrostatic, eta2: 0.01 * phys.h * phys.h }));
+    }
+    t
+}
