@@ -90,7 +90,10 @@ impl Lattice {
     pub fn cell_of<D: Dim>(&self, x: D::Vector) -> [i64; 3] {
         let mut c = [0i64; 3];
         for (i, ci) in c.iter_mut().enumerate().take(D::N) {
-            let f = ((D::get(x, i) - self.origin[i]) * self.inv_cell[i]).floor() as i64;
+            let f = (D::get(x, i) - self.origin[i]) * self.inv_cell[i];
+            // floor without a libm call (the portable x86-64 baseline has no rounding instruction).
+            let t = f as i64;
+            let f = t - ((t as f64) > f) as i64;
             *ci = if self.periodic[i] { f.rem_euclid(self.period_cells[i]) } else { f };
         }
         c

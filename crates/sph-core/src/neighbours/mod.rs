@@ -1,12 +1,13 @@
 //! Neighbour search shared by every pair term: a global [`Lattice`] of cells, one [`SetGrid`] per
-//! particle set over the set's own cells, and the one neighbour walk ([`pairs::collect`]) that
-//! computes each pair's separation, distance and kernel values once for all the terms of a pass.
+//! particle set over the set's own cells, and the per-pair values ([`pairs`]) that the one neighbour
+//! walk of a pass ([`crate::scheme::pass::walk`]) computes once for all the terms bound to a pair of
+//! particle sets.
 
 pub mod grid;
 pub mod pairs;
 
 pub use grid::{Lattice, Periodic, SetGrid};
-pub use pairs::Pairs;
+pub use pairs::{Pair, Pairs};
 
 use crate::dim::Dim;
 use crate::particles::ParticleSet;

@@ -1,60 +1,164 @@
-//! A pass: one neighbour walk per (destination set, source set) binding, with every term bound to
-//! that pair of sets adding to one output per destination (an acceleration or a density rate).
-//! Parallel over blocks of destinations; each destination's sum runs in a fixed neighbour order,
-//! so results do not depend on the number of threads.
+//! A pass: one neighbour walk per (destination set, source set) binding. The binding's core term
+//! is fused into the walk; its optional terms then loop over the pairs the walk stored. Parallel
+//! over blocks of destinations; each destination's sum runs in a fixed neighbour order, so results
+//! do not depend on the number of threads.
 
 use crate::dim::Dim;
 use crate::kernel::Kernel;
-use crate::neighbours::pairs::{collect, Source};
-use crate::neighbours::{Pairs, Walk};
+use crate::neighbours::{Pair, Pairs, SetGrid, Walk};
 use crate::particles::ParticleSet;
-use crate::terms::{PairTerm, State};
+use crate::terms::{FusedTerm, ForceCore, Nothing, PairTerm, RateCore, State};
 use rayon::prelude::*;
+use std::fmt::Debug;
+use std::ops::{AddAssign, Range};
 
-/// Destinations per block: the block's pairs stay in the first-level cache (≈ 32 × 21 pairs × 44 B
-/// in 2D at h = 1.3 dx), and the terms' dynamic dispatch is paid once per block.
+/// Destinations per block: the block's stored pairs stay in cache (≈ 32 × 21 pairs × 48 B in 2D at
+/// h = 1.3 dx), and the optional terms' dynamic dispatch is paid once per block.
 pub const BLOCK: usize = 32;
+
+/// The source set of a walk.
+pub struct Source<'a> {
+    /// First storage index of the set.
+    pub base: usize,
+    /// Its cell grid.
+    pub grid: &'a SetGrid,
+}
+
+/// The neighbour walk: for destinations `dst` (storage indices), every source particle within the
+/// kernel support (pairs closer than 10⁻⁶ h, a particle with itself, are left out) adds its core
+/// term `core` to `out[k]`; with `BUF` the pairs are also stored in `pairs` (with W when `with_w`)
+/// for the optional terms.
+#[allow(clippy::too_many_arguments)]
+#[inline(never)]
+pub fn walk<D: Dim, K: Kernel, C: FusedTerm<D, O>, O: AddAssign + Default + Copy, const PERIODIC: bool, const BUF: bool>(
+    k: &K,
+    w: &Walk<'_, D>,
+    s: &State<'_, D>,
+    dst: Range<usize>,
+    src: &Source<'_>,
+    core: &C,
+    with_w: bool,
+    pairs: &mut Pairs<D>,
+    out: &mut [O],
+) {
+    if BUF {
+        pairs.clear();
+    }
+    let s2 = k.support() * k.support();
+    let eps2 = 1e-12 * w.h * w.h;
+    let (x, per, lat) = (s.x, w.periodic, w.lattice);
+    for (kk, i) in dst.enumerate() {
+        let xi = x[i];
+        let mut acc = O::default();
+        src.grid.for_each_range(lat, lat.cell_of::<D>(xi), |range| {
+            let visit = |j: usize, xj: D::Vector, acc: &mut O, pairs: &mut Pairs<D>| {
+                let r_ij = if PERIODIC { per.wrap(xi - xj) } else { xi - xj };
+                let r2 = D::norm2(r_ij);
+                if r2 >= s2 || r2 < eps2 {
+                    return;
+                }
+                let r = r2.sqrt();
+                let fac = k.fac(r);
+                core.pair(s, i, j, r_ij, r, fac, acc);
+                if BUF {
+                    pairs.list.push(Pair { j: j as u32, r, fac, w: if with_w { k.w(r) } else { 0.0 }, r_ij });
+                }
+            };
+            match &src.grid.order {
+                None => {
+                    let a = src.base + range.start;
+                    for (o, &xj) in x[a..src.base + range.end].iter().enumerate() {
+                        visit(a + o, xj, &mut acc, pairs);
+                    }
+                }
+                Some(order) => {
+                    for &o in &order[range] {
+                        let j = src.base + o as usize;
+                        visit(j, x[j], &mut acc, pairs);
+                    }
+                }
+            }
+        });
+        out[kk] += acc;
+        if BUF {
+            pairs.first.push(pairs.list.len() as u32);
+        }
+    }
+}
+
+/// A binding's core term, dispatched once per block to the walk compiled for it.
+pub trait CoreTerm<D: Dim, O>: Copy + Send + Sync + Debug {
+    /// What `sph check` prints.
+    fn describe(&self) -> String;
+    /// Run the walk with this core term.
+    #[allow(clippy::too_many_arguments)]
+    fn walk<K: Kernel, const PERIODIC: bool, const BUF: bool>(&self, k: &K, w: &Walk<'_, D>, s: &State<'_, D>, dst: Range<usize>, src: &Source<'_>, with_w: bool, pairs: &mut Pairs<D>, out: &mut [O]);
+}
+
+impl<D: Dim> CoreTerm<D, D::Vector> for ForceCore {
+    fn describe(&self) -> String {
+        match self {
+            ForceCore::Pressure(t) => FusedTerm::<D, D::Vector>::describe(t),
+            ForceCore::BoundaryForce(t) => FusedTerm::<D, D::Vector>::describe(t),
+        }
+    }
+    fn walk<K: Kernel, const PERIODIC: bool, const BUF: bool>(&self, k: &K, w: &Walk<'_, D>, s: &State<'_, D>, dst: Range<usize>, src: &Source<'_>, with_w: bool, pairs: &mut Pairs<D>, out: &mut [D::Vector]) {
+        match self {
+            ForceCore::Pressure(t) => walk::<D, K, _, _, PERIODIC, BUF>(k, w, s, dst, src, t, with_w, pairs, out),
+            ForceCore::BoundaryForce(t) => walk::<D, K, _, _, PERIODIC, BUF>(k, w, s, dst, src, t, with_w, pairs, out),
+        }
+    }
+}
+
+impl<D: Dim> CoreTerm<D, f64> for RateCore {
+    fn describe(&self) -> String {
+        match self {
+            RateCore::Continuity(t) => FusedTerm::<D, f64>::describe(t),
+        }
+    }
+    fn walk<K: Kernel, const PERIODIC: bool, const BUF: bool>(&self, k: &K, w: &Walk<'_, D>, s: &State<'_, D>, dst: Range<usize>, src: &Source<'_>, with_w: bool, pairs: &mut Pairs<D>, out: &mut [f64]) {
+        match self {
+            RateCore::Continuity(t) => walk::<D, K, _, _, PERIODIC, BUF>(k, w, s, dst, src, t, with_w, pairs, out),
+        }
+    }
+}
 
 /// The terms acting on one destination set from one source set.
 #[derive(Clone, Debug)]
-pub struct Binding<D: Dim, O> {
+pub struct Binding<D: Dim, O, C> {
     /// Source set index.
     pub src: usize,
-    /// Terms, in order.
+    /// The core term fused into the walk, if any.
+    pub core: Option<C>,
+    /// Optional terms, in order.
     pub terms: Vec<Box<dyn PairTerm<D, O>>>,
 }
 
 /// Every binding of one destination set.
 #[derive(Clone, Debug)]
-pub struct Target<D: Dim, O> {
+pub struct Target<D: Dim, O, C> {
     /// Destination set index.
     pub dst: usize,
     /// Its bindings (source sets in set order).
-    pub bindings: Vec<Binding<D, O>>,
+    pub bindings: Vec<Binding<D, O, C>>,
 }
 
 /// The bindings of one pass, by destination set.
 #[derive(Clone, Debug)]
-pub struct Pass<D: Dim, O> {
+pub struct Pass<D: Dim, O, C> {
     /// Destination sets with at least one term.
-    pub targets: Vec<Target<D, O>>,
+    pub targets: Vec<Target<D, O, C>>,
 }
 
-impl<D: Dim, O> Default for Pass<D, O> {
-    fn default() -> Self {
-        Self { targets: Vec::new() }
-    }
-}
-
-impl<D: Dim, O> Pass<D, O> {
+impl<D: Dim, O, C: CoreTerm<D, O>> Pass<D, O, C> {
     /// Build from a function giving the terms of each (dst, src) pair of sets.
-    pub fn build(sets: &[ParticleSet], mut terms: impl FnMut(usize, usize) -> Vec<Box<dyn PairTerm<D, O>>>) -> Self {
+    pub fn build(sets: &[ParticleSet], mut terms: impl FnMut(usize, usize) -> (Option<C>, Vec<Box<dyn PairTerm<D, O>>>)) -> Self {
         let mut targets = Vec::new();
         for dst in 0..sets.len() {
-            let bindings: Vec<Binding<D, O>> = (0..sets.len())
+            let bindings: Vec<Binding<D, O, C>> = (0..sets.len())
                 .filter_map(|src| {
-                    let t = terms(dst, src);
-                    (!t.is_empty() && !sets[src].is_empty()).then_some(Binding { src, terms: t })
+                    let (core, t) = terms(dst, src);
+                    ((core.is_some() || !t.is_empty()) && !sets[src].is_empty()).then_some(Binding { src, core, terms: t })
                 })
                 .collect();
             if !bindings.is_empty() && !sets[dst].is_empty() {
@@ -74,7 +178,7 @@ impl<D: Dim, O> Pass<D, O> {
         let mut out = Vec::new();
         for t in &self.targets {
             for b in &t.bindings {
-                let terms: Vec<String> = b.terms.iter().map(|x| x.describe()).collect();
+                let terms: Vec<String> = b.core.iter().map(|c| c.describe()).chain(b.terms.iter().map(|x| x.describe())).collect();
                 out.push(format!("{} ← {}: {}", sets[t.dst].name, sets[b.src].name, terms.join("; ")));
             }
         }
@@ -84,23 +188,27 @@ impl<D: Dim, O> Pass<D, O> {
 
 /// Evaluate `pass` into `out` (storage-wide, one entry per particle): every destination of a
 /// target set gets the sum of its terms (overwriting), other entries are left as they are.
-pub fn run<D: Dim, K: Kernel, O: Copy + Default + Send + Sync, const PERIODIC: bool>(
+pub fn run<D: Dim, K: Kernel, O: AddAssign + Copy + Default + Send + Sync, C: CoreTerm<D, O>, const PERIODIC: bool>(
     k: &K,
     walk: &Walk<'_, D>,
     state: &State<'_, D>,
-    pass: &Pass<D, O>,
+    pass: &Pass<D, O, C>,
     out: &mut [O],
 ) {
     for t in &pass.targets {
         let range = walk.sets[t.dst].range.clone();
-        let with_w: Vec<bool> = t.bindings.iter().map(|b| b.terms.iter().any(|x| x.needs_w())).collect();
         out[range.clone()].par_chunks_mut(BLOCK).enumerate().for_each_init(Pairs::<D>::default, |pairs, (c, block)| {
             block.fill(O::default());
             let i0 = range.start + c * BLOCK;
             let dst = i0..i0 + block.len();
-            for (b, &w) in t.bindings.iter().zip(&with_w) {
+            for b in &t.bindings {
                 let src = Source { base: walk.sets[b.src].range.start, grid: &walk.grids[b.src] };
-                collect::<D, K, PERIODIC>(k, walk.h, walk.lattice, walk.periodic, state.x, dst.clone(), &src, w, pairs);
+                let with_w = b.terms.iter().any(|x| x.needs_w());
+                match (&b.core, b.terms.is_empty()) {
+                    (Some(core), true) => core.walk::<K, PERIODIC, false>(k, walk, state, dst.clone(), &src, false, pairs, block),
+                    (Some(core), false) => core.walk::<K, PERIODIC, true>(k, walk, state, dst.clone(), &src, with_w, pairs, block),
+                    (None, _) => crate::scheme::pass::walk::<D, K, Nothing, O, PERIODIC, true>(k, walk, state, dst.clone(), &src, &Nothing, with_w, pairs, block),
+                }
                 for term in &b.terms {
                     term.add(state, dst.clone(), pairs, block);
                 }

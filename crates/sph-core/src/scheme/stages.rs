@@ -2,12 +2,12 @@
 //! extrapolated from the fluid (Adami, Hu & Adams 2012), the mirrored velocity of wall and solid
 //! particles for no-slip viscous terms, and particle shifting. Each runs the shared neighbour walk.
 
-use super::pass::BLOCK;
+use super::pass::{self, Source, BLOCK};
 use crate::dim::Dim;
 use crate::equations::shifting::{surface_threshold, tensile_factor};
 use crate::kernel::Kernel;
-use crate::neighbours::pairs::{collect, Source};
 use crate::neighbours::{Pairs, Walk};
+use crate::terms::{Nothing, State};
 use crate::particles::SetKind;
 use crate::world::World;
 use rayon::prelude::*;
@@ -26,15 +26,17 @@ pub fn neighbour_sums<D: Dim, K: Kernel, O: Copy + Default + Send + Sync, const 
 ) -> Vec<O> {
     let range = walk.sets[dst].range.clone();
     let mut out = vec![O::default(); range.len()];
+    let state = State::<D> { x, v: &[], rho: &[], m: &[], pr2: &[], vol: &[], v_wall: &[] };
     out.par_chunks_mut(BLOCK).enumerate().for_each_init(Pairs::<D>::default, |pairs, (c, block)| {
         let i0 = range.start + c * BLOCK;
         let dst_r = i0..i0 + block.len();
+        let mut unused = vec![0.0f64; block.len()];
         for &s in srcs {
             let src = Source { base: walk.sets[s].range.start, grid: &walk.grids[s] };
-            collect::<D, K, PERIODIC>(k, walk.h, walk.lattice, walk.periodic, x, dst_r.clone(), &src, true, pairs);
+            pass::walk::<D, K, Nothing, f64, PERIODIC, true>(k, walk, &state, dst_r.clone(), &src, &Nothing, true, pairs, &mut unused);
             for (kk, i) in dst_r.clone().enumerate() {
-                for p in pairs.of(kk) {
-                    add(&mut block[kk], i, pairs.j[p] as usize, pairs.w[p], pairs.fac[p], pairs.r_ij[p]);
+                for q in pairs.of(kk) {
+                    add(&mut block[kk], i, q.j as usize, q.w, q.fac, q.r_ij);
                 }
             }
         }

@@ -22,7 +22,7 @@ use crate::dim::Dim;
 use crate::error::StepError;
 use crate::particles::{Particles, SetKind};
 use crate::terms::registry::{force_terms, rate_terms};
-use crate::terms::State;
+use crate::terms::{ForceCore, RateCore, State};
 use crate::with_kernel;
 use crate::world::World;
 use rayon::prelude::*;
@@ -30,8 +30,8 @@ use rayon::prelude::*;
 /// The weakly compressible scheme with its assembled passes.
 #[derive(Clone, Debug)]
 pub struct Wcsph<D: Dim> {
-    forces: Pass<D, D::Vector>,
-    rates: Pass<D, f64>,
+    forces: Pass<D, D::Vector, ForceCore>,
+    rates: Pass<D, f64, RateCore>,
     /// Some term of the forces pass reads the mirrored wall velocity.
     wall_velocity: bool,
     /// Some term of the rates pass reads volumes.
@@ -84,9 +84,9 @@ impl<D: Dim> Wcsph<D> {
             let state = State { x: &ps.x, v: &ps.v, rho: &ps.rho, m: &ps.m, pr2: &self.pr2, vol: &[], v_wall: &self.v_wall };
             let walk = w.walk();
             with_kernel!(kind, h, D::N, |k| if per {
-                pass::run::<D, _, D::Vector, true>(&k, &walk, &state, &self.forces, &mut a)
+                pass::run::<D, _, D::Vector, ForceCore, true>(&k, &walk, &state, &self.forces, &mut a)
             } else {
-                pass::run::<D, _, D::Vector, false>(&k, &walk, &state, &self.forces, &mut a)
+                pass::run::<D, _, D::Vector, ForceCore, false>(&k, &walk, &state, &self.forces, &mut a)
             });
         }
         let g = w.physics.gravity;
@@ -114,9 +114,9 @@ impl<D: Dim> Wcsph<D> {
             let state = State { x: &ps.x, v: &ps.v, rho: &ps.rho, m: &ps.m, pr2: &[], vol: &self.vol, v_wall: &[] };
             let walk = w.walk();
             with_kernel!(kind, h, D::N, |k| if per {
-                pass::run::<D, _, f64, true>(&k, &walk, &state, &self.rates, &mut drho)
+                pass::run::<D, _, f64, RateCore, true>(&k, &walk, &state, &self.rates, &mut drho)
             } else {
-                pass::run::<D, _, f64, false>(&k, &walk, &state, &self.rates, &mut drho)
+                pass::run::<D, _, f64, RateCore, false>(&k, &walk, &state, &self.rates, &mut drho)
             });
         }
         for (k, set) in w.sets.iter().enumerate() {

@@ -26,11 +26,11 @@ impl<D: Dim> PairTerm<D, D::Vector> for ArtificialViscosity {
         for (k, i) in dst.enumerate() {
             let (rho_i, v_i) = (s.rho[i], s.v[i]);
             let mut acc = D::Vector::default();
-            for p in pairs.of(k) {
-                let j = pairs.j[p] as usize;
-                let (r_ij, r) = (pairs.r_ij[p], pairs.r[p]);
+            for q in pairs.of(k) {
+                let j = q.j as usize;
+                let (r_ij, r) = (q.r_ij, q.r);
                 let pi = viscosity::artificial(self.alpha, self.c_mean, 0.5 * (rho_i + s.rho[j]), D::dot(v_i - s.v[j], r_ij), r * r, self.h);
-                acc -= r_ij * (pairs.fac[p] * s.m[j] * pi);
+                acc -= r_ij * (q.fac * s.m[j] * pi);
             }
             out[k] += acc;
         }

@@ -2,11 +2,9 @@
 //! [`crate::boundary::force_particles`]): a force of distance only between fluid and boundary
 //! particles, and between bodies and other solids on contact.
 
-use super::{PairTerm, State};
+use super::{FusedTerm, State};
 use crate::boundary::force_particles::boundary_force;
 use crate::dim::Dim;
-use crate::neighbours::Pairs;
-use std::ops::Range;
 
 /// How the force is applied to the destination.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -31,7 +29,7 @@ pub struct BoundaryForce {
     pub role: Role,
 }
 
-impl<D: Dim> PairTerm<D, D::Vector> for BoundaryForce {
+impl<D: Dim> FusedTerm<D, D::Vector> for BoundaryForce {
     fn describe(&self) -> String {
         let what = match self.role {
             Role::Fluid => "boundary_force",
@@ -40,24 +38,13 @@ impl<D: Dim> PairTerm<D, D::Vector> for BoundaryForce {
         };
         format!("{what}: Monaghan & Kajtar 2009, K/β^(d-1) = {:.4e} m²/s²", self.strength)
     }
-    fn add(&self, s: &State<'_, D>, dst: Range<usize>, pairs: &Pairs<D>, out: &mut [D::Vector]) {
-        let (st, inv_h) = (self.strength, self.inv_h);
-        for (k, i) in dst.enumerate() {
-            let m_i = s.m[i];
-            let mut acc = D::Vector::default();
-            for p in pairs.of(k) {
-                let j = pairs.j[p] as usize;
-                let (r_ij, r) = (pairs.r_ij[p], pairs.r[p]);
-                let f = match self.role {
-                    Role::Fluid | Role::Contact => boundary_force(st, r * r, r, inv_h, m_i, s.m[j]),
-                    Role::Reaction => boundary_force(st, r * r, r, inv_h, s.m[j], m_i) * (s.m[j] / m_i),
-                };
-                acc += r_ij * f;
-            }
-            out[k] += acc;
-        }
-    }
-    fn boxed(&self) -> Box<dyn PairTerm<D, D::Vector>> {
-        Box::new(*self)
+    #[inline(always)]
+    fn pair(&self, s: &State<'_, D>, i: usize, j: usize, r_ij: D::Vector, r: f64, _fac: f64, acc: &mut D::Vector) {
+        let r2 = r * r;
+        let f = match self.role {
+            Role::Fluid | Role::Contact => boundary_force(self.strength, r2, r, self.inv_h, s.m[i], s.m[j]),
+            Role::Reaction => boundary_force(self.strength, r2, r, self.inv_h, s.m[j], s.m[i]) * (s.m[j] / s.m[i]),
+        };
+        *acc += r_ij * f;
     }
 }

@@ -31,16 +31,16 @@ impl<D: Dim> PairTerm<D, f64> for DensityDiffusion<D> {
         for (k, i) in dst.enumerate() {
             let rho_i = s.rho[i];
             let mut dr = 0.0;
-            for p in pairs.of(k) {
-                let j = pairs.j[p] as usize;
-                let r_ij = pairs.r_ij[p];
+            for q in pairs.of(k) {
+                let j = q.j as usize;
+                let r_ij = q.r_ij;
                 let mut drho_ij = rho_i - s.rho[j];
                 if let Some(g) = self.hydrostatic {
                     // Fourtakas 2019: remove the hydrostatic density difference ρ₀ g·r_ij / c₀².
                     drho_ij -= D::dot(g, r_ij);
                 }
-                let r = pairs.r[p];
-                dr += molteni(s.vol[j], drho_ij, pairs.fac[p], r * r, self.eta2);
+                let r = q.r;
+                dr += molteni(s.vol[j], drho_ij, q.fac, r * r, self.eta2);
             }
             out[k] += self.scale * dr;
         }

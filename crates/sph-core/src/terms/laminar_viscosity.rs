@@ -45,13 +45,13 @@ impl<D: Dim> PairTerm<D, D::Vector> for LaminarViscosity {
         for (k, i) in dst.enumerate() {
             let (rho_i, v_i) = (s.rho[i], if self.mirror == Mirror::Destination { s.v_wall[i] } else { s.v[i] });
             let mut acc = D::Vector::default();
-            for p in pairs.of(k) {
-                let j = pairs.j[p] as usize;
+            for q in pairs.of(k) {
+                let j = q.j as usize;
                 let v_j = if self.mirror == Mirror::Source { s.v_wall[j] } else { s.v[j] };
-                let (r_ij, r) = (pairs.r_ij[p], pairs.r[p]);
+                let (r_ij, r) = (q.r_ij, q.r);
                 let nr = viscosity::mixed_nu_over_rho(self.nu_i, rho_i, self.nu_j, s.rho[j]);
                 let pi = viscosity::laminar(form, c, nr, D::dot(v_i - v_j, r_ij), r, r * r, h);
-                acc -= r_ij * (pairs.fac[p] * s.m[j] * pi);
+                acc -= r_ij * (q.fac * s.m[j] * pi);
             }
             out[k] += acc;
         }

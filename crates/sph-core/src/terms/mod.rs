@@ -4,9 +4,15 @@
 //! terms act on which set pair; a term the scene does not name is never built, so it is in no list
 //! and costs nothing.
 //!
-//! Why this avoids 2ⁿ compiled variants: terms are trait objects dispatched once per block of
-//! destinations (not per pair), and only the walk is monomorphised (kernel × dimension ×
-//! periodicity). Each term's inner loop is its own tight loop over the block's pairs.
+//! Two kinds of term, and why neither needs 2ⁿ compiled variants:
+//! - the *core* term of a binding ([`Core`]: pressure, continuity, boundary force — the one term a
+//!   scheme always has for that pair of sets) is fused into the neighbour walk, which is
+//!   monomorphised per kernel × dimension × periodicity × core term: a fixed, small set that does
+//!   not grow with the optional terms;
+//! - every *optional* term ([`PairTerm`]: viscosities, density diffusion, and what later issues
+//!   add) is a trait object dispatched once per block of destinations, looping over the pairs the
+//!   walk stored for it. A scene that names no optional term stores no pairs at all, so the walk is
+//!   the same machine code as a build without optional terms.
 
 pub mod artificial_viscosity;
 pub mod boundary_force;
@@ -18,6 +24,9 @@ pub mod registry;
 
 use crate::dim::Dim;
 use crate::neighbours::Pairs;
+pub use boundary_force::BoundaryForce;
+pub use continuity::Continuity;
+pub use pressure::Pressure;
 use std::fmt::Debug;
 use std::ops::Range;
 
@@ -39,6 +48,43 @@ pub struct State<'a, D: Dim> {
     /// Mirrored velocity 2 v_wall − ṽ of wall and solid particles for no-slip viscous terms (empty
     /// when no term needs it).
     pub v_wall: &'a [D::Vector],
+}
+
+/// A term fused into the neighbour walk: its pair contribution is inlined into the walk's loop.
+pub trait FusedTerm<D: Dim, O>: Copy + Send + Sync + Debug {
+    /// What `sph check` prints.
+    fn describe(&self) -> String;
+    /// Add the pair (i, j) to `acc`.
+    #[allow(clippy::too_many_arguments)]
+    fn pair(&self, s: &State<'_, D>, i: usize, j: usize, r_ij: D::Vector, r: f64, fac: f64, acc: &mut O);
+}
+
+/// The core term of a force binding (the walk is compiled once per variant).
+#[derive(Clone, Copy, Debug)]
+pub enum ForceCore {
+    /// Momentum pressure term.
+    Pressure(Pressure),
+    /// Boundary force particles (fluid, reaction or contact).
+    BoundaryForce(BoundaryForce),
+}
+
+/// The core term of a density-rate binding.
+#[derive(Clone, Copy, Debug)]
+pub enum RateCore {
+    /// Continuity.
+    Continuity(Continuity),
+}
+
+/// The empty fused term: a walk that only stores pairs for the optional terms.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Nothing;
+
+impl<D: Dim, O> FusedTerm<D, O> for Nothing {
+    fn describe(&self) -> String {
+        String::new()
+    }
+    #[inline(always)]
+    fn pair(&self, _s: &State<'_, D>, _i: usize, _j: usize, _r_ij: D::Vector, _r: f64, _fac: f64, _acc: &mut O) {}
 }
 
 /// A pair term adding to output `O` (an acceleration `D::Vector` or a density rate `f64`) of the

@@ -20,7 +20,7 @@ use super::continuity::Continuity;
 use super::density_diffusion::DensityDiffusion;
 use super::laminar_viscosity::LaminarViscosity;
 use super::pressure::Pressure;
-use super::{Mirror, PairTerm};
+use super::{ForceCore, Mirror, PairTerm, RateCore};
 use crate::dim::Dim;
 use crate::equations::density_diffusion::DiffusionModel;
 use crate::particles::{ParticleSet, SetKind};
@@ -44,61 +44,65 @@ fn viscous<D: Dim>(phys: &Physics<D>, nu: (f64, f64), c_mean: f64, mirror: Mirro
     }
 }
 
+/// The terms of one binding: the core term fused into the walk, and the optional terms.
+pub type Terms<D, O, C> = (Option<C>, Vec<Box<dyn PairTerm<D, O>>>);
+
 /// Terms adding to the acceleration of set `dst` from set `src`.
-pub fn force_terms<D: Dim>(phys: &Physics<D>, sets: &[ParticleSet], dst: usize, src: usize) -> Vec<Box<dyn PairTerm<D, D::Vector>>> {
+pub fn force_terms<D: Dim>(phys: &Physics<D>, sets: &[ParticleSet], dst: usize, src: usize) -> Terms<D, D::Vector, ForceCore> {
     let (d, s) = (&sets[dst], &sets[src]);
     let mats = &phys.materials;
     let strength = |g: usize| phys.boundary_groups[g].strength;
     let inv_h = 1.0 / phys.h;
     let mut t: Vec<Box<dyn PairTerm<D, D::Vector>>> = Vec::new();
+    let mut core = None;
     match (d.kind, s.kind) {
         (SetKind::Fluid { fluid: a }, _) => match s.kind {
             SetKind::Fluid { fluid: b } | SetKind::Wall { fluid: b } => {
-                t.push(Box::new(Pressure));
+                core = Some(ForceCore::Pressure(Pressure));
                 let (nu_j, mirror) = if s.is_fluid() { (mats[b].nu, Mirror::None) } else { (mats[a].nu, Mirror::Source) };
                 viscous(phys, (mats[a].nu, nu_j), 0.5 * (mats[a].eos.c0 + mats[b].eos.c0), mirror, &mut t);
             }
             SetKind::Body { solid: true, .. } => {
-                t.push(Box::new(Pressure));
+                core = Some(ForceCore::Pressure(Pressure));
                 viscous(phys, (mats[a].nu, mats[a].nu), mats[a].eos.c0, Mirror::Source, &mut t);
             }
             SetKind::BoundaryForce { group } | SetKind::Body { solid: false, group, .. } => {
-                t.push(Box::new(BoundaryForce { strength: strength(group), inv_h, role: Role::Fluid }));
+                core = Some(ForceCore::BoundaryForce(BoundaryForce { strength: strength(group), inv_h, role: Role::Fluid }));
             }
         },
         (SetKind::Body { solid, group, body }, _) => {
             match s.kind {
                 SetKind::Fluid { fluid: a } if solid => {
-                    t.push(Box::new(Pressure));
+                    core = Some(ForceCore::Pressure(Pressure));
                     viscous(phys, (mats[a].nu, mats[a].nu), mats[a].eos.c0, Mirror::Destination, &mut t);
                 }
-                SetKind::Fluid { .. } => t.push(Box::new(BoundaryForce { strength: strength(group), inv_h, role: Role::Reaction })),
+                SetKind::Fluid { .. } => core = Some(ForceCore::BoundaryForce(BoundaryForce { strength: strength(group), inv_h, role: Role::Reaction })),
                 _ if !phys.boundary_groups[group].free_body => {}
-                SetKind::Wall { .. } => t.push(Box::new(BoundaryForce { strength: strength(group), inv_h, role: Role::Contact })),
+                SetKind::Wall { .. } => core = Some(ForceCore::BoundaryForce(BoundaryForce { strength: strength(group), inv_h, role: Role::Contact })),
                 SetKind::BoundaryForce { group: g2 } => {
-                    t.push(Box::new(BoundaryForce { strength: 0.5 * (strength(group) + strength(g2)), inv_h, role: Role::Contact }))
+                    core = Some(ForceCore::BoundaryForce(BoundaryForce { strength: 0.5 * (strength(group) + strength(g2)), inv_h, role: Role::Contact }))
                 }
                 SetKind::Body { body: other, group: g2, .. } if other != body => {
-                    t.push(Box::new(BoundaryForce { strength: 0.5 * (strength(group) + strength(g2)), inv_h, role: Role::Contact }))
+                    core = Some(ForceCore::BoundaryForce(BoundaryForce { strength: 0.5 * (strength(group) + strength(g2)), inv_h, role: Role::Contact }))
                 }
                 SetKind::Body { .. } => {}
             }
         }
         (SetKind::Wall { .. } | SetKind::BoundaryForce { .. }, _) => {}
     }
-    t
+    (core, t)
 }
 
 /// Terms adding to the density rate of set `dst` from set `src`.
-pub fn rate_terms<D: Dim>(phys: &Physics<D>, sets: &[ParticleSet], dst: usize, src: usize) -> Vec<Box<dyn PairTerm<D, f64>>> {
+pub fn rate_terms<D: Dim>(phys: &Physics<D>, sets: &[ParticleSet], dst: usize, src: usize) -> Terms<D, f64, RateCore> {
     let (d, s) = (&sets[dst], &sets[src]);
     let mut t: Vec<Box<dyn PairTerm<D, f64>>> = Vec::new();
-    let Some(a) = fluid_of(d) else { return t };
+    let Some(a) = fluid_of(d) else { return (None, t) };
     let solid_source = matches!(s.kind, SetKind::Body { solid: true, .. });
     if fluid_of(s).is_none() && !solid_source {
-        return t;
+        return (None, t);
     }
-    t.push(Box::new(Continuity));
+    let core = Some(RateCore::Continuity(Continuity));
     // Solid particles take no part in the diffusion: their density is the extrapolated one, and
     // diffusing the fluid towards it damped a piston's waves from +3.4% to -13.6% of Biesel's
     // height (tests/bodies.rs).
@@ -110,5 +114,5 @@ pub fn rate_terms<D: Dim>(phys: &Physics<D>, sets: &[ParticleSet], dst: usize, s
         };
         t.push(Box::new(DensityDiffusion::<D> { model: dd.model, delta: dd.delta, scale: dd.delta * phys.h * eos.c0, hydrostatic, eta2: 0.01 * phys.h * phys.h }));
     }
-    t
+    (core, t)
 }
