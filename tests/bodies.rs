@@ -1,4 +1,4 @@
-//! Rigid bodies (seed §4.1; Monaghan & Kajtar 2009), pressure-coupled unless a test says otherwise: Archimedes,
+//! Rigid bodies (Monaghan §4.1; Monaghan & Kajtar 2009), pressure-coupled unless a test says otherwise: Archimedes,
 //! momentum conservation with the fluid, the added-mass start of a released cylinder, contact with
 //! the floor, and a prescribed piston against linear wave-maker theory. CI resolution; the
 //! full-resolution runs are in validation/bodies.md.
@@ -259,7 +259,7 @@ fn released_cylinder_starts_with_the_added_mass_acceleration() {
     assert!((cm - 1.0).abs() < 0.05, "added-mass coefficient {cm:.3}");
 }
 
-/// The seed's figure 1: the buoyant cylinder rises from near the floor, reaches the free surface and
+/// Monaghan's figure 1: the buoyant cylinder rises from near the floor, reaches the free surface and
 /// breaks through it (its centre rises above the still water level, 1.0 m), and never leaves the basin.
 /// The rise against time at finer resolution, with the added-mass/drag reference, is in
 /// validation/bodies.md.

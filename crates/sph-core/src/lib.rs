@@ -6,6 +6,10 @@
 //! particles, rigid and prescribed-motion bodies ([`body`]), and symplectic drift-kick-drift time
 //! stepping. One source serves 2D and 3D ([`dim`]).
 //!
+//! "Monaghan eq. N" in the doc comments is equation N of J.J. Monaghan, *Applications of SPH to
+//! engineering fluid dynamics*, the paper this engine follows; other papers are cited by author,
+//! year and journal where they are used.
+//!
 //! A scene (TOML, [`scene`]) is assembled into a [`model::Model`]: a [`World`] (particle sets,
 //! bodies, time) and the [`scheme`] that steps it. Only the terms the scene names are built
 //! ([`terms::registry`]); each pass of a step walks the neighbours once ([`neighbours`]) for all

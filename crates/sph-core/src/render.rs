@@ -2,7 +2,7 @@
 //! Fluid is coloured; walls are drawn grey. 3D frames are shown projected on the x-(last axis) plane.
 
 use crate::error::Error;
-use crate::simulation::Frame;
+use crate::io::Frame;
 use std::path::Path;
 
 /// Field to colour by.

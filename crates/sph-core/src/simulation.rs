@@ -32,7 +32,7 @@ pub struct Progress {
     pub particles: usize,
 }
 
-/// Weak compressibility: a density error above this fraction (1%, the seed's design target for
+/// Weak compressibility: a density error above this fraction (1%, Monaghan's design target for
 /// c₀ = 10 × the flow speed) is reported as a warning in the run summary.
 pub const DENSITY_WARNING: f64 = 0.01;
 
@@ -62,6 +62,8 @@ pub struct Simulation {
     pub output_interval: f64,
     /// Probes.
     pub probes: Vec<Probe>,
+    /// Warnings of the scene assembly (also in [`Simulation::warnings`]).
+    pub build_warnings: Vec<String>,
     next_output: f64,
     peak_density: PeakDensityError,
 }
@@ -69,7 +71,7 @@ pub struct Simulation {
 impl Simulation {
     /// Wrap a built world.
     pub fn new(world: AnyWorld, scene: Scene, scene_text: String, output_interval: f64, probes: Vec<Probe>) -> Self {
-        let mut s = Self { world, scene, scene_text, output_interval, probes, next_output: 0.0, peak_density: Default::default() };
+        let mut s = Self { world, scene, scene_text, output_interval, probes, build_warnings: Vec::new(), next_output: 0.0, peak_density: Default::default() };
         s.track_density_error();
         s
     }
@@ -96,7 +98,7 @@ impl Simulation {
     /// h < 2 dx are inaccurate.
     pub fn warnings(&self) -> Vec<String> {
         let p = self.peak_density;
-        let mut w = Vec::new();
+        let mut w = self.build_warnings.clone();
         if let Some((t0, s0)) = p.first_above_warning {
             let c0 = with_world!(&self.world, |w| w.physics.c0_max());
             w.push(format!(
@@ -135,7 +137,9 @@ impl Simulation {
     /// Assemble a parsed scene.
     pub fn build(scene: Scene, text: String, file: &str) -> Result<Self, crate::SceneError> {
         let b = crate::scene::build(&scene, &text, file)?;
-        Ok(Self::new(b.world, scene, text, b.output_interval, b.probes))
+        let mut sim = Self::new(b.world, scene, text, b.output_interval, b.probes);
+        sim.build_warnings = b.warnings;
+        Ok(sim)
     }
 
     /// 2 or 3.

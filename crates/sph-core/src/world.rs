@@ -130,7 +130,7 @@ impl<D: Dim> World<D> {
         }
         // Fixed sets are sorted into cells once; their grids never change.
         for k in 0..w.sets.len() {
-            if matches!(w.sets[k].kind, SetKind::Wall { .. } | SetKind::BoundaryForce { .. }) {
+            if matches!(w.sets[k].kind, SetKind::Wall { .. } | SetKind::SolidWall { .. } | SetKind::BoundaryForce { .. }) {
                 w.sort_set(k);
             }
         }

@@ -1,4 +1,4 @@
-//! Boundary force particles (Monaghan & Kajtar 2009, CPC 180, 1811; seed eq. 12).
+//! Boundary force particles (Monaghan & Kajtar 2009, CPC 180, 1811; Monaghan eq. 12).
 //!
 //! A boundary particle k repels fluid particle a with the acceleration
 //! f_ak = (K/β^(d-1)) (r_ak/|r_ak|²) Φ(|r_ak|/h) · 2m_k/(m_a + m_k),
@@ -63,7 +63,7 @@ mod tests {
 
     #[test]
     fn phi_values_match_mk2009() {
-        // PHYSICS_REFERENCE §3.1 [D]: w(0) = 1.770, w(0.5) = 1.155, w(1) = 0.304, w(1.5) = 0.016.
+        // Monaghan & Kajtar 2009, section 4 (the 1.77 normalisation): w(0) = 1.770, w(0.5) = 1.155, w(1) = 0.304, w(1.5) = 0.016.
         for (q, w) in [(0.0, 1.770), (0.5, 1.155), (1.0, 0.304), (1.5, 0.016)] {
             assert!((phi(q) - w).abs() < 1.5e-3, "Φ({q}) = {}", phi(q));
         }

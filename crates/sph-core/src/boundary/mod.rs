@@ -3,3 +3,4 @@
 
 pub mod force_particles;
 pub mod geometry;
+pub mod layers;

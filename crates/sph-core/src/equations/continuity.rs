@@ -1,4 +1,4 @@
-//! Continuity equation (seed eq. 8): dρ_a/dt = Σ_b m_b v_ab · ∇_a W_ab.
+//! Continuity equation (Monaghan eq. 8): dρ_a/dt = Σ_b m_b v_ab · ∇_a W_ab.
 
 use crate::dim::Dim;
 

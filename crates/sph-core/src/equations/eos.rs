@@ -1,6 +1,6 @@
 //! Tait (Cole) equation of state: P = B[(ρ/ρ₀)^γ - 1], B = c₀² ρ₀/γ (Monaghan 1994; γ = 7 for water).
 //!
-//! With c₀ ≈ 10 × the largest flow speed, density varies by about 1% (seed §3).
+//! With c₀ ≈ 10 × the largest flow speed, density varies by about 1% (Monaghan §3).
 
 /// Weakly compressible equation of state of one fluid.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -1,4 +1,4 @@
-//! Pressure part of the momentum equation (seed eq. 7):
+//! Pressure part of the momentum equation (Monaghan eq. 7):
 //! dv_a/dt = -Σ_b m_b (P_a/ρ_a² + P_b/ρ_b² + Π_ab) ∇_a W_ab.
 //!
 //! The pair term is antisymmetric in (a, b), so total linear momentum is conserved to round-off.

@@ -1,15 +1,15 @@
 //! Viscous terms Π_ab for the momentum equation.
 //!
-//! * Laminar viscosity, several fluids: the seed's eq. 10/11,
+//! * Laminar viscosity, several fluids: Monaghan's eq. 10/11,
 //!   Π_ab = -C · 2ν_aν_b/(ν_aρ_a + ν_bρ_b) · (v_ab·r_ab)/(h|r_ab|)  (`laminar`, the default).
 //!   A Taylor expansion gives C (d+1)⟨q⟩/(2d(d+2)) · ν(∇²v + 2∇(∇·v)), ⟨q⟩ = ∫ (r/h) W dV, so the
 //!   sum delivers the configured ν exactly when C = 2d(d+2)/((d+1)⟨q⟩). For Wendland C2 in 2D,
-//!   ⟨q⟩ = 2/3 and C = 8: the seed's constant. C is computed per kernel and dimension.
+//!   ⟨q⟩ = 2/3 and C = 8: Monaghan's constant. C is computed per kernel and dimension.
 //! * The common variant with `r² + 0.01h²` (Monaghan 2005; Cleary & Monaghan 1999, `laminar_r2`):
 //!   Π_ab = -2(d+2) · 2ν_aν_b/(ν_aρ_a + ν_bρ_b) · (v_ab·r_ab)/(r² + 0.01h²), exact in the continuum
 //!   for any kernel but less accurate on a particle lattice: for a shear flow on a square lattice
-//!   (Wendland C2) it delivers 80% of ν at h/dx = 1.3 and 95% at 2.0, where the seed form delivers
-//!   92% and 99%. That is why the seed form is the default (the Poiseuille test uses h/dx = 2).
+//!   (Wendland C2) it delivers 80% of ν at h/dx = 1.3 and 95% at 2.0, where Monaghan's form delivers
+//!   92% and 99%. That is why Monaghan's form is the default (the Poiseuille test uses h/dx = 2).
 //! * Artificial viscosity (Monaghan 1992): Π_ab = -α c̄ μ_ab/ρ̄, μ_ab = h v_ab·r_ab/(r² + 0.01h²),
 //!   only for approaching pairs (v_ab·r_ab < 0).
 //!
@@ -21,14 +21,14 @@ use serde::{Deserialize, Serialize};
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum LaminarForm {
-    /// The seed paper's eq. 10/11 with `h|r|` in the denominator, constant calibrated (default).
+    /// Monaghan's eq. 10/11 with `h|r|` in the denominator, constant calibrated (default).
     #[default]
     Laminar,
     /// The `r² + 0.01h²` variant.
     LaminarR2,
 }
 
-/// The mixed coefficient 2ν_aν_b/(ν_aρ_a + ν_bρ_b) of seed eq. 11 (= ν/ρ̄ for one fluid).
+/// The mixed coefficient 2ν_aν_b/(ν_aρ_a + ν_bρ_b) of Monaghan eq. 11 (= ν/ρ̄ for one fluid).
 #[inline(always)]
 pub fn mixed_nu_over_rho(nu_a: f64, rho_a: f64, nu_b: f64, rho_b: f64) -> f64 {
     let den = nu_a * rho_a + nu_b * rho_b;
@@ -79,8 +79,8 @@ mod tests {
     use crate::kernel::KernelKind;
 
     #[test]
-    fn seed_constant_is_8_for_wendland_c2_in_2d() {
-        // ⟨q⟩ = 2/3 for Wendland C2 in 2D, so the calibrated constant is the seed's 8.
+    fn monaghan_constant_is_8_for_wendland_c2_in_2d() {
+        // ⟨q⟩ = 2/3 for Wendland C2 in 2D, so the calibrated constant is Monaghan's 8.
         assert!((constant(LaminarForm::Laminar, KernelKind::WendlandC2, 2) - 8.0).abs() < 1e-6);
         assert_eq!(constant(LaminarForm::LaminarR2, KernelKind::CubicSpline, 3), 10.0);
     }

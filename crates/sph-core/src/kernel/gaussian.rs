@@ -1,7 +1,7 @@
-//! Gaussian kernel (seed eq. 4 in d dimensions), truncated at 3h.
+//! Gaussian kernel (Monaghan eq. 4 in d dimensions), truncated at 3h.
 //!
 //! W = σ exp(-q²). Truncation at q = 3 loses mass (1 - e⁻⁹ in 2D, erf 3 - 6e⁻⁹/√π in 3D,
-//! PHYSICS_REFERENCE §2.5), so σ is divided by that mass and ∫W = 1 holds exactly.
+//! computed by numerical integration), so σ is divided by that mass and ∫W = 1 holds exactly.
 
 use super::Kernel;
 use std::f64::consts::PI;

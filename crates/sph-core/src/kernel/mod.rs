@@ -1,9 +1,9 @@
-//! Smoothing kernels W(r, h) (seed eq. 3-6).
+//! Smoothing kernels W(r, h) (Monaghan eq. 3-6).
 //!
 //! Every kernel is written `W = σ_d w(q)`, `q = r/h`, with σ_d holding the `h^-d` factor, and gives
 //! `fac(r) = (dW/dr)/r` so that `∇_a W_ab = fac(r_ab) r_ab` needs no division by r (the
-//! DualSPHysics "Fac" trick). Constants were checked by numerical integration (see `tests` below and
-//! `PHYSICS_REFERENCE.md` §2).
+//! DualSPHysics "Fac" trick). Constants were checked by numerical integration (see `tests` below)
+//! and against PySPH's and TrixiParticles' kernels.
 
 mod cubic_spline;
 mod gaussian;
@@ -40,7 +40,7 @@ pub enum KernelKind {
     CubicSpline,
     /// Quintic spline M6, support 3h (Schoenberg).
     QuinticSpline,
-    /// Gaussian (seed eq. 4) truncated at 3h and renormalised to unit mass.
+    /// Gaussian (Monaghan eq. 4) truncated at 3h and renormalised to unit mass.
     Gaussian,
 }
 

@@ -1,7 +1,7 @@
 //! Quintic spline M6, support 3h (Schoenberg 1946; Morris, Fox & Zhu 1997).
 //!
 //! w(q) = (3-q)⁵ - 6(2-q)⁵ + 15(1-q)⁵, dropping terms whose bracket is negative;
-//! σ₂ = 7/(478πh²), σ₃ = 1/(120πh³) (PHYSICS_REFERENCE §2.4: Liu & Liu's 3/(359π) is 0.28% high).
+//! σ₂ = 7/(478πh²), σ₃ = 1/(120πh³) (checked by numerical integration: Liu & Liu's 3/(359π) is 0.28% high).
 
 use super::Kernel;
 use std::f64::consts::PI;

@@ -32,6 +32,12 @@ pub enum SetKind {
         /// Index of the fluid whose equation of state the wall's density follows.
         fluid: usize,
     },
+    /// Fixed wall particles whose pressure is extrapolated from the fluid around them (generalised
+    /// wall boundary of Adami, Hu & Adams 2012), taking fluid `fluid`'s equation of state.
+    SolidWall {
+        /// Index of the fluid whose equation of state gives the wall's density.
+        fluid: usize,
+    },
     /// Fixed Monaghan-Kajtar boundary force particles of one boundary group.
     BoundaryForce {
         /// Index into [`crate::physics::Physics::boundary_groups`].
@@ -65,7 +71,7 @@ impl ParticleSet {
     pub fn output_kind(&self) -> Kind {
         match self.kind {
             SetKind::Fluid { .. } => Kind::Fluid,
-            SetKind::Wall { .. } => Kind::Wall,
+            SetKind::Wall { .. } | SetKind::SolidWall { .. } => Kind::Wall,
             SetKind::BoundaryForce { .. } => Kind::Boundary,
             SetKind::Body { solid: true, .. } => Kind::Solid,
             SetKind::Body { solid: false, .. } => Kind::Body,
@@ -75,7 +81,7 @@ impl ParticleSet {
     /// Output `material` column: the fluid index (fluid and wall sets) or the boundary group.
     pub fn material(&self) -> u16 {
         match self.kind {
-            SetKind::Fluid { fluid } | SetKind::Wall { fluid } => fluid as u16,
+            SetKind::Fluid { fluid } | SetKind::Wall { fluid } | SetKind::SolidWall { fluid } => fluid as u16,
             SetKind::BoundaryForce { group } | SetKind::Body { group, .. } => group as u16,
         }
     }
@@ -89,6 +95,12 @@ impl ParticleSet {
     /// wall and solid particles; not boundary force particles).
     pub fn has_pressure(&self) -> bool {
         !matches!(self.kind, SetKind::BoundaryForce { .. } | SetKind::Body { solid: false, .. })
+    }
+
+    /// True for particles whose pressure is extrapolated from the fluid (solid walls, the solid
+    /// particles of pressure-coupled bodies).
+    pub fn is_solid(&self) -> bool {
+        matches!(self.kind, SetKind::SolidWall { .. } | SetKind::Body { solid: true, .. })
     }
 
     /// True when the set moves every step and must be re-sorted into cells (fluid).

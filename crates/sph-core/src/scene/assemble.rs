@@ -24,6 +24,8 @@ pub struct Built {
     pub probes: Vec<Probe>,
     /// Frame interval [s].
     pub output_interval: f64,
+    /// What the assembly changed or doubts (e.g. fill particles inside a wall left out).
+    pub warnings: Vec<String>,
 }
 
 
@@ -31,9 +33,10 @@ pub struct Built {
 pub fn build(scene: &Scene, text: &str, file: &str) -> Result<Built, SceneError> {
     let cx = Ctx { text, file };
     let s = &scene.simulation;
+    let mut warnings = Vec::new();
     let world = match s.dimension {
-        2 => AnyWorld::D2(build_world::<D2>(scene, &cx)?),
-        3 => AnyWorld::D3(build_world::<D3>(scene, &cx)?),
+        2 => AnyWorld::D2(build_world::<D2>(scene, &cx, &mut warnings)?),
+        3 => AnyWorld::D3(build_world::<D3>(scene, &cx, &mut warnings)?),
         d => return Err(cx.err("simulation.dimension", format!("must be 2 or 3, got {d}"))),
     };
     let probes = scene
@@ -43,7 +46,7 @@ pub fn build(scene: &Scene, text: &str, file: &str) -> Result<Built, SceneError>
         .map(|(i, p)| Probe { name: p.name.clone().unwrap_or_else(|| format!("probe{i}")), position: p.position.clone() })
         .collect();
     let output_interval = s.output_interval.unwrap_or(s.end_time / 50.0);
-    Ok(Built { world, probes, output_interval })
+    Ok(Built { world, probes, output_interval, warnings })
 }
 
 /// What the default strength and set-back of boundary force particles depend on.
@@ -105,7 +108,7 @@ pub(super) fn force_setup<D: Dim>(cx: &Ctx, key: &str, stiffness: Option<f64>, b
     Ok(ForceSetup { k, strength, offset })
 }
 
-fn build_world<D: Dim>(scene: &Scene, cx: &Ctx) -> Result<Model<D>, SceneError> {
+fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>) -> Result<Model<D>, SceneError> {
     let s = &scene.simulation;
     positive(cx, "simulation.dx", s.dx)?;
     positive(cx, "simulation.end_time", s.end_time)?;
@@ -277,8 +280,9 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx) -> Result<Model<D>, SceneError> 
         let default_offset = b.model == BoundaryModel::ForceParticles && (b.box_.is_some() || b.circle.is_some());
         let fp = force_setup::<D>(cx, &key, b.stiffness, b.beta, b.offset, default_offset.then_some(fluid_depth), &env)?;
         let (k, strength) = (fp.k, fp.strength);
-        let offset = if b.model == BoundaryModel::DynamicParticles { 0.0 } else { fp.offset };
-        let pts = boundary_points::<D>(cx, &key, b, dx, support, offset)?;
+        let offset = if b.model.is_layered() { 0.0 } else { fp.offset };
+        let fluid_points: Vec<[f64; 3]> = seeds.iter().map(|sd| sd.x).collect();
+        let pts = boundary_points::<D>(cx, &key, b, dx, support, offset, &fluid_points, &regions[0].lo)?;
         if pts.is_empty() {
             return Err(cx.err(&key, "places no boundary particle"));
         }
@@ -295,7 +299,50 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx) -> Result<Model<D>, SceneError> 
                 boundary_sets.push((key.clone(), pts, SetKind::BoundaryForce { group: gi as usize }));
             }
             BoundaryModel::DynamicParticles => boundary_sets.push((key.clone(), pts, SetKind::Wall { fluid: 0 })),
+            BoundaryModel::Adami2012 => boundary_sets.push((key.clone(), pts, SetKind::SolidWall { fluid: 0 })),
         }
+    }
+
+    // Fill particles that sit among a layered wall's particles (a fill reaching into the wall) are
+    // removed, with a warning naming the fill and the boundary.
+    for (name, pts, kind) in &boundary_sets {
+        if matches!(kind, SetKind::BoundaryForce { .. }) {
+            continue;
+        }
+        let cell = |p: &[f64]| -> [i64; 3] { [0, 1, 2].map(|a| if a < p.len() { (p[a] / dx).floor() as i64 } else { 0 }) };
+        let mut grid: std::collections::HashMap<[i64; 3], Vec<usize>> = std::collections::HashMap::new();
+        for (k, p) in pts.iter().enumerate() {
+            grid.entry(cell(p)).or_default().push(k);
+        }
+        let near = |x: &[f64]| {
+            let c = cell(x);
+            (-1..=1).any(|i| {
+                (-1..=1).any(|j| {
+                    (-1i64..=1).filter(|&k| D::N == 3 || k == 0).any(|k| {
+                        grid.get(&[c[0] + i, c[1] + j, c[2] + k]).is_some_and(|l| {
+                            l.iter().any(|&q| pts[q].iter().zip(x).map(|(a, b)| (a - b) * (a - b)).sum::<f64>() < 0.25 * dx * dx * (1.0 - 1e-9))
+                        })
+                    })
+                })
+            })
+        };
+        let before = seeds.len();
+        let mut per_fill = vec![0usize; scene.fill.len()];
+        seeds.retain(|sd| {
+            let keep = !near(&sd.x[..D::N]);
+            if !keep {
+                per_fill[sd.fill] += 1;
+            }
+            keep
+        });
+        if seeds.len() < before {
+            for (f, n) in per_fill.iter().enumerate().filter(|(_, n)| **n > 0) {
+                warnings.push(format!("fill[{f}] reaches into the wall particles of {name}: {n} fluid particles there were left out"));
+            }
+        }
+    }
+    if seeds.is_empty() {
+        return Err(cx.err("fill", "every fill particle lies inside a wall"));
     }
 
     // Particles in sets: each fluid (ids in fill order, 0..n_fluid), then each boundary, then

@@ -2,7 +2,7 @@
 //! particles (force particles along its shape, or wall-particle layers).
 
 use super::validate::{positive, vector, Ctx};
-use super::{BoundaryCfg, BoundaryModel, FillCfg};
+use super::{BoundaryCfg, FillCfg};
 use crate::boundary::geometry;
 use crate::dim::Dim;
 use crate::error::SceneError;
@@ -77,7 +77,8 @@ fn side_index(name: &str) -> Option<(usize, usize)> {
 }
 
 /// Points of a boundary's geometry: force particles at spacing dx/β, or wall-particle layers.
-pub(super) fn boundary_points<D: Dim>(cx: &Ctx, key: &str, b: &BoundaryCfg, dx: f64, support: f64, offset: f64) -> Result<Vec<Vec<f64>>, SceneError> {
+#[allow(clippy::too_many_arguments)]
+pub(super) fn boundary_points<D: Dim>(cx: &Ctx, key: &str, b: &BoundaryCfg, dx: f64, support: f64, offset: f64, fluid: &[[f64; 3]], origin: &[f64]) -> Result<Vec<Vec<f64>>, SceneError> {
     let count = [b.box_.is_some(), b.polyline.is_some(), b.circle.is_some(), b.mesh.is_some()].iter().filter(|&&x| x).count();
     if count != 1 {
         return Err(cx.err(key, format!("needs exactly one shape of box, polyline, circle, mesh (found {count})")));
@@ -89,18 +90,42 @@ pub(super) fn boundary_points<D: Dim>(cx: &Ctx, key: &str, b: &BoundaryCfg, dx: 
             _ => return Err(cx.err(&format!("{key}.open[{i}]"), format!("unknown side `{s}` (use left, right, bottom, top{})", if D::N == 3 { ", back, front" } else { "" }))),
         }
     }
-    if b.model == BoundaryModel::DynamicParticles {
-        let Some(bx) = &b.box_ else {
-            return Err(cx.err(&format!("{key}.model"), "dynamic_particles walls are built along a box only"));
-        };
+    if let Some(poly) = &b.polyline {
+        if D::N == 2 && poly.len() >= 2 && poly.iter().all(|v| v.len() == 2) {
+            if let Some((i, j)) = crate::boundary::layers::self_crossing(poly, b.closed) {
+                return Err(cx.err(&format!("{key}.polyline"), format!("crosses itself: segment {i} (vertices {i}-{}) crosses segment {j}", i + 1)));
+            }
+        }
+    }
+    if b.model.is_layered() {
         // Default: the kernel's reach (a wall thinner than the support lets fluid leak at h = 2 dx).
         let layers = b.layers.unwrap_or(((support / dx) - 1e-9).ceil().max(1.0) as usize);
         if layers == 0 {
             return Err(cx.err(&format!("{key}.layers"), "needs at least 1 layer"));
         }
+        let depth = layers as f64 * dx;
+        if let Some(poly) = &b.polyline {
+            if D::N != 2 {
+                return Err(cx.err(&format!("{key}.polyline"), "a polyline boundary needs dimension 2 (use box or mesh in 3D)"));
+            }
+            if poly.len() < 2 || poly.iter().any(|v| v.len() != 2 || v.iter().any(|c| !c.is_finite())) {
+                return Err(cx.err(&format!("{key}.polyline"), "needs at least 2 vertices of 2 finite components"));
+            }
+            return Ok(crate::boundary::layers::polyline(poly, b.closed, fluid, origin, dx, depth));
+        }
+        if let Some(c) = &b.circle {
+            if D::N != 2 {
+                return Err(cx.err(&format!("{key}.circle"), "a circle boundary needs dimension 2"));
+            }
+            vector::<D>(cx, &format!("{key}.circle.center"), &c.center)?;
+            positive(cx, &format!("{key}.circle.radius"), c.radius)?;
+            return Ok(crate::boundary::layers::circle(&c.center, c.radius, fluid, origin, dx, depth));
+        }
+        let Some(bx) = &b.box_ else {
+            return Err(cx.err(&format!("{key}.model"), "wall-particle walls (dynamic_particles, adami2012) are built along a box, polyline or circle; use force_particles for a mesh"));
+        };
         vector::<D>(cx, &format!("{key}.box.min"), &bx.min)?;
         vector::<D>(cx, &format!("{key}.box.max"), &bx.max)?;
-        let depth = layers as f64 * dx;
         let mut pts = Vec::new();
         for axis in 0..D::N {
             for end in 0..2 {

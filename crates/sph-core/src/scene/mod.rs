@@ -303,6 +303,17 @@ pub enum BoundaryModel {
     ForceParticles,
     /// Fixed wall particles in layers (dynamic boundary condition, Crespo et al. 2007): no-slip.
     DynamicParticles,
+    /// Fixed wall particles in layers whose pressure is extrapolated from the fluid (generalised
+    /// wall boundary condition, Adami, Hu & Adams 2012, JCP 231, 7057): no-slip with viscosity.
+    #[serde(rename = "adami2012", alias = "wall_particles")]
+    Adami2012,
+}
+
+impl BoundaryModel {
+    /// True for the models built as layers of particles on the fluid's lattice.
+    pub fn is_layered(self) -> bool {
+        matches!(self, BoundaryModel::DynamicParticles | BoundaryModel::Adami2012)
+    }
 }
 
 /// A triangle mesh file (3D): Wavefront OBJ (`v`/`f` lines) or ASCII STL.
@@ -376,7 +387,8 @@ pub struct EllipseCfg {
     pub semi_axes: Vec<f64>,
 }
 
-/// `[[body]]`: a rigid body of boundary force particles. Exactly one shape of `circle`, `ellipse`,
+/// `[[body]]`: a rigid body, pressure-coupled through solid particles (the default) or made of
+/// boundary force particles (`coupling = "boundary_force"`). Exactly one shape of `circle`, `ellipse`,
 /// `box`, `polygon` (2D) or `sphere`, `box` (3D); free bodies give `density` or `mass`,
 /// prescribed bodies give `motion`.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq, Default)]
@@ -437,7 +449,7 @@ pub enum Coupling {
     /// pressure and viscous force on the fluid (no-slip with laminar viscosity).
     #[default]
     Pressure,
-    /// Boundary force particles on the surface (Monaghan & Kajtar 2009; seed eq. 12): free-slip,
+    /// Boundary force particles on the surface (Monaghan & Kajtar 2009; Monaghan eq. 12): free-slip,
     /// the force a function of distance only.
     BoundaryForce,
 }

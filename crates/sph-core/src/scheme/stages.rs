@@ -55,7 +55,7 @@ pub fn equation_of_state<D: Dim>(w: &mut World<D>) {
                 p.par_iter_mut().zip(rho.par_iter()).with_min_len(1024).for_each(|(p, &rho)| *p = eos.pressure(rho));
             }
             SetKind::BoundaryForce { .. } | SetKind::Body { solid: false, .. } => w.particles.p[r].fill(0.0),
-            SetKind::Body { solid: true, .. } => {}
+            SetKind::Body { solid: true, .. } | SetKind::SolidWall { .. } => {}
         }
     }
 }
@@ -86,9 +86,11 @@ pub fn solid_pressure<D: Dim, K: Kernel, const PERIODIC: bool>(k: &K, w: &mut Wo
     let g = w.physics.gravity.unwrap_or_default();
     let fluids: Vec<usize> = w.fluid_sets().collect();
     for s in 0..w.sets.len() {
-        if !matches!(w.sets[s].kind, SetKind::Body { solid: true, .. }) {
+        if !w.sets[s].is_solid() {
             continue;
         }
+        // Fixed walls do not accelerate; a body's particles carry their rigid acceleration in `a`.
+        let moving = !matches!(w.sets[s].kind, SetKind::SolidWall { .. });
         // One sum per fluid set, to pick the dominant fluid's EOS.
         let per_fluid: Vec<Vec<Extrapolation<D::Vector>>> = fluids
             .iter()
@@ -115,7 +117,8 @@ pub fn solid_pressure<D: Dim, K: Kernel, const PERIODIC: bool>(k: &K, w: &mut Wo
                 (0.0, w.physics.materials[0].eos.rho0)
             } else {
                 let SetKind::Fluid { fluid } = w.sets[fluids[best.1]].kind else { unreachable!("fluid sets") };
-                let pw = (total.sp + D::dot(g - w.particles.a[i], total.sr)) / total.sw;
+                let a_w = if moving { w.particles.a[i] } else { D::Vector::default() };
+                let pw = (total.sp + D::dot(g - a_w, total.sr)) / total.sw;
                 (pw, w.physics.materials[fluid].eos.density(pw))
             };
             // The volume m/ρ of a solid particle is fixed (Adami 2012): its mass follows its density.
@@ -135,7 +138,7 @@ pub fn mirrored_velocity<D: Dim, K: Kernel, const PERIODIC: bool>(k: &K, w: &Wor
     let fluids: Vec<usize> = w.fluid_sets().collect();
     let (v, m, rho) = (&w.particles.v, &w.particles.m, &w.particles.rho);
     for s in 0..w.sets.len() {
-        if !matches!(w.sets[s].kind, SetKind::Wall { .. } | SetKind::Body { solid: true, .. }) {
+        if !(matches!(w.sets[s].kind, SetKind::Wall { .. }) || w.sets[s].is_solid()) {
             continue;
         }
         let sums = neighbour_sums::<D, K, (f64, D::Vector), PERIODIC>(k, &w.walk(), &w.particles.x, s, &fluids, |acc, _i, j, wv, _fac, _r| {

@@ -47,13 +47,13 @@ impl<D: Dim> Wcsph<D> {
     pub fn new(w: &World<D>) -> Self {
         let forces = Pass::build(&w.sets, |d, s| force_terms(&w.physics, &w.sets, d, s));
         let rates = Pass::build(&w.sets, |d, s| rate_terms(&w.physics, &w.sets, d, s));
-        let has_wall = w.sets.iter().any(|s| matches!(s.kind, SetKind::Wall { .. } | SetKind::Body { solid: true, .. }));
+        let has_wall = w.sets.iter().any(|s| matches!(s.kind, SetKind::Wall { .. }) || s.is_solid());
         Wcsph {
             forces,
             rates,
             wall_velocity: w.physics.viscosity.is_some() && has_wall,
             volumes: w.physics.density_diffusion.is_some(),
-            solids: w.sets.iter().any(|s| matches!(s.kind, SetKind::Body { solid: true, .. })),
+            solids: w.sets.iter().any(|s| s.is_solid()),
             pr2: Vec::new(),
             vol: Vec::new(),
             v_wall: Vec::new(),

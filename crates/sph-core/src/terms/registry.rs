@@ -6,7 +6,7 @@
 //! |---|---|---|
 //! | fluid ← fluid | pressure, viscosity, artificial viscosity | continuity, density diffusion |
 //! | fluid ← wall | pressure, viscosity (no-slip), artificial viscosity | continuity, density diffusion |
-//! | fluid ← solid (pressure-coupled body) | pressure, viscosity (no-slip), artificial viscosity | continuity |
+//! | fluid ← solid (pressure-coupled body, `adami2012` wall) | pressure, viscosity (no-slip), artificial viscosity | continuity |
 //! | fluid ← boundary force particles (fixed or on a body) | boundary force | — |
 //! | solid ← fluid | the reaction: pressure, viscosity, artificial viscosity | — |
 //! | body boundary force particle ← fluid | boundary force reaction | — |
@@ -62,7 +62,7 @@ pub fn force_terms<D: Dim>(phys: &Physics<D>, sets: &[ParticleSet], dst: usize, 
                 let (nu_j, mirror) = if s.is_fluid() { (mats[b].nu, Mirror::None) } else { (mats[a].nu, Mirror::Source) };
                 viscous(phys, (mats[a].nu, nu_j), 0.5 * (mats[a].eos.c0 + mats[b].eos.c0), mirror, &mut t);
             }
-            SetKind::Body { solid: true, .. } => {
+            SetKind::Body { solid: true, .. } | SetKind::SolidWall { .. } => {
                 core = Some(ForceCore::Pressure(Pressure));
                 viscous(phys, (mats[a].nu, mats[a].nu), mats[a].eos.c0, Mirror::Source, &mut t);
             }
@@ -78,7 +78,9 @@ pub fn force_terms<D: Dim>(phys: &Physics<D>, sets: &[ParticleSet], dst: usize, 
                 }
                 SetKind::Fluid { .. } => core = Some(ForceCore::BoundaryForce(BoundaryForce { strength: strength(group), inv_h, role: Role::Reaction })),
                 _ if !phys.boundary_groups[group].free_body => {}
-                SetKind::Wall { .. } => core = Some(ForceCore::BoundaryForce(BoundaryForce { strength: strength(group), inv_h, role: Role::Contact })),
+                SetKind::Wall { .. } | SetKind::SolidWall { .. } => {
+                    core = Some(ForceCore::BoundaryForce(BoundaryForce { strength: strength(group), inv_h, role: Role::Contact }))
+                }
                 SetKind::BoundaryForce { group: g2 } => {
                     core = Some(ForceCore::BoundaryForce(BoundaryForce { strength: 0.5 * (strength(group) + strength(g2)), inv_h, role: Role::Contact }))
                 }
@@ -88,7 +90,7 @@ pub fn force_terms<D: Dim>(phys: &Physics<D>, sets: &[ParticleSet], dst: usize, 
                 SetKind::Body { .. } => {}
             }
         }
-        (SetKind::Wall { .. } | SetKind::BoundaryForce { .. }, _) => {}
+        (SetKind::Wall { .. } | SetKind::SolidWall { .. } | SetKind::BoundaryForce { .. }, _) => {}
     }
     (core, t)
 }
@@ -98,7 +100,7 @@ pub fn rate_terms<D: Dim>(phys: &Physics<D>, sets: &[ParticleSet], dst: usize, s
     let (d, s) = (&sets[dst], &sets[src]);
     let mut t: Vec<Box<dyn PairTerm<D, f64>>> = Vec::new();
     let Some(a) = fluid_of(d) else { return (None, t) };
-    let solid_source = matches!(s.kind, SetKind::Body { solid: true, .. });
+    let solid_source = s.is_solid();
     if fluid_of(s).is_none() && !solid_source {
         return (None, t);
     }
