@@ -10,6 +10,7 @@
 //! drift-kick-drift scheme (drift R and Q with V and Ω, kick V and L with the mid-step F and T), so
 //! fluid + body momentum is conserved to round-off. A prescribed body follows a [`Motion`].
 
+pub mod joints;
 pub mod motion;
 pub mod shape;
 

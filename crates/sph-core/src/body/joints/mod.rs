@@ -1,0 +1,365 @@
+//! Joints, prescribed gaits and springs between rigid bodies (planar / 2D), solved with Lagrange
+//! multipliers inside the drift–kick–drift body step.
+//!
+//! Method: Kajtar & Monaghan (2008), "SPH simulations of swimming linked bodies", J. Comput.
+//! Phys. 227, link bodies by constraint forces found from Lagrange multipliers. Here each planar
+//! body has the generalised coordinates q = (x, y, θ) and velocities u = (vx, vy, ω), the mass
+//! matrix M = diag(m, m, I_z) (M⁻¹ = 0 for a prescribed body or a free body still held by
+//! `fixed_until`: infinite mass following its own motion). A joint contributes position
+//! constraints C(q, t) = 0 with Jacobian J = ∂C/∂q, so that dC/dt = J u − b(t):
+//!
+//! * hinge (pin): C = p_a − p_b (2 rows), p = R + Q s the anchor point on each body;
+//! * weld: the hinge rows plus θ_b − θ_a − θ_ref = 0 (3 rows);
+//! * slider (prismatic along an axis n fixed in body a): n⊥·(p_b − p_a) = 0 and the angle row;
+//! * a gait on a hinge: θ_b − θ_a − θ_ref = φ(t) (one more row, b = φ'(t)), θ_ref the relative
+//!   angle when the joint was made.
+//!
+//! **Kick.** The constraint force is Jᵀλ and the kick becomes
+//! u⁺ = u⁻ + dt M⁻¹ (F_ext + Jᵀλ), with J evaluated at the mid-step (drifted) configuration
+//! q_{1/2}. λ solves the small dense system (J M⁻¹ Jᵀ) λ = r with, depending on [`VelocityRule`],
+//!
+//! * `Endpoint` (J u⁺ = b(t₁)): r = (b − J (u⁻ + dt M⁻¹F_ext)) / dt;
+//! * `Midpoint` (J (u⁻ + u⁺)/2 = (φ(t₁) − φ(t₀))/dt, 0 for passive rows):
+//!   r = 2 (b̄ − J (u⁻ + ½ dt M⁻¹F_ext)) / dt.
+//!
+//! Time reversibility: flipping the velocities at the end of a step and stepping back retraces
+//! the same mid-point q_{1/2} (q₁ − ½dt u⁺ = q_{1/2}), the same J and F_ext, and the kick
+//! u⁻ = u⁺ − dt M⁻¹(F_ext + Jᵀλ) with the *same* λ, provided the velocity condition imposed at
+//! q_{1/2} is itself symmetric under u⁻ ↔ −u⁺. The `Midpoint` condition J(u⁻ + u⁺)/2 = 0 is
+//! (it maps to itself), so that kick is exactly reversible and its constraint force does no work
+//! (λ·J(u⁻+u⁺)/2 = 0). The `Endpoint` condition J u⁺ = 0 is not: the reversed step imposes
+//! J(q_{1/2}) u⁻ = 0, which the forward step never made true (it made J(q₀) u⁻ = 0 at the
+//! previous end point), so it differs from the forward step by O(dt) in the normal velocity
+//! component; its constraint force does work of order dt² λ·J̇u per step. Both keep C = O(dt²)
+//! (Endpoint) or O(dt³) (Midpoint) per step before projection. `Midpoint` is the default; the
+//! tests measure both.
+//!
+//! **Projection.** After the second drift, [`Constraints::project`] moves the free bodies by
+//! Newton steps δq = M⁻¹Jᵀδλ, (J M⁻¹ Jᵀ) δλ = −C(q, t₁), J re-evaluated each iteration, until
+//! |C| < 1e-12 × the joint's size (angle rows: 1e-12 rad), then projects the velocities,
+//! u ← u + M⁻¹Jᵀμ, (J M⁻¹ Jᵀ) μ = b(t₁) − J u. Both moves are along M⁻¹Jᵀ, so internal joints
+//! keep the total momentum, the centre of mass and the angular momentum. Projection is what keeps
+//! the drift at round-off over long runs; it is not part of the symmetric step: the reversed step
+//! starts from the projected q₁, not from the drifted one, so reversibility then holds only to
+//! the size of the projection corrections (measured in the tests).
+//!
+//! The engine's step with constraints: drift ½dt; gather fluid forces; [`Constraints::add_spring_forces`];
+//! [`Constraints::solve_kick`] (kicks every body: those in no joint through [`Body::kick`]);
+//! drift ½dt; [`Constraints::project`]. Call `project` once at t = 0 before the first step so that
+//! the initial state satisfies the constraints.
+//!
+//! Only planar bodies are supported (a joint on a 3D body returns [`JointError::NotPlanar`]); the
+//! 3D revolute joint is not implemented.
+
+mod solve;
+mod spring;
+#[cfg(test)]
+mod tests;
+
+pub use spring::{Spring, SpringReport};
+
+use super::Body;
+use glam::DVec3;
+
+/// Errors from building or solving the constraints.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum JointError {
+    /// J M⁻¹ Jᵀ is singular: the named joints constrain the same motion twice (over-constrained)
+    /// or act only on bodies of infinite mass.
+    #[error("singular constraint system (redundant or immovable constraints) between joints: {}", .0.join(", "))]
+    Singular(Vec<String>),
+    /// The joint (or spring) involves a body that is not planar.
+    #[error("joint '{0}': only planar (2D) bodies are supported")]
+    NotPlanar(String),
+    /// A body index is out of range, or both ends are the world / the same body.
+    #[error("joint '{0}': bad body indices")]
+    BadBodies(String),
+    /// The position projection did not reach its tolerance.
+    #[error("position projection did not converge: relative residual {0:e}")]
+    NoConvergence(f64),
+}
+
+/// Which velocity condition the kick imposes (see the module documentation).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum VelocityRule {
+    /// J(q_{1/2}) (u⁻ + u⁺)/2 = (φ(t₁) − φ(t₀))/dt: symmetric, exactly reversible, workless.
+    #[default]
+    Midpoint,
+    /// J(q_{1/2}) u⁺ = φ'(t₁): the velocity constraint holds exactly after the kick.
+    Endpoint,
+}
+
+/// A prescribed relative angle φ(t) [rad] of a hinge: θ_b − θ_a − θ_ref = φ(t), θ_ref the relative
+/// angle when the joint was made (so φ(0) should be 0, or the first projection snaps to it).
+pub enum Gait {
+    /// φ = offset + A sin(ωt + ψ).
+    Sinusoid {
+        /// A [rad].
+        amplitude: f64,
+        /// ω [rad/s].
+        omega: f64,
+        /// ψ [rad].
+        phase: f64,
+        /// Constant offset [rad].
+        offset: f64,
+    },
+    /// Piecewise-linear through (time, angle) points, held constant outside them.
+    Table {
+        /// Increasing times [s].
+        time: Vec<f64>,
+        /// Angles [rad].
+        angle: Vec<f64>,
+    },
+    /// A user law t ↦ (φ, φ', φ'').
+    Custom(Box<dyn Fn(f64) -> (f64, f64, f64) + Send + Sync>),
+}
+
+impl std::fmt::Debug for Gait {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Gait::Sinusoid { amplitude, omega, phase, offset } => {
+                write!(f, "Sinusoid {{ amplitude: {amplitude}, omega: {omega}, phase: {phase}, offset: {offset} }}")
+            }
+            Gait::Table { time, angle } => write!(f, "Table {{ time: {time:?}, angle: {angle:?} }}"),
+            Gait::Custom(_) => write!(f, "Custom(..)"),
+        }
+    }
+}
+
+impl Gait {
+    /// (φ, φ', φ'') at time `t` (a table's slope is that of its segment, its φ'' is 0).
+    pub fn eval(&self, t: f64) -> (f64, f64, f64) {
+        match self {
+            Gait::Sinusoid { amplitude, omega, phase, offset } => {
+                let (s, c) = (omega * t + phase).sin_cos();
+                (offset + amplitude * s, amplitude * omega * c, -amplitude * omega * omega * s)
+            }
+            Gait::Table { time, angle } => {
+                let n = time.len();
+                if n == 0 {
+                    return (0.0, 0.0, 0.0);
+                }
+                let k = time.partition_point(|&tk| tk <= t);
+                if k == 0 {
+                    (angle[0], 0.0, 0.0)
+                } else if k == n {
+                    (angle[n - 1], 0.0, 0.0)
+                } else {
+                    let slope = (angle[k] - angle[k - 1]) / (time[k] - time[k - 1]);
+                    (angle[k - 1] + slope * (t - time[k - 1]), slope, 0.0)
+                }
+            }
+            Gait::Custom(law) => law(t),
+        }
+    }
+}
+
+/// The kind of a joint.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum JointKind {
+    /// Pin: the anchor points coincide (2 rows; +1 with a gait).
+    Hinge,
+    /// Fixed: pin plus constant relative angle (3 rows).
+    Weld,
+    /// Prismatic: the anchor of b moves along `axis` (a unit vector fixed in body a, given in
+    /// world coordinates at creation) and the relative angle is constant (2 rows).
+    Slider {
+        /// Axis at creation, world frame.
+        axis: DVec3,
+    },
+}
+
+/// A joint between bodies `a` and `b` (`None` = the world).
+#[derive(Debug)]
+pub struct Joint {
+    /// Name (used in errors and reports).
+    pub name: String,
+    /// Hinge, weld or slider.
+    pub kind: JointKind,
+    /// First body (None = world).
+    pub a: Option<usize>,
+    /// Second body (None = world).
+    pub b: Option<usize>,
+    /// Prescribed relative angle (hinges; on a weld or slider it drives the angle row).
+    pub gait: Option<Gait>,
+    /// Anchor in a's body frame (world point if a is the world).
+    s_a: DVec3,
+    /// Anchor in b's body frame (world point if b is the world).
+    s_b: DVec3,
+    /// Slider axis in a's body frame (world if a is the world).
+    axis_a: DVec3,
+    /// θ_b − θ_a at creation.
+    theta_ref: f64,
+    /// Length scale for the point rows' tolerance [m].
+    size: f64,
+    /// Multipliers of the last kick, one per row.
+    lambda: Vec<f64>,
+    /// Relative angle (from θ_ref) at the last projection, unwrapped.
+    angle: f64,
+}
+
+/// What a joint does, from the last kick's multipliers and the current state.
+#[derive(Clone, Debug, PartialEq)]
+pub struct JointReport {
+    /// Joint name.
+    pub name: String,
+    /// Relative angle θ_b − θ_a − θ_ref [rad], unwrapped.
+    pub angle: f64,
+    /// ω_b − ω_a [rad/s].
+    pub angular_velocity: f64,
+    /// Constraint force on body b (on the world if b is the world) [N] (per metre in 2D).
+    pub force: DVec3,
+    /// Joint torque on body b from the angle row (the gait's motor torque; 0 for a free hinge) [N m].
+    pub torque: DVec3,
+    /// Power the joint puts into the bodies, Σ λ_i (J u)_i = torque·(ω_b − ω_a) + force·(v_b − v_a at the anchor) [W].
+    pub power: f64,
+    /// Largest position residual: |p_a − p_b| [m] for point rows, |angle error| [rad] for angle rows.
+    pub residual_length: f64,
+    /// Angle residual [rad] (0 for a plain hinge).
+    pub residual_angle: f64,
+}
+
+/// Statistics of one projection.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Projection {
+    /// Newton iterations done.
+    pub iterations: usize,
+    /// Final max |C| / size.
+    pub residual: f64,
+}
+
+/// All joints and springs of a scene.
+#[derive(Debug, Default)]
+pub struct Constraints {
+    /// Joints.
+    pub joints: Vec<Joint>,
+    /// Springs and dampers.
+    pub springs: Vec<Spring>,
+    /// Velocity condition of the kick.
+    pub rule: VelocityRule,
+}
+
+fn check_ends(bodies: &[Body], name: &str, a: Option<usize>, b: Option<usize>) -> Result<(), JointError> {
+    let bad = |i: Option<usize>| i.is_some_and(|i| i >= bodies.len());
+    if bad(a) || bad(b) || a == b {
+        return Err(JointError::BadBodies(name.into()));
+    }
+    for i in [a, b].into_iter().flatten() {
+        if !bodies[i].planar {
+            return Err(JointError::NotPlanar(name.into()));
+        }
+    }
+    Ok(())
+}
+
+/// Body-frame offset of world point `p` on end `e` (the point itself for the world), z dropped.
+fn local_offset(bodies: &[Body], e: Option<usize>, p: DVec3) -> DVec3 {
+    let s = match e {
+        Some(i) => bodies[i].orientation.inverse() * (p - bodies[i].position),
+        None => p,
+    };
+    DVec3::new(s.x, s.y, 0.0)
+}
+
+/// Planar angle of end `e` (0 for the world).
+fn end_angle(bodies: &[Body], e: Option<usize>) -> f64 {
+    e.map_or(0.0, |i| bodies[i].angle())
+}
+
+/// Wrap to (−π, π].
+fn wrap(x: f64) -> f64 {
+    let t = std::f64::consts::TAU;
+    let y = x - t * (x / t).round();
+    if y <= -std::f64::consts::PI {
+        y + t
+    } else {
+        y
+    }
+}
+
+impl Constraints {
+    /// No joints, no springs, the `Midpoint` rule.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    fn add_joint(&mut self, bodies: &[Body], name: &str, kind: JointKind, a: Option<usize>, b: Option<usize>, anchor: DVec3) -> Result<usize, JointError> {
+        check_ends(bodies, name, a, b)?;
+        let (s_a, s_b) = (local_offset(bodies, a, anchor), local_offset(bodies, b, anchor));
+        let axis_a = match kind {
+            JointKind::Slider { axis } => {
+                let n = match a {
+                    Some(i) => bodies[i].orientation.inverse() * axis,
+                    None => axis,
+                };
+                DVec3::new(n.x, n.y, 0.0).normalize()
+            }
+            _ => DVec3::X,
+        };
+        let arm = |e: Option<usize>, s: DVec3| if e.is_some() { s.length() } else { 0.0 };
+        let size = arm(a, s_a).max(arm(b, s_b)).max([a, b].into_iter().flatten().map(|i| bodies[i].radius).fold(0.0, f64::max));
+        let theta_ref = wrap(end_angle(bodies, b) - end_angle(bodies, a));
+        self.joints.push(Joint {
+            name: name.into(),
+            kind,
+            a,
+            b,
+            gait: None,
+            s_a,
+            s_b,
+            axis_a,
+            theta_ref,
+            size: if size > 0.0 { size } else { 1.0 },
+            lambda: Vec::new(),
+            angle: 0.0,
+        });
+        Ok(self.joints.len() - 1)
+    }
+
+    /// A hinge (pin) between `a` and `b` (`None` = world) at the world point `anchor` (the bodies'
+    /// current state, normally t = 0, fixes the anchor in each body frame). Returns its index.
+    pub fn hinge(&mut self, bodies: &[Body], name: &str, a: Option<usize>, b: Option<usize>, anchor: DVec3) -> Result<usize, JointError> {
+        self.add_joint(bodies, name, JointKind::Hinge, a, b, anchor)
+    }
+
+    /// A weld (fixed joint) between `a` and `b` at `anchor`, as [`Constraints::hinge`].
+    pub fn weld(&mut self, bodies: &[Body], name: &str, a: Option<usize>, b: Option<usize>, anchor: DVec3) -> Result<usize, JointError> {
+        self.add_joint(bodies, name, JointKind::Weld, a, b, anchor)
+    }
+
+    /// A slider: the point of b at `anchor` moves along `axis` (world, at creation; it turns with
+    /// a), with no relative rotation.
+    pub fn slider(&mut self, bodies: &[Body], name: &str, a: Option<usize>, b: Option<usize>, anchor: DVec3, axis: DVec3) -> Result<usize, JointError> {
+        self.add_joint(bodies, name, JointKind::Slider { axis }, a, b, anchor)
+    }
+
+    /// Prescribe the relative angle of joint `joint`: θ_b − θ_a − θ_ref = φ(t).
+    pub fn set_gait(&mut self, joint: usize, gait: Gait) {
+        self.joints[joint].gait = Some(gait);
+    }
+
+    /// A linear spring–damper from the world point `pa` on `a` to the world point `pb` on `b`
+    /// (`None` = fixed in the world), rest length `rest` (None = the current distance),
+    /// stiffness `k` [N/m], damping `c` [N s/m]. Returns its index.
+    #[allow(clippy::too_many_arguments)]
+    pub fn spring(&mut self, bodies: &[Body], name: &str, a: Option<usize>, pa: DVec3, b: Option<usize>, pb: DVec3, rest: Option<f64>, k: f64, c: f64) -> Result<usize, JointError> {
+        check_ends(bodies, name, a, b)?;
+        let (s_a, s_b) = (local_offset(bodies, a, pa), local_offset(bodies, b, pb));
+        let rest = rest.unwrap_or_else(|| (DVec3::new(pb.x, pb.y, 0.0) - DVec3::new(pa.x, pa.y, 0.0)).length());
+        self.springs.push(Spring { name: name.into(), a, b, s_a, s_b, rest, stiffness: k, damping: c, tension_only: false });
+        Ok(self.springs.len() - 1)
+    }
+
+    /// Which bodies (of `n`) are in at least one joint (springs do not count).
+    pub fn involved(&self, n: usize) -> Vec<bool> {
+        let mut v = vec![false; n];
+        for j in &self.joints {
+            for i in [j.a, j.b].into_iter().flatten() {
+                if i < n {
+                    v[i] = true;
+                }
+            }
+        }
+        v
+    }
+}

@@ -1,0 +1,93 @@
+//! Linear springs and dashpots between body points or a body point and a fixed world point
+//! (mooring lines, power take-off).
+
+use super::Constraints;
+use crate::body::Body;
+use glam::DVec3;
+
+/// A linear spring–damper: tension T = k (ℓ − ℓ₀) + c dℓ/dt along the line between its two end
+/// points (T > 0 pulls them together), optionally tension-only (a slack mooring line).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Spring {
+    /// Name.
+    pub name: String,
+    /// First end's body (None = a fixed world point).
+    pub a: Option<usize>,
+    /// Second end's body (None = a fixed world point).
+    pub b: Option<usize>,
+    /// End on a, body frame (world point if a is None).
+    pub(super) s_a: DVec3,
+    /// End on b, body frame (world point if b is None).
+    pub(super) s_b: DVec3,
+    /// Rest length ℓ₀ [m].
+    pub rest: f64,
+    /// Stiffness k [N/m] (per metre of depth in 2D).
+    pub stiffness: f64,
+    /// Damping c [N s/m].
+    pub damping: f64,
+    /// T = max(T, 0): the line goes slack instead of pushing.
+    pub tension_only: bool,
+}
+
+/// What a spring did at the last [`Constraints::add_spring_forces`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct SpringReport {
+    /// Spring name.
+    pub name: String,
+    /// Length ℓ [m].
+    pub length: f64,
+    /// Extension ℓ − ℓ₀ [m].
+    pub extension: f64,
+    /// Extension rate dℓ/dt [m/s].
+    pub rate: f64,
+    /// Tension T [N] (positive pulls the ends together).
+    pub tension: f64,
+    /// Power dissipated by the damper, c (dℓ/dt)² (0 while slack) [W].
+    pub dissipated: f64,
+}
+
+/// World position and velocity of a point fixed on end `e`, with its arm from the centre.
+fn end(bodies: &[Body], e: Option<usize>, s: DVec3) -> (DVec3, DVec3, DVec3) {
+    match e {
+        Some(i) => {
+            let b = &bodies[i];
+            let arm = b.orientation * s;
+            let arm = DVec3::new(arm.x, arm.y, 0.0);
+            let p = b.position + arm;
+            let v = b.velocity + b.omega.cross(arm);
+            (DVec3::new(p.x, p.y, 0.0), DVec3::new(v.x, v.y, 0.0), arm)
+        }
+        None => (s, DVec3::ZERO, DVec3::ZERO),
+    }
+}
+
+impl Constraints {
+    /// Add every spring's force F = ±T n and torque arm × F (z only) to the bodies' `force` and
+    /// `torque` (call after the fluid forces are gathered, before [`Constraints::solve_kick`]).
+    /// Evaluated at the bodies' current (mid-step) positions and velocities.
+    pub fn add_spring_forces(&self, bodies: &mut [Body]) -> Vec<SpringReport> {
+        let mut out = Vec::with_capacity(self.springs.len());
+        for s in &self.springs {
+            let (pa, va, arm_a) = end(bodies, s.a, s.s_a);
+            let (pb, vb, arm_b) = end(bodies, s.b, s.s_b);
+            let d = pb - pa;
+            let len = d.length();
+            let n = if len > 0.0 { d / len } else { DVec3::ZERO };
+            let rate = n.dot(vb - va);
+            let mut tension = s.stiffness * (len - s.rest) + s.damping * rate;
+            if s.tension_only && tension < 0.0 {
+                tension = 0.0;
+            }
+            let fa = n * tension;
+            for (e, f, arm) in [(s.a, fa, arm_a), (s.b, -fa, arm_b)] {
+                if let Some(i) = e {
+                    bodies[i].force += f;
+                    bodies[i].torque.z += arm.cross(f).z;
+                }
+            }
+            let dissipated = if tension == 0.0 { 0.0 } else { s.damping * rate * rate };
+            out.push(SpringReport { name: s.name.clone(), length: len, extension: len - s.rest, rate, tension, dissipated });
+        }
+        out
+    }
+}
