@@ -38,7 +38,11 @@
 //! Newton steps δq = M⁻¹Jᵀδλ, (J M⁻¹ Jᵀ) δλ = −C(q, t₁), J re-evaluated each iteration, until
 //! |C| < 1e-12 × the joint's size (angle rows: 1e-12 rad), then projects the velocities,
 //! u ← u + M⁻¹Jᵀμ, (J M⁻¹ Jᵀ) μ = b(t₁) − J u. Both moves are along M⁻¹Jᵀ, so internal joints
-//! keep the total momentum, the centre of mass and the angular momentum. Projection is what keeps
+//! keep the total momentum and the centre of mass; the position move at fixed velocities would
+//! change Σ m r × v, so for each group of free bodies linked only to each other the velocity
+//! solve also restores the group's angular momentum about its centre of mass (one more row whose
+//! M⁻¹Jᵀ is a rigid rotation of the group). Hinge forces act at the midpoint of the two anchor
+//! points so that their moments cancel even where C ≠ 0 at mid-step. Projection is what keeps
 //! the drift at round-off over long runs; it is not part of the symmetric step: the reversed step
 //! starts from the projected q₁, not from the drifted one, so reversibility then holds only to
 //! the size of the projection corrections (measured in the tests).
@@ -194,6 +198,10 @@ pub struct Joint {
     size: f64,
     /// Multipliers of the last kick, one per row.
     lambda: Vec<f64>,
+    /// Power of the joint forces in the last kick, Σ λ_i J_i (u⁻ + u⁺)/2 [W].
+    power: f64,
+    /// Work of the last velocity projection's impulses [J].
+    projection_work: f64,
     /// Relative angle (from θ_ref) at the last projection, unwrapped.
     angle: f64,
 }
@@ -211,8 +219,13 @@ pub struct JointReport {
     pub force: DVec3,
     /// Joint torque on body b from the angle row (the gait's motor torque; 0 for a free hinge) [N m].
     pub torque: DVec3,
-    /// Power the joint puts into the bodies, Σ λ_i (J u)_i = torque·(ω_b − ω_a) + force·(v_b − v_a at the anchor) [W].
+    /// Power the joint put into the bodies during the last kick, Σ λ_i J_i (u⁻ + u⁺)/2
+    /// = torque·(ω_b − ω_a) + force·(relative anchor velocity), the velocities averaged over the
+    /// kick (so Σ power dt is exactly the kinetic energy the kicks gave) [W].
     pub power: f64,
+    /// Energy the last velocity projection's impulses put into the bodies, Σ μ_i J_i (u + u')/2
+    /// [J] (for a gait row this is part of the drive: the projection enforces φ'(t) exactly).
+    pub projection_work: f64,
     /// Largest position residual: |p_a − p_b| [m] for point rows, |angle error| [rad] for angle rows.
     pub residual_length: f64,
     /// Angle residual [rad] (0 for a plain hinge).
@@ -311,6 +324,8 @@ impl Constraints {
             theta_ref,
             size: if size > 0.0 { size } else { 1.0 },
             lambda: Vec::new(),
+            power: 0.0,
+            projection_work: 0.0,
             angle: 0.0,
         });
         Ok(self.joints.len() - 1)

@@ -23,7 +23,7 @@ pub(super) struct Row {
     pub joint: usize,
     pub kind: RowKind,
     pub c: f64,
-    pub jac: [(Option<usize>, [f64; 3]); 2],
+    pub jac: Vec<(Option<usize>, [f64; 3])>,
     /// b(t) = φ'(t) for gait rows, else 0.
     pub rate: f64,
     /// Whether the row's target moves with the gait.
@@ -126,7 +126,77 @@ fn back(l: &[Vec<f64>], y: &[f64]) -> Vec<f64> {
     x
 }
 
+/// The row L_cm = Σ m (r − R_cm) × v + I ω of a group of free bodies (M⁻¹ Jᵀ of it is a rigid
+/// rotation about the group's centre of mass, which moves no momentum and no joint).
+fn spin_row(bodies: &[Body], group: &[usize], joint: usize) -> Row {
+    let mt: f64 = group.iter().map(|&i| bodies[i].mass()).sum();
+    let rc = group.iter().map(|&i| bodies[i].position * bodies[i].mass()).sum::<DVec3>() / mt;
+    let jac = group
+        .iter()
+        .map(|&i| {
+            let (b, d) = (&bodies[i], bodies[i].position - rc);
+            let iz = match b.dynamics {
+                Dynamics::Free { inertia, .. } => inertia[2],
+                _ => 0.0,
+            };
+            (Some(i), [-b.mass() * d.y, b.mass() * d.x, iz])
+        })
+        .collect();
+    Row { joint, kind: RowKind::Angle, c: 0.0, jac, rate: 0.0, gait: false, scale: 1.0 }
+}
+
 impl Constraints {
+    /// Groups of free bodies linked only to each other (no joint to the world, a prescribed or a
+    /// held body): their internal joints keep the group's angular momentum.
+    fn free_groups(&self, w: &[[f64; 3]]) -> Vec<Vec<usize>> {
+        let n = w.len();
+        let mut parent: Vec<usize> = (0..n).collect();
+        fn root(p: &mut [usize], mut i: usize) -> usize {
+            while p[i] != i {
+                p[i] = p[p[i]];
+                i = p[i];
+            }
+            i
+        }
+        let mut anchored = vec![false; n];
+        for j in &self.joints {
+            match (j.a, j.b) {
+                (Some(a), Some(b)) => {
+                    let (ra, rb) = (root(&mut parent, a), root(&mut parent, b));
+                    parent[ra] = rb;
+                }
+                (Some(i), None) | (None, Some(i)) => anchored[i] = true,
+                _ => {}
+            }
+        }
+        for (i, wi) in w.iter().enumerate() {
+            if *wi == [0.0; 3] {
+                anchored[i] = true;
+            }
+        }
+        let involved = self.involved(n);
+        let mut out: Vec<Vec<usize>> = Vec::new();
+        let mut bad = vec![false; n];
+        for i in 0..n {
+            if anchored[i] {
+                let r = root(&mut parent, i);
+                bad[r] = true;
+            }
+        }
+        let mut index = vec![usize::MAX; n];
+        for i in 0..n {
+            let r = root(&mut parent, i);
+            if involved[i] && !bad[r] {
+                if index[r] == usize::MAX {
+                    index[r] = out.len();
+                    out.push(Vec::new());
+                }
+                out[index[r]].push(i);
+            }
+        }
+        out
+    }
+
     /// All rows at the current configuration and time `t`.
     pub(super) fn rows(&self, bodies: &[Body], t: f64) -> Vec<Row> {
         let mut rows = Vec::new();
@@ -134,11 +204,15 @@ impl Constraints {
             let (pa, arm_a) = point(bodies, j.a, j.s_a);
             let (pb, arm_b) = point(bodies, j.b, j.s_b);
             let (ea, eb) = (j.a, j.b);
-            let pt = |c: f64, ja: [f64; 3], jb: [f64; 3]| Row { joint: ji, kind: RowKind::Point, c, jac: [(ea, ja), (eb, jb)], rate: 0.0, gait: false, scale: j.size };
+            let pt = |c: f64, ja: [f64; 3], jb: [f64; 3]| Row { joint: ji, kind: RowKind::Point, c, jac: vec![(ea, ja), (eb, jb)], rate: 0.0, gait: false, scale: j.size };
             match j.kind {
                 JointKind::Hinge | JointKind::Weld => {
-                    // C = p_a − p_b; d p/dt = V + ω ẑ × arm.
+                    // C = p_a − p_b; d p/dt = V + ω ẑ × arm. The arms go to the common point
+                    // (p_a + p_b)/2 (they differ from the material arms by ∓C/2), so the pair of
+                    // joint forces ±λ acts at one point and has no net moment: the angular
+                    // momentum of linked free bodies is kept even while C ≠ 0 at mid-step.
                     let c = pa - pb;
+                    let (arm_a, arm_b) = (arm_a - 0.5 * c, arm_b + 0.5 * c);
                     rows.push(pt(c.x, [1.0, 0.0, -arm_a.y], [-1.0, 0.0, arm_b.y]));
                     rows.push(pt(c.y, [0.0, 1.0, arm_a.x], [0.0, -1.0, -arm_b.x]));
                 }
@@ -162,7 +236,7 @@ impl Constraints {
                     joint: ji,
                     kind: RowKind::Angle,
                     c: wrap(rel - j.theta_ref - phi),
-                    jac: [(ea, [0.0, 0.0, -1.0]), (eb, [0.0, 0.0, 1.0])],
+                    jac: vec![(ea, [0.0, 0.0, -1.0]), (eb, [0.0, 0.0, 1.0])],
                     rate: dphi,
                     gait: j.gait.is_some(),
                     scale: 1.0,
@@ -195,9 +269,9 @@ impl Constraints {
         cholesky_solve(&g, r).map_err(|bad| {
             let mut names: Vec<String> = Vec::new();
             for i in bad {
-                let name = &self.joints[rows[i].joint].name;
-                if !names.contains(name) {
-                    names.push(name.clone());
+                let name = self.joints.get(rows[i].joint).map_or("(angular momentum of a linked group)", |j| j.name.as_str());
+                if !names.iter().any(|x| x == name) {
+                    names.push(name.to_string());
                 }
             }
             JointError::Singular(names)
@@ -277,6 +351,7 @@ impl Constraints {
         let lambda = self.solve(&rows, &w, &r)?;
         let mut du = vec![[0.0; 3]; n];
         Self::apply(&rows, &w, &lambda, &mut du);
+        let mean: Vec<[f64; 3]> = (0..n).map(|i| std::array::from_fn(|m| u[i][m] + 0.5 * dt * (f[i][m] + du[i][m]))).collect();
         for (i, b) in bodies.iter_mut().enumerate() {
             if !involved[i] {
                 continue;
@@ -294,16 +369,24 @@ impl Constraints {
         }
         for j in &mut self.joints {
             j.lambda.clear();
+            j.power = 0.0;
+            j.projection_work = 0.0;
         }
         for (row, l) in rows.iter().zip(&lambda) {
-            self.joints[row.joint].lambda.push(*l);
+            let j = &mut self.joints[row.joint];
+            j.lambda.push(*l);
+            j.power += l * row.dot(&mean);
         }
         Ok(())
     }
 
     /// Position and velocity projection at time `t` (after the second drift): Newton steps
     /// δq = M⁻¹Jᵀδλ, (J M⁻¹ Jᵀ) δλ = −C, until max |C|/size < 1e-12 (or round-off stops the
-    /// decrease), then u ← u + M⁻¹Jᵀμ with (J M⁻¹ Jᵀ) μ = b(t) − J u.
+    /// decrease), then u ← u + M⁻¹Jᵀμ with (J M⁻¹ Jᵀ) μ = b(t) − J u. Moving positions at fixed
+    /// velocities changes Σ m r × v; for each group of free bodies linked only to each other the
+    /// velocity solve therefore carries one more row, L_cm(u) = L_cm before the projection
+    /// (its M⁻¹Jᵀ is a rigid rotation about the group's centre of mass), so internal joints keep
+    /// linear and angular momentum to round-off. Returns the iterations and the final residual.
     pub fn project(&mut self, bodies: &mut [Body], t: f64) -> Result<Projection, JointError> {
         if self.joints.is_empty() {
             return Ok(Projection::default());
@@ -314,6 +397,8 @@ impl Constraints {
         let n = bodies.len();
         let w: Vec<[f64; 3]> = bodies.iter().map(|b| inv_mass(b, t)).collect();
         let residual = |rows: &[Row]| rows.iter().map(|r| r.c.abs() / r.scale).fold(0.0, f64::max);
+        let groups = self.free_groups(&w);
+        let spin_before: Vec<f64> = groups.iter().map(|g| spin_row(bodies, g, 0).dot(&bodies.iter().map(velocity).collect::<Vec<_>>())).collect();
         let mut rows = self.rows(bodies, t);
         let mut res = residual(&rows);
         let mut it = 0;
@@ -341,6 +426,11 @@ impl Constraints {
             return Err(JointError::NoConvergence(res));
         }
         let u: Vec<[f64; 3]> = bodies.iter().map(velocity).collect();
+        for (g, l) in groups.iter().zip(&spin_before) {
+            let mut row = spin_row(bodies, g, usize::MAX);
+            row.rate = *l;
+            rows.push(row);
+        }
         let r: Vec<f64> = rows.iter().map(|row| row.rate - row.dot(&u)).collect();
         let mu = self.solve(&rows, &w, &r)?;
         let mut du = vec![[0.0; 3]; n];
@@ -348,6 +438,16 @@ impl Constraints {
         for (i, b) in bodies.iter_mut().enumerate() {
             if w[i] != [0.0; 3] {
                 set_velocity(b, std::array::from_fn(|m| u[i][m] + du[i][m]));
+            }
+        }
+        // Work of the velocity projection's impulses, μ_i J_i (u + u')/2, per joint.
+        let mean: Vec<[f64; 3]> = (0..n).map(|i| std::array::from_fn(|m| u[i][m] + 0.5 * du[i][m])).collect();
+        for j in &mut self.joints {
+            j.projection_work = 0.0;
+        }
+        for (row, m) in rows.iter().zip(&mu) {
+            if let Some(j) = self.joints.get_mut(row.joint) {
+                j.projection_work += m * row.dot(&mean);
             }
         }
         for j in &mut self.joints {
@@ -360,7 +460,6 @@ impl Constraints {
     /// Per-joint reports from the last kick's multipliers and the current state at time `t`.
     pub fn reports(&self, bodies: &[Body], t: f64) -> Vec<JointReport> {
         let rows = self.rows(bodies, t);
-        let u: Vec<[f64; 3]> = bodies.iter().map(velocity).collect();
         self.joints
             .iter()
             .enumerate()
@@ -373,7 +472,8 @@ impl Constraints {
                     angular_velocity: w(j.b) - w(j.a),
                     force: DVec3::ZERO,
                     torque: DVec3::ZERO,
-                    power: 0.0,
+                    power: j.power,
+                    projection_work: j.projection_work,
                     residual_length: 0.0,
                     residual_angle: 0.0,
                 };
@@ -392,7 +492,6 @@ impl Constraints {
                             rep.residual_angle = row.c.abs();
                         }
                     }
-                    rep.power += l * row.dot(&u);
                 }
                 rep.residual_length = sq.sqrt();
                 rep

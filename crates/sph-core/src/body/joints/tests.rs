@@ -147,29 +147,47 @@ fn physical_pendulum_period() {
     assert!(err.abs() < 5e-3);
 }
 
-fn max_energy_error(dt: f64, rule: VelocityRule, project: bool) -> f64 {
+/// Max |E − E0| / (m1 g L1) over 10 s of a double pendulum (θ = 0.8, −0.5), optionally with a
+/// spring (k = 5 N/m, pre-stretched by 0.2 m) from rod 2's tip to a world point.
+fn max_energy_error(dt: f64, rule: VelocityRule, project: bool, spring: bool) -> f64 {
     let (mut b, mut c) = double_pendulum([0.8, -0.5], [0.0, 1.0], rule);
-    let e0 = energy(&b, G);
+    let tip = DVec3::new(0.8_f64.sin(), -0.8_f64.cos(), 0.0) * PEND.l[0] + down(-0.5) * PEND.l[1];
+    let anchor = DVec3::new(1.5, -1.0, 0.0);
+    let k = 5.0;
+    if spring {
+        c.spring(&b, "spring", Some(1), tip, None, anchor, Some((anchor - tip).length() - 0.2), k, 0.0).unwrap();
+    }
+    let total = |b: &mut [Body], c: &Constraints| {
+        let pe: f64 = c.add_spring_forces(b).iter().map(|r| 0.5 * k * r.extension * r.extension).sum();
+        energy(b, G) + pe
+    };
+    let e0 = total(&mut b, &c);
     let scale = PEND.m[0] * 9.81 * PEND.l[0];
     let steps = (10.0 / dt).round() as usize;
     let mut worst: f64 = 0.0;
     for s in 0..steps {
         step(&mut b, &mut c, dt, G, s as f64 * dt, project);
-        worst = worst.max((energy(&b, G) - e0).abs() / scale);
+        worst = worst.max((total(&mut b, &c) - e0).abs() / scale);
     }
     worst
 }
 
 #[test]
 fn energy_error_is_second_order() {
-    for (rule, project) in [(VelocityRule::Midpoint, true), (VelocityRule::Midpoint, false), (VelocityRule::Endpoint, true)] {
-        let e: Vec<f64> = [4e-3, 2e-3, 1e-3].iter().map(|&dt| max_energy_error(dt, rule, project)).collect();
-        println!(
-            "energy, {rule:?}, projection {project}: max |E - E0|/(m1 g L1) over 10 s at dt 4e-3, 2e-3, 1e-3: {:.3e} {:.3e} {:.3e}; ratios {:.2} {:.2}",
-            e[0], e[1], e[2], e[0] / e[1], e[1] / e[2]
-        );
-        if rule == VelocityRule::Midpoint {
-            assert!(e[1] / e[2] >= 3.0 && e[0] / e[1] >= 3.0);
+    for spring in [false, true] {
+        for (rule, project) in [(VelocityRule::Midpoint, true), (VelocityRule::Midpoint, false), (VelocityRule::Endpoint, true)] {
+            let e: Vec<f64> = [4e-3, 2e-3, 1e-3].iter().map(|&dt| max_energy_error(dt, rule, project, spring)).collect();
+            println!(
+                "energy, spring {spring}, {rule:?}, projection {project}: max |E - E0|/(m1 g L1) over 10 s at dt 4e-3, 2e-3, 1e-3: {:.3e} {:.3e} {:.3e}; ratios {:.2} {:.2}",
+                e[0], e[1], e[2], e[0] / e[1], e[1] / e[2]
+            );
+            if rule == VelocityRule::Midpoint && (project || spring) {
+                assert!(e[1] / e[2] >= 3.0 && e[0] / e[1] >= 3.0);
+            }
+            if rule == VelocityRule::Midpoint && !project && !spring {
+                // Gravity alone is a linear potential: the midpoint kick conserves E to round-off.
+                assert!(e[2] < 1e-12);
+            }
         }
     }
 }
@@ -197,8 +215,9 @@ fn constraint_residual_after_1e5_steps() {
     }
 }
 
-#[test]
-fn gait_between_free_bodies_conserves_momentum() {
+/// Two free bodies with a sinusoidal gait on their hinge, zero gravity: max |ΔP|, |ΔL| (about the
+/// origin), max gait error, max joint torque, motor work over 20 s.
+fn gait_run(project: bool) -> (f64, f64, f64, f64, f64, f64) {
     let mut b = vec![free("head", 2.0, 0.3, DVec3::ZERO, 0.2), free("tail", 1.0, 0.1, DVec3::new(1.0, 0.1, 0.0), -0.3)];
     b[0].set_velocity(DVec3::new(0.3, -0.1, 0.0), DVec3::new(0.0, 0.0, 0.5));
     b[1].set_velocity(DVec3::new(0.2, 0.4, 0.0), DVec3::new(0.0, 0.0, -1.0));
@@ -213,12 +232,13 @@ fn gait_between_free_bodies_conserves_momentum() {
         (p, l)
     };
     let (p0, l0) = mom(&b);
+    let ke0 = energy(&b, DVec3::ZERO);
     let theta_ref = b[1].angle() - b[0].angle();
     let dt = 1e-3;
     let (mut dp, mut dl, mut dphi, mut tmax, mut work) = (0.0_f64, 0.0_f64, 0.0_f64, 0.0_f64, 0.0);
     for s in 0..20_000 {
         let t1 = (s + 1) as f64 * dt;
-        step(&mut b, &mut c, dt, DVec3::ZERO, s as f64 * dt, true);
+        step(&mut b, &mut c, dt, DVec3::ZERO, s as f64 * dt, project);
         let (p, l) = mom(&b);
         dp = dp.max((p - p0).length());
         dl = dl.max((l - l0).abs());
@@ -226,10 +246,24 @@ fn gait_between_free_bodies_conserves_momentum() {
         dphi = dphi.max((super::wrap(rel - amp * (om * t1).sin())).abs());
         let r = &c.reports(&b, t1)[0];
         tmax = tmax.max(r.torque.z.abs());
-        work += r.power * dt;
+        work += r.power * dt + r.projection_work;
     }
-    println!("gait: 20000 steps, max |ΔP| = {dp:.3e} kg m/s (|P0| = {:.3}), max |ΔL| = {dl:.3e} kg m²/s (L0 = {l0:.3}), max |θ_b - θ_a - θ_ref - φ| = {dphi:.3e} rad, max joint torque {tmax:.4} N m, motor work {work:.3e} J", p0.length());
-    assert!(dp < 1e-12 && dl < 1e-12 && dphi < 1e-10);
+    let ke = |b: &[Body]| energy(b, DVec3::ZERO);
+    (dp, dl, dphi, tmax, work, ke(&b) - ke0)
+}
+
+#[test]
+fn gait_between_free_bodies_conserves_momentum() {
+    for project in [true, false] {
+        let (dp, dl, dphi, tmax, work, dke) = gait_run(project);
+        println!("gait, projection {project}: 20000 steps of 1e-3 s, max |ΔP| = {dp:.3e} kg m/s, max |ΔL| = {dl:.3e} kg m²/s, max |θ_b - θ_a - θ_ref - φ| = {dphi:.3e} rad, max joint torque {tmax:.4} N m, motor work Σ (power dt + projection_work) = {work:.6e} J, kinetic energy change {dke:.6e} J");
+        assert!(dp < 1e-12 && dl < 1e-12);
+        if project {
+            assert!(dphi < 1e-10 && (work - dke).abs() < 1e-6 * dke.abs());
+        } else {
+            assert!((work - dke).abs() < 1e-12);
+        }
+    }
 }
 
 fn spring_run(c_damp: f64) -> (f64, f64) {
