@@ -55,6 +55,8 @@
 //! Only planar bodies are supported (a joint on a 3D body returns [`JointError::NotPlanar`]); the
 //! 3D revolute joint is not implemented.
 
+mod dense;
+mod rows;
 mod solve;
 mod spring;
 #[cfg(test)]

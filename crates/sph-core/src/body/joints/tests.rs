@@ -403,11 +403,11 @@ fn gaits_and_dense_solver() {
     let cu = Gait::Custom(Box::new(|t| (t * t, 2.0 * t, 2.0)));
     assert_eq!(cu.eval(3.0), (9.0, 6.0, 2.0));
     let g = vec![vec![4.0, 2.0, 0.0], vec![2.0, 5.0, 1.0], vec![0.0, 1.0, 3.0]];
-    let x = solve::cholesky_solve(&g, &[2.0, 1.0, 4.0]).unwrap();
+    let x = dense::cholesky_solve(&g, &[2.0, 1.0, 4.0]).unwrap();
     for i in 0..3 {
         let r: f64 = (0..3).map(|j| g[i][j] * x[j]).sum();
         assert!((r - [2.0, 1.0, 4.0][i]).abs() < 1e-13);
     }
     let sing = vec![vec![1.0, 0.0, 1.0], vec![0.0, 1.0, 0.0], vec![1.0, 0.0, 1.0]];
-    assert_eq!(solve::cholesky_solve(&sing, &[0.0; 3]).unwrap_err(), vec![0, 2]);
+    assert_eq!(dense::cholesky_solve(&sing, &[0.0; 3]).unwrap_err(), vec![0, 2]);
 }
