@@ -308,10 +308,11 @@ fn spring_mass_period_and_decay() {
     assert!((b[0].force.x + r.tension).abs() < 1e-12, "pulls the body back towards the anchor");
 }
 
-fn reversal(rule: VelocityRule, project: bool) -> f64 {
+/// Max |Δx|, |Δθ| after n steps forward, velocities flipped, n steps back (10 s each way).
+fn reversal(rule: VelocityRule, project: bool, dt: f64) -> f64 {
     let (mut b, mut c) = double_pendulum([0.8, -0.5], [0.0, 1.0], rule);
     let start: Vec<(DVec3, f64)> = b.iter().map(|x| (x.position, x.angle())).collect();
-    let (dt, n) = (1e-3, 10_000);
+    let n = (10.0 / dt).round() as usize;
     for s in 0..n {
         step(&mut b, &mut c, dt, G, s as f64 * dt, project);
     }
@@ -329,12 +330,75 @@ fn reversal(rule: VelocityRule, project: bool) -> f64 {
 #[test]
 fn reversibility() {
     for (rule, project) in [(VelocityRule::Midpoint, false), (VelocityRule::Midpoint, true), (VelocityRule::Endpoint, false), (VelocityRule::Endpoint, true)] {
-        let e = reversal(rule, project);
-        println!("reversal, {rule:?}, projection {project}: 10000 steps forward, flip, 10000 back: max |Δx|, |Δθ| = {e:.3e}");
-        if rule == VelocityRule::Midpoint && !project {
-            assert!(e < 1e-9);
+        for dt in [1e-3, 5e-4] {
+            let e = reversal(rule, project, dt);
+            println!("reversal, {rule:?}, projection {project}, dt {dt}: 10 s forward, flip, 10 s back: max |Δx|, |Δθ| = {e:.3e}");
+            if rule == VelocityRule::Midpoint && !project {
+                assert!(e < 1e-9);
+            }
         }
     }
+}
+
+#[test]
+fn weld_makes_one_rigid_body() {
+    // A T: rod 1 hinged to the world at its top end, rod 2 welded across its lower end. The
+    // combined physical pendulum: I_p = I1 + m1 (L1/2)² + I2 + m2 L1², D = (m1 L1/2 + m2 L1)/(m1 + m2).
+    let (m1, l1, m2, l2) = (1.0, 1.0, 0.5, 0.6);
+    let (i1, i2) = (m1 * l1 * l1 / 12.0, m2 * l2 * l2 / 12.0);
+    let eps = 1e-3;
+    let mut b = vec![free("stem", m1, i1, down(eps) * 0.5 * l1, eps), free("bar", m2, i2, down(eps) * l1, eps)];
+    let mut c = Constraints::new();
+    c.hinge(&b, "pivot", None, Some(0), DVec3::ZERO).unwrap();
+    c.weld(&b, "weld", Some(0), Some(1), down(eps) * l1).unwrap();
+    c.project(&mut b, 0.0).unwrap();
+    let ip = i1 + m1 * 0.25 * l1 * l1 + i2 + m2 * l1 * l1;
+    let d = (m1 * 0.5 * l1 + m2 * l1) / (m1 + m2);
+    let analytic = TAU * (ip / ((m1 + m2) * 9.81 * d)).sqrt();
+    let dt = 1e-3;
+    let (mut ts, mut xs, mut bend) = (vec![], vec![], 0.0_f64);
+    for s in 0..(10.5 * analytic / dt) as usize {
+        step(&mut b, &mut c, dt, G, s as f64 * dt, true);
+        ts.push((s + 1) as f64 * dt);
+        xs.push(b[0].angle());
+        bend = bend.max((b[1].angle() - b[0].angle()).abs());
+    }
+    let (measured, n) = period(&ts, &xs);
+    let err = measured / analytic - 1.0;
+    println!("weld: combined physical pendulum T = {analytic:.6} s, measured {measured:.6} s over {n} periods, error {err:+.2e}; max relative rotation {bend:.2e} rad");
+    assert!(err.abs() < 5e-3 && bend < 1e-12);
+}
+
+#[test]
+fn pendulum_on_a_prescribed_carrier() {
+    // A carriage moving at constant velocity (prescribed, infinite mass) carries a pendulum: in
+    // its frame the period is the fixed pivot's (Galilean invariance); the carriage drives the hinge.
+    let m = Motion::Ramp { velocity: [0.5, 0.0, 0.0], angular_velocity: 0.0, start: -1.0, end: 100.0 };
+    let p = Dynamics::Prescribed { motion: m, pivot: DVec3::ZERO, axis: DVec3::Z };
+    let carriage = Body::new("carriage".into(), p, 0, vec![], &[], DVec3::ZERO, true);
+    let pivot = carriage.position;
+    let (mass, l, ic, th) = (1.0, 1.0, 1.0 / 12.0, 1e-3);
+    let mut rod = free("rod", mass, ic, pivot + down(th) * 0.5 * l, th);
+    rod.set_velocity(DVec3::new(0.5, 0.0, 0.0), DVec3::ZERO);
+    let mut b = vec![carriage, rod];
+    let mut c = Constraints::new();
+    c.hinge(&b, "axle", Some(0), Some(1), pivot).unwrap();
+    c.project(&mut b, 0.0).unwrap();
+    let analytic = TAU * ((ic + mass * 0.25 * l * l) / (mass * 9.81 * 0.5 * l)).sqrt();
+    let dt = 1e-3;
+    let (mut ts, mut xs, mut gap) = (vec![], vec![], 0.0_f64);
+    for s in 0..(10.5 * analytic / dt) as usize {
+        step(&mut b, &mut c, dt, G, s as f64 * dt, true);
+        ts.push((s + 1) as f64 * dt);
+        xs.push(b[1].angle());
+        gap = gap.max(c.reports(&b, (s + 1) as f64 * dt)[0].residual_length);
+    }
+    let (measured, n) = period(&ts, &xs);
+    let err = measured / analytic - 1.0;
+    let r = &c.reports(&b, ts[ts.len() - 1])[0];
+    println!("carrier: T = {analytic:.6} s, measured {measured:.6} s over {n} periods, error {err:+.2e}; max joint gap {gap:.2e} m; axle force on rod {:?} N (m g = 9.81)", r.force);
+    assert!(err.abs() < 5e-3 && gap < 1e-12);
+    assert!((r.force.y - 9.81).abs() < 1e-2);
 }
 
 #[test]
