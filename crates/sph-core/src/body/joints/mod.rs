@@ -204,6 +204,8 @@ pub struct Joint {
     power: f64,
     /// Work of the last velocity projection's impulses [J].
     projection_work: f64,
+    /// Impulses μ of the last velocity projection, one per row [N s].
+    impulse: Vec<f64>,
     /// Relative angle (from θ_ref) at the last projection, unwrapped.
     angle: f64,
 }
@@ -217,9 +219,13 @@ pub struct JointReport {
     pub angle: f64,
     /// ω_b − ω_a [rad/s].
     pub angular_velocity: f64,
-    /// Constraint force on body b (on the world if b is the world) [N] (per metre in 2D).
+    /// Constraint force on body b (on the world if b is the world) over the last step [N] (per
+    /// metre in 2D): (λ + μ/dt) on the point rows, λ the kick's multiplier, μ the impulse of the
+    /// velocity projection that ended the step. λ alone is O(dt) off the continuous multiplier
+    /// (the projection carries the rest); the sum is the mean force of the step.
     pub force: DVec3,
-    /// Joint torque on body b from the angle row (the gait's motor torque; 0 for a free hinge) [N m].
+    /// Joint torque on body b from the angle row, (λ + μ/dt) as `force` (the gait's motor torque;
+    /// 0 for a free hinge) [N m].
     pub torque: DVec3,
     /// Power the joint put into the bodies during the last kick, Σ λ_i J_i (u⁻ + u⁺)/2
     /// = torque·(ω_b − ω_a) + force·(relative anchor velocity), the velocities averaged over the
@@ -252,6 +258,8 @@ pub struct Constraints {
     pub springs: Vec<Spring>,
     /// Velocity condition of the kick.
     pub rule: VelocityRule,
+    /// Step of the last kick [s].
+    dt: f64,
 }
 
 fn check_ends(bodies: &[Body], name: &str, a: Option<usize>, b: Option<usize>) -> Result<(), JointError> {
@@ -328,6 +336,7 @@ impl Constraints {
             lambda: Vec::new(),
             power: 0.0,
             projection_work: 0.0,
+            impulse: Vec::new(),
             angle: 0.0,
         });
         Ok(self.joints.len() - 1)

@@ -91,7 +91,9 @@ impl Constraints {
             j.lambda.clear();
             j.power = 0.0;
             j.projection_work = 0.0;
+            j.impulse.clear();
         }
+        self.dt = dt;
         for (row, l) in rows.iter().zip(&lambda) {
             let j = &mut self.joints[row.joint];
             j.lambda.push(*l);
@@ -164,10 +166,12 @@ impl Constraints {
         let mean: Vec<[f64; 3]> = (0..n).map(|i| std::array::from_fn(|m| u[i][m] + 0.5 * du[i][m])).collect();
         for j in &mut self.joints {
             j.projection_work = 0.0;
+            j.impulse.clear();
         }
         for (row, m) in rows.iter().zip(&mu) {
             if let Some(j) = self.joints.get_mut(row.joint) {
                 j.projection_work += m * row.dot(&mean);
+                j.impulse.push(*m);
             }
         }
         for j in &mut self.joints {
@@ -200,7 +204,8 @@ impl Constraints {
                 let mine: Vec<&Row> = rows.iter().filter(|r| r.joint == ji).collect();
                 let mut sq = 0.0;
                 for (k, row) in mine.iter().enumerate() {
-                    let l = j.lambda.get(k).copied().unwrap_or(0.0);
+                    let mu = if self.dt > 0.0 { j.impulse.get(k).copied().unwrap_or(0.0) / self.dt } else { 0.0 };
+                    let l = j.lambda.get(k).copied().unwrap_or(0.0) + mu;
                     let jb = row.jac[1].1;
                     match row.kind {
                         RowKind::Point => {

@@ -402,6 +402,42 @@ fn pendulum_on_a_prescribed_carrier() {
 }
 
 #[test]
+fn gait_torque_matches_the_driven_rotation() {
+    for dt in [1e-3, 5e-4] {
+        driven_arm(dt);
+    }
+}
+
+fn driven_arm(dt: f64) {
+    // A rod hinged at its end to the world, driven by φ = 0.3 t² (a closure), zero gravity: the
+    // motor torque is I_pivot φ'' = (1/12 + 1/4) 0.6 = 0.2 N m, the hinge force the centripetal
+    // plus tangential one m d (φ'², φ''), and the motor work equals the kinetic energy gained.
+    let mut b = vec![free("arm", 1.0, 1.0 / 12.0, DVec3::new(0.5, 0.0, 0.0), 0.0)];
+    let mut c = Constraints::new();
+    let j = c.hinge(&b, "shoulder", None, Some(0), DVec3::ZERO).unwrap();
+    c.set_gait(j, Gait::Custom(Box::new(|t| (0.3 * t * t, 0.6 * t, 0.6))));
+    c.project(&mut b, 0.0).unwrap();
+    let (mut worst_torque, mut worst_angle, mut work) = (0.0_f64, 0.0_f64, 0.0);
+    for s in 0..(2.0 / dt).round() as usize {
+        let t1 = (s + 1) as f64 * dt;
+        step(&mut b, &mut c, dt, DVec3::ZERO, s as f64 * dt, true);
+        let r = &c.reports(&b, t1)[0];
+        worst_torque = worst_torque.max((r.torque.z - 0.2).abs());
+        worst_angle = worst_angle.max((r.angle - 0.3 * t1 * t1).abs());
+        work += r.power * dt + r.projection_work;
+    }
+    let r = &c.reports(&b, 2.0)[0];
+    let ke = energy(&b, DVec3::ZERO);
+    // Force on the rod (body b) = m (centripetal + tangential acceleration of its centre), at the
+    // last kick's mid-step t = 2 − dt/2, where λ was found.
+    let th_half = 2.0 - 0.5 * dt;
+    let (th, w) = (0.3 * th_half * th_half, 0.6 * th_half);
+    let expect = DVec3::new(-th.cos(), -th.sin(), 0.0) * 0.5 * w * w + DVec3::new(-th.sin(), th.cos(), 0.0) * 0.5 * 0.6;
+    println!("driven arm, dt {dt}: max |torque - I_p φ''| = {worst_torque:.3e} N m, max |angle - φ| = {worst_angle:.3e} rad, motor work {work:.9} J vs kinetic energy {ke:.9} J (½ I_p φ'² = {:.9}); hinge force on the rod {:?} vs m a = {:?}", 0.5 / 3.0 * 1.44, r.force, expect);
+    assert!(worst_torque < 1e-6 && worst_angle < 1e-10 && (work - ke).abs() < 1e-9 && (r.force - expect).length() < 1e-6);
+}
+
+#[test]
 fn slider_on_an_incline() {
     let a = PI / 6.0;
     let n = DVec3::new(a.cos(), a.sin(), 0.0);
