@@ -438,6 +438,50 @@ fn driven_arm(dt: f64) {
 }
 
 #[test]
+fn held_body_acts_as_fixed_until_released() {
+    // A base held by `fixed_until` = 0.5 s carries a pendulum: it stays put (infinite mass) while
+    // held, then the pair falls freely (centre of mass accelerates at g).
+    let d = Dynamics::Free { mass: 3.0, inertia: [0.2; 3], fixed_until: 0.5 };
+    let base = Body::new("base".into(), d, 0, vec![], &[], DVec3::ZERO, true);
+    let rod = free("rod", 1.0, 1.0 / 12.0, down(0.3) * 0.5, 0.3);
+    let mut b = vec![base, rod];
+    let mut c = Constraints::new();
+    c.hinge(&b, "pin", Some(0), Some(1), DVec3::ZERO).unwrap();
+    c.project(&mut b, 0.0).unwrap();
+    let dt = 1e-3;
+    let mut moved_while_held = 0.0_f64;
+    let com_v = |b: &[Body]| (b[0].velocity * 3.0 + b[1].velocity) / 4.0;
+    let mut v_release = DVec3::ZERO;
+    for s in 0..1000 {
+        step(&mut b, &mut c, dt, G, s as f64 * dt, true);
+        if s < 499 {
+            // (the step ending at t = 0.5 already projects with the base released)
+            moved_while_held = moved_while_held.max(b[0].position.length());
+        }
+        if s == 500 {
+            v_release = com_v(&b);
+        }
+    }
+    let a = (com_v(&b) - v_release) / (499.0 * dt);
+    let gap = c.reports(&b, 1.0)[0].residual_length;
+    println!("held base: moved {moved_while_held:.2e} m while held; after release the centre of mass accelerates at {a:?} (g = -9.81); joint gap {gap:.2e} m");
+    assert!(moved_while_held == 0.0 && (a - G).length() < 1e-9 && gap < 1e-12);
+}
+
+#[test]
+fn slack_line_pushes_nothing() {
+    let mut b = vec![free("buoy", 1.0, 0.1, DVec3::new(0.5, 0.0, 0.0), 0.0)];
+    let mut c = Constraints::new();
+    let i = c.spring(&b, "mooring", None, DVec3::ZERO, Some(0), DVec3::new(0.5, 0.0, 0.0), Some(1.0), 100.0, 1.0).unwrap();
+    c.springs[i].tension_only = true;
+    let r = c.add_spring_forces(&mut b).remove(0);
+    assert!(r.tension == 0.0 && r.extension == -0.5 && b[0].force == DVec3::ZERO);
+    c.springs[i].tension_only = false;
+    let r = c.add_spring_forces(&mut b).remove(0);
+    assert!((r.tension + 50.0).abs() < 1e-12 && (b[0].force.x - 50.0).abs() < 1e-12, "a spring pushes: {r:?}");
+}
+
+#[test]
 fn slider_on_an_incline() {
     let a = PI / 6.0;
     let n = DVec3::new(a.cos(), a.sin(), 0.0);
