@@ -32,7 +32,12 @@
 //! previous end point), so it differs from the forward step by O(dt) in the normal velocity
 //! component; its constraint force does work of order dt² λ·J̇u per step. Both keep C = O(dt²)
 //! (Endpoint) or O(dt³) (Midpoint) per step before projection. `Midpoint` is the default; the
-//! tests measure both.
+//! tests measure both (double pendulum, 0.8 and −0.5 rad, 10 s each way at dt = 1e-3 s):
+//! reversal error 7e-14 (Midpoint, no projection) against 2 (Endpoint, no projection); max
+//! energy error with a spring 9.3e-7 m₁gL₁, ratio 4.00 per halving of dt (Midpoint, no
+//! projection) against 8.5e-3, ratio 1.9, i.e. first order (Endpoint with projection); with
+//! gravity only (a linear potential) the Midpoint kick conserves the energy to round-off,
+//! since h F·(u⁻+u⁺)/2 = m g·(q₁ − q₀) exactly.
 //!
 //! **Projection.** After the second drift, [`Constraints::project`] moves the free bodies by
 //! Newton steps δq = M⁻¹Jᵀδλ, (J M⁻¹ Jᵀ) δλ = −C(q, t₁), J re-evaluated each iteration, until
@@ -45,15 +50,30 @@
 //! points so that their moments cancel even where C ≠ 0 at mid-step. Projection is what keeps
 //! the drift at round-off over long runs; it is not part of the symmetric step: the reversed step
 //! starts from the projected q₁, not from the drifted one, so reversibility then holds only to
-//! the size of the projection corrections (measured in the tests).
+//! the size of the projection corrections: measured 1.2e-5 m at dt = 1e-3 and 1.5e-6 m at
+//! dt = 5e-4 (third order) on the test above, against 7e-14 without projection. Without
+//! projection the Midpoint drift of the hinge gap stayed bounded near 3e-5 m over 1e5 steps
+//! (Endpoint: 0.3 m); with it, 1.4e-14 m.
+//!
+//! Reported joint forces and torques are λ + μ/dt, the kick's multiplier plus the velocity
+//! projection's impulse per step: λ alone is O(dt) off the continuous multiplier (a driven arm's
+//! motor torque: 1.6e-4 N m off at dt = 1e-3), the sum is second order (4e-8 N m, 1e-8 at
+//! dt = 5e-4). A joint's power is Σ λ_i J_i (u⁻ + u⁺)/2, so Σ power·dt + projection work is the
+//! kinetic energy the joints gave.
+//!
+//! Springs ([`Spring`]) add T n at their end points, T = k (ℓ − ℓ₀) + c dℓ/dt, evaluated at the
+//! mid-step positions and the velocities u⁻ (the damper lags by dt/2, a first-order error in the
+//! damping only; measured decay rate c/(2m) +2e-4 relative at ω₀ dt = 5e-3).
 //!
 //! The engine's step with constraints: drift ½dt; gather fluid forces; [`Constraints::add_spring_forces`];
 //! [`Constraints::solve_kick`] (kicks every body: those in no joint through [`Body::kick`]);
 //! drift ½dt; [`Constraints::project`]. Call `project` once at t = 0 before the first step so that
 //! the initial state satisfies the constraints.
 //!
-//! Only planar bodies are supported (a joint on a 3D body returns [`JointError::NotPlanar`]); the
-//! 3D revolute joint is not implemented.
+//! Damping (`damp` of the initial relaxation) scales u⁻ before the solve, so the constraints
+//! still hold exactly (slightly different from [`Body::kick`], which also scales the force
+//! increment). Only planar bodies are supported (a joint on a 3D body returns
+//! [`JointError::NotPlanar`]); the 3D revolute joint is not implemented.
 
 mod dense;
 mod rows;
@@ -95,25 +115,25 @@ pub enum VelocityRule {
     Endpoint,
 }
 
-/// A prescribed relative angle φ(t) [rad] of a hinge: θ_b − θ_a − θ_ref = φ(t), θ_ref the relative
+/// A prescribed relative angle φ(t) \[rad\] of a hinge: θ_b − θ_a − θ_ref = φ(t), θ_ref the relative
 /// angle when the joint was made (so φ(0) should be 0, or the first projection snaps to it).
 pub enum Gait {
     /// φ = offset + A sin(ωt + ψ).
     Sinusoid {
-        /// A [rad].
+        /// A \[rad\].
         amplitude: f64,
         /// ω [rad/s].
         omega: f64,
-        /// ψ [rad].
+        /// ψ \[rad\].
         phase: f64,
-        /// Constant offset [rad].
+        /// Constant offset \[rad\].
         offset: f64,
     },
     /// Piecewise-linear through (time, angle) points, held constant outside them.
     Table {
-        /// Increasing times [s].
+        /// Increasing times \[s\].
         time: Vec<f64>,
-        /// Angles [rad].
+        /// Angles \[rad\].
         angle: Vec<f64>,
     },
     /// A user law t ↦ (φ, φ', φ'').
@@ -196,13 +216,13 @@ pub struct Joint {
     axis_a: DVec3,
     /// θ_b − θ_a at creation.
     theta_ref: f64,
-    /// Length scale for the point rows' tolerance [m].
+    /// Length scale for the point rows' tolerance \[m\].
     size: f64,
     /// Multipliers of the last kick, one per row.
     lambda: Vec<f64>,
-    /// Power of the joint forces in the last kick, Σ λ_i J_i (u⁻ + u⁺)/2 [W].
+    /// Power of the joint forces in the last kick, Σ λ_i J_i (u⁻ + u⁺)/2 \[W\].
     power: f64,
-    /// Work of the last velocity projection's impulses [J].
+    /// Work of the last velocity projection's impulses \[J\].
     projection_work: f64,
     /// Impulses μ of the last velocity projection, one per row [N s].
     impulse: Vec<f64>,
@@ -215,11 +235,11 @@ pub struct Joint {
 pub struct JointReport {
     /// Joint name.
     pub name: String,
-    /// Relative angle θ_b − θ_a − θ_ref [rad], unwrapped.
+    /// Relative angle θ_b − θ_a − θ_ref \[rad\], unwrapped.
     pub angle: f64,
     /// ω_b − ω_a [rad/s].
     pub angular_velocity: f64,
-    /// Constraint force on body b (on the world if b is the world) over the last step [N] (per
+    /// Constraint force on body b (on the world if b is the world) over the last step \[N\] (per
     /// metre in 2D): (λ + μ/dt) on the point rows, λ the kick's multiplier, μ the impulse of the
     /// velocity projection that ended the step. λ alone is O(dt) off the continuous multiplier
     /// (the projection carries the rest); the sum is the mean force of the step.
@@ -229,14 +249,14 @@ pub struct JointReport {
     pub torque: DVec3,
     /// Power the joint put into the bodies during the last kick, Σ λ_i J_i (u⁻ + u⁺)/2
     /// = torque·(ω_b − ω_a) + force·(relative anchor velocity), the velocities averaged over the
-    /// kick (so Σ power dt is exactly the kinetic energy the kicks gave) [W].
+    /// kick (so Σ power dt is exactly the kinetic energy the kicks gave) \[W\].
     pub power: f64,
     /// Energy the last velocity projection's impulses put into the bodies, Σ μ_i J_i (u + u')/2
-    /// [J] (for a gait row this is part of the drive: the projection enforces φ'(t) exactly).
+    /// \[J\] (for a gait row this is part of the drive: the projection enforces φ'(t) exactly).
     pub projection_work: f64,
-    /// Largest position residual: |p_a − p_b| [m] for point rows, |angle error| [rad] for angle rows.
+    /// Position residual |p_a − p_b| (slider: the off-axis distance) \[m\].
     pub residual_length: f64,
-    /// Angle residual [rad] (0 for a plain hinge).
+    /// Angle residual \[rad\] (0 for a plain hinge).
     pub residual_angle: f64,
 }
 
@@ -258,7 +278,7 @@ pub struct Constraints {
     pub springs: Vec<Spring>,
     /// Velocity condition of the kick.
     pub rule: VelocityRule,
-    /// Step of the last kick [s].
+    /// Step of the last kick \[s\].
     dt: f64,
 }
 

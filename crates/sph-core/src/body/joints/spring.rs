@@ -19,7 +19,7 @@ pub struct Spring {
     pub(super) s_a: DVec3,
     /// End on b, body frame (world point if b is None).
     pub(super) s_b: DVec3,
-    /// Rest length ℓ₀ [m].
+    /// Rest length ℓ₀ \[m\].
     pub rest: f64,
     /// Stiffness k [N/m] (per metre of depth in 2D).
     pub stiffness: f64,
@@ -34,15 +34,15 @@ pub struct Spring {
 pub struct SpringReport {
     /// Spring name.
     pub name: String,
-    /// Length ℓ [m].
+    /// Length ℓ \[m\].
     pub length: f64,
-    /// Extension ℓ − ℓ₀ [m].
+    /// Extension ℓ − ℓ₀ \[m\].
     pub extension: f64,
     /// Extension rate dℓ/dt [m/s].
     pub rate: f64,
-    /// Tension T [N] (positive pulls the ends together).
+    /// Tension T \[N\] (positive pulls the ends together).
     pub tension: f64,
-    /// Power dissipated by the damper, c (dℓ/dt)² (0 while slack) [W].
+    /// Power dissipated by the damper, c (dℓ/dt)² (0 while slack) \[W\].
     pub dissipated: f64,
 }
 
