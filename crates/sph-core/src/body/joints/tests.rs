@@ -482,6 +482,44 @@ fn slack_line_pushes_nothing() {
 }
 
 #[test]
+fn three_link_swimmer_keeps_momentum() {
+    // A chain head–middle–tail (Kajtar & Monaghan's linked swimmer without fluid): two gaits a
+    // quarter period apart, a table and a sinusoid; zero gravity, internal forces only.
+    let mut b = vec![
+        free("head", 1.5, 0.1, DVec3::new(0.0, 0.0, 0.0), 0.0),
+        free("middle", 1.0, 0.06, DVec3::new(0.6, 0.0, 0.0), 0.0),
+        free("tail", 0.5, 0.03, DVec3::new(1.1, 0.0, 0.0), 0.0),
+    ];
+    b[0].set_velocity(DVec3::new(-0.2, 0.05, 0.0), DVec3::ZERO);
+    let mut c = Constraints::new();
+    let j1 = c.hinge(&b, "neck", Some(0), Some(1), DVec3::new(0.3, 0.0, 0.0)).unwrap();
+    let j2 = c.hinge(&b, "hip", Some(1), Some(2), DVec3::new(0.85, 0.0, 0.0)).unwrap();
+    c.set_gait(j1, Gait::Sinusoid { amplitude: 0.3, omega: TAU, phase: 0.0, offset: 0.0 });
+    let (ts, angles): (Vec<f64>, Vec<f64>) = (0..=40).map(|k| { let t = 0.125 * k as f64; (t, 0.4 * (TAU * t - PI / 2.0).sin() + 0.4) }).unzip();
+    c.set_gait(j2, Gait::Table { time: ts, angle: angles });
+    c.project(&mut b, 0.0).unwrap();
+    let mom = |b: &[Body]| -> (DVec3, f64) {
+        (b.iter().map(|x| x.velocity * x.mass()).sum(), b.iter().map(|x| x.mass() * x.position.cross(x.velocity).z + x.angular_momentum.z).sum())
+    };
+    let (p0, l0) = mom(&b);
+    let dt = 1e-3;
+    let (mut dp, mut dl, mut err) = (0.0_f64, 0.0_f64, 0.0_f64);
+    for s in 0..5000 {
+        let t1 = (s + 1) as f64 * dt;
+        step(&mut b, &mut c, dt, DVec3::ZERO, s as f64 * dt, true);
+        let (p, l) = mom(&b);
+        dp = dp.max((p - p0).length());
+        dl = dl.max((l - l0).abs());
+        for (r, j) in c.reports(&b, t1).iter().zip(&c.joints) {
+            err = err.max((r.angle - j.gait.as_ref().unwrap().eval(t1).0).abs());
+        }
+    }
+    let cm = b.iter().map(|x| x.position * x.mass()).sum::<DVec3>() / 3.0;
+    println!("three links, 5000 steps: max |ΔP| = {dp:.3e}, max |ΔL| = {dl:.3e}, max gait error {err:.3e} rad; centre of mass at {cm:?} (P/M t = {:?})", p0 / 3.0 * 5.0);
+    assert!(dp < 1e-12 && dl < 1e-12 && err < 1e-10);
+}
+
+#[test]
 fn slider_on_an_incline() {
     let a = PI / 6.0;
     let n = DVec3::new(a.cos(), a.sin(), 0.0);
