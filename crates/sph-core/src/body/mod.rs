@@ -11,6 +11,7 @@
 //! fluid + body momentum is conserved to round-off. A prescribed body follows a [`Motion`].
 
 pub mod constraints;
+pub mod joints;
 pub mod state;
 pub mod motion;
 pub mod shape;
