@@ -117,6 +117,8 @@ fn main() -> ExitCode {
 
 fn load(scene: &Path, set: &[String]) -> Result<Simulation, ExitCode> {
     Simulation::from_toml_file(scene, set).map_err(|e| {
+        // A rejected value that came from `--set` names the override, not a line of the file.
+        let e = sph_core::scene::blame_override(e, set);
         eprintln!("error: {e}");
         ExitCode::from(2)
     })

@@ -139,3 +139,41 @@ fn unstable_run_exits_3_and_keeps_frames() {
     let reader = std::process::Command::new(env!("CARGO_BIN_EXE_sph")).args(["render", out.to_str().unwrap()]).output().unwrap();
     assert!(reader.status.success(), "the frames written before the failure can be read back");
 }
+
+#[test]
+fn set_errors_name_the_override_not_a_line() {
+    let dir = tmp("set");
+    let scene = write(&dir, "good.toml", GOOD);
+    // (override, words the message must hold)
+    let cases: &[(&str, &[&str])] = &[
+        ("no_such_section.key=1", &["no_such_section"]),
+        ("simulation.no_such_key=1", &["no_such_key"]),
+        ("simulation.end_time=soon", &["simulation.end_time"]),
+        ("fluid[0].density=\"heavy\"", &["fluid[0].density"]),
+        ("simulation.dx=0.0", &["simulation.dx"]),
+        ("fluid[0].density=-5", &["fluid[0].density"]),
+    ];
+    for (o, words) in cases {
+        for cmd in ["check", "run"] {
+            let out = dir.join("out");
+            let mut args = vec![cmd, &scene, "--set", o];
+            let outs = out.to_str().unwrap();
+            if cmd == "run" {
+                args.extend(["--out", outs]);
+            }
+            let (code, _, err) = sph(&args);
+            assert_eq!(code, 2, "{o} ({cmd}): {err}");
+            assert!(err.starts_with(&format!("error: --set {o}: ")), "{o} ({cmd}): the message does not name the override: {err}");
+            assert!(!err.contains("good.toml:"), "{o} ({cmd}): the message names a line of the file: {err}");
+            for w in *words {
+                assert!(err.contains(w), "{o} ({cmd}): the message lacks `{w}`: {err}");
+            }
+            assert!(!out.exists(), "{o}: output written");
+        }
+    }
+    // An error in the file itself still names its line, also when overrides are given.
+    let bad = write(&dir, "bad.toml", &GOOD.replacen("dx = 0.02", "dx = 0.02\nspeed = 3", 1));
+    let (code, _, err) = sph(&["check", &bad, "--set", "simulation.end_time=0.1"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("bad.toml:4:") && err.contains("speed"), "{err}");
+}

@@ -18,6 +18,7 @@ pub fn load_file(path: &std::path::Path, overrides: &[String]) -> Result<(Scene,
 
 /// Parse scene text (`file` is used in messages only).
 pub fn load_str(text: &str, file: &str, overrides: &[String]) -> Result<(Scene, String), SceneError> {
+    let original = text;
     let text = super::quality::apply(&apply_overrides(text, file, overrides)?);
     match toml::from_str::<Scene>(&text) {
         Ok(scene) => Ok((scene, text)),
@@ -25,9 +26,39 @@ pub fn load_str(text: &str, file: &str, overrides: &[String]) -> Result<(Scene, 
             let span = e.span();
             let line = span.as_ref().map(|s| line_of(&text, s.start));
             let key = span.as_ref().and_then(|s| key_at(&text, s.start)).unwrap_or_else(|| "(document)".into());
-            Err(SceneError { file: file.to_string(), line, key, message: e.message().trim().to_string() })
+            let err = SceneError { file: file.to_string(), line, key, message: e.message().trim().to_string() };
+            // A table that an override created (absent from the file) is that override's fault too.
+            let spans = key_spans(original);
+            let created = |k: &str| !spans.iter().any(|(p, _)| p == k);
+            Err(blame(err, overrides, &created))
         }
     }
+}
+
+/// Attribute an error to the `--set KEY=VALUE` override that caused it: when the error's key is the
+/// override's key or lies inside it, the error names `--set KEY=VALUE` instead of a line of the
+/// scene file (`file` becomes `--set KEY=VALUE`, `line` becomes `None`). Other errors are returned
+/// unchanged. Use it on errors from building a scene loaded with overrides.
+pub fn blame_override(err: SceneError, overrides: &[String]) -> SceneError {
+    blame(err, overrides, &|_| false)
+}
+
+/// As [`blame_override`]; `created(k)` also blames an override for an error at an ancestor key `k`
+/// of its key when that ancestor is not in the scene file (the override created it).
+fn blame(err: SceneError, overrides: &[String], created: &dyn Fn(&str) -> bool) -> SceneError {
+    let under = |inner: &str, outer: &str| {
+        inner == outer || (inner.starts_with(outer) && matches!(inner.as_bytes().get(outer.len()), Some(b'.' | b'[')))
+    };
+    for o in overrides.iter().rev() {
+        let key = o.split('=').next().unwrap_or(o).trim();
+        if key.is_empty() {
+            continue;
+        }
+        if under(&err.key, key) || (under(key, &err.key) && created(&err.key)) {
+            return SceneError { file: format!("--set {o}"), line: None, ..err };
+        }
+    }
+    err
 }
 
 fn line_of(text: &str, offset: usize) -> usize {
@@ -121,7 +152,7 @@ fn apply_overrides(text: &str, file: &str, overrides: &[String]) -> Result<Strin
     })?;
     for o in overrides {
         let err = |message: String| SceneError {
-            file: format!("{file} (--set {o})"),
+            file: format!("--set {o}"),
             line: None,
             key: o.split('=').next().unwrap_or(o).trim().to_string(),
             message,

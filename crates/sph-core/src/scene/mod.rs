@@ -7,7 +7,7 @@ mod load;
 mod quality;
 
 pub use build::build;
-pub use load::{load_file, load_str, locate};
+pub use load::{blame_override, load_file, load_str, locate};
 pub use quality::{Preset, Quality};
 
 use crate::equations::density_diffusion::DiffusionModel;
