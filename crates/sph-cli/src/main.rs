@@ -1,7 +1,8 @@
 //! `sph`: run, check and render SPH scenes.
 //!
 //! Exit codes: 0 success, 2 bad scene or arguments, 3 the run went unstable (frames so far are
-//! kept), 1 any other failure (e.g. output not writable).
+//! kept), 130 interrupted by SIGINT/SIGTERM (the current state is written as a last frame), 1 any
+//! other failure (e.g. output not writable).
 
 use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -10,6 +11,8 @@ use sph_core::{Error, Kind, Output, Simulation};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 use std::time::Instant;
 
 mod study;
@@ -170,6 +173,13 @@ fn run(scene: &Path, out: Option<PathBuf>, set: &[String], threads: Option<usize
             return ExitCode::from(2);
         }
     }
+    let stop = match stop_flag() {
+        Ok(f) => f,
+        Err(e) => {
+            eprintln!("error: cannot install the SIGINT/SIGTERM handler: {e}");
+            return ExitCode::from(1);
+        }
+    };
     let mut sim = match load(scene, set) {
         Ok(s) => s,
         Err(c) => return c,
@@ -210,7 +220,7 @@ fn run(scene: &Path, out: Option<PathBuf>, set: &[String], threads: Option<usize
             let eta = wall * (p.end_time - p.time) / p.time.max(1e-12);
             eprintln!("t = {:.4} s / {} s, step {}, dt {:.2e} s, {:.2} M particle-steps/s, ETA {:.0} s", p.time, p.end_time, p.steps, p.dt, rate / 1e6, eta);
         }
-        true
+        !stop.load(Ordering::Relaxed)
     };
     let result = sim.run(None, Some(&mut output), &mut on_step);
     if let Some(b) = &bar {
@@ -235,6 +245,23 @@ fn run(scene: &Path, out: Option<PathBuf>, set: &[String], threads: Option<usize
             }
             ExitCode::SUCCESS
         }
+        Err(Error::Interrupted) => match finish_interrupted(&sim, &mut output) {
+            Ok(()) => {
+                eprintln!(
+                    "interrupted at t = {:.6} s (step {}): the state is written as frame {}; {} frames and run.json (status \"interrupted\") in {}",
+                    sim.time(),
+                    sim.steps(),
+                    output.frames().saturating_sub(1),
+                    output.frames(),
+                    dir.display()
+                );
+                ExitCode::from(130)
+            }
+            Err(e) => {
+                eprintln!("error: interrupted, and the last frame could not be written: {e}");
+                ExitCode::from(1)
+            }
+        },
         Err(Error::Unstable(e)) => {
             eprintln!("error: {e}\n{} frames written so far are kept in {}", output.frames(), dir.display());
             ExitCode::from(3)
@@ -244,6 +271,34 @@ fn run(scene: &Path, out: Option<PathBuf>, set: &[String], threads: Option<usize
             ExitCode::from(1)
         }
     }
+}
+
+/// A flag raised by SIGINT or SIGTERM; the run loop polls it between steps. A second signal while
+/// the flag is up ends the process at once with code 130.
+fn stop_flag() -> std::io::Result<Arc<AtomicBool>> {
+    use signal_hook::consts::{SIGINT, SIGTERM};
+    let flag = Arc::new(AtomicBool::new(false));
+    for sig in [SIGINT, SIGTERM] {
+        signal_hook::flag::register_conditional_shutdown(sig, 130, Arc::clone(&flag))?;
+        signal_hook::flag::register(sig, Arc::clone(&flag))?;
+    }
+    Ok(flag)
+}
+
+/// After an interrupt: write the current state as a last frame (unless it was just written) and
+/// bring run.json's frame count up to date (the core wrote it with status "interrupted").
+fn finish_interrupted(sim: &Simulation, output: &mut Output) -> Result<(), Error> {
+    if output.last_time().is_some_and(|t| t >= sim.time()) {
+        return Ok(());
+    }
+    output.write_frame(sim)?;
+    let path = output.dir().join("run.json");
+    let text = std::fs::read_to_string(&path)?;
+    let mut run: serde_json::Value = serde_json::from_str(&text).map_err(|e| Error::Output(format!("{}: {e}", path.display())))?;
+    run["frames"] = serde_json::Value::from(output.frames());
+    let text = serde_json::to_string_pretty(&run).map_err(|e| Error::Output(e.to_string()))?;
+    std::fs::write(&path, text + "\n")?;
+    Ok(())
 }
 
 fn render_cmd(outdir: &Path, frame: Option<usize>, all: bool, field: &str, width: usize) -> ExitCode {

@@ -177,3 +177,39 @@ fn set_errors_name_the_override_not_a_line() {
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("bad.toml:4:") && err.contains("speed"), "{err}");
 }
+
+#[test]
+fn sigint_and_sigterm_stop_between_steps_and_keep_readable_frames() {
+    for sig in ["INT", "TERM"] {
+        let dir = tmp(&format!("signal-{sig}"));
+        let scene = write(&dir, "long.toml", &GOOD.replace("end_time = 0.05", "end_time = 1000.0"));
+        let out = dir.join("out");
+        let child = Command::new(env!("CARGO_BIN_EXE_sph"))
+            .args(["run", &scene, "--out", out.to_str().unwrap(), "--threads", "1", "--quiet"])
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .expect("spawn sph");
+        // Wait for the second frame (the first is written before the first step).
+        let t0 = std::time::Instant::now();
+        while std::fs::read_to_string(out.join("diagnostics.csv")).map(|d| d.lines().count()).unwrap_or(0) < 3 {
+            assert!(t0.elapsed().as_secs() < 60, "no frame after 60 s");
+            std::thread::sleep(std::time::Duration::from_millis(20));
+        }
+        let kill = Command::new("kill").args([&format!("-{sig}"), &child.id().to_string()]).status().unwrap();
+        assert!(kill.success());
+        let res = child.wait_with_output().unwrap();
+        let err = String::from_utf8_lossy(&res.stderr);
+        assert_eq!(res.status.code(), Some(130), "SIG{sig}: {err}");
+        assert!(err.contains("interrupted at t = "), "SIG{sig}: {err}");
+        let run: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("run.json")).unwrap()).unwrap();
+        assert_eq!(run["status"], "interrupted", "SIG{sig}");
+        let frames = run["frames"].as_u64().unwrap() as usize;
+        let diag = std::fs::read_to_string(out.join("diagnostics.csv")).unwrap();
+        assert_eq!(diag.lines().count(), 1 + frames, "SIG{sig}: one diagnostics row per frame");
+        let last_t: f64 = diag.lines().last().unwrap().split(',').nth(1).unwrap().parse().unwrap();
+        assert!((last_t - run["time"].as_f64().unwrap()).abs() < 1e-9, "SIG{sig}: the last frame is the state at the interrupt");
+        let (code, stdout, err) = sph(&["render", out.to_str().unwrap(), "--all", "--width", "100"]);
+        assert_eq!(code, 0, "SIG{sig}: the frames can be read back: {err}");
+        assert_eq!(stdout.lines().count(), frames);
+    }
+}

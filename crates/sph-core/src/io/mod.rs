@@ -64,6 +64,11 @@ impl Output {
         self.frames.len()
     }
 
+    /// Simulated time [s] of the last frame written, if any.
+    pub fn last_time(&self) -> Option<f64> {
+        self.frames.last().map(|f| f.1)
+    }
+
     /// The output directory.
     pub fn dir(&self) -> &Path {
         &self.dir
