@@ -25,6 +25,7 @@ pub struct Output {
     diagnostics: File,
     probes: Option<File>,
     bodies: Option<File>,
+    xdmf: xdmf::XdmfWriter,
 }
 
 impl Output {
@@ -56,7 +57,8 @@ impl Output {
             writeln!(f, "{}", BODY_HEADER)?;
             Some(f)
         };
-        Ok(Self { dir: dir.to_path_buf(), h5, frames: Vec::new(), dimension: sim.dimension(), diagnostics, probes, bodies })
+        let xdmf = xdmf::XdmfWriter::create(&dir.join("particles.xdmf"), "particles.h5", sim.dimension())?;
+        Ok(Self { dir: dir.to_path_buf(), h5, frames: Vec::new(), dimension: sim.dimension(), diagnostics, probes, bodies, xdmf })
     }
 
     /// Frames written so far.
@@ -100,8 +102,8 @@ impl Output {
             }
             f.flush()?;
         }
+        self.xdmf.append(&name, sim.time(), sim.n_particles())?;
         self.frames.push((name, sim.time(), sim.steps(), sim.n_particles()));
-        xdmf::write(&self.dir.join("particles.xdmf"), "particles.h5", self.dimension, &self.frames)?;
         writeln!(self.diagnostics, "{}", sim.diagnostics().csv_row())?;
         self.diagnostics.flush()?;
         if let Some(f) = &mut self.probes {
