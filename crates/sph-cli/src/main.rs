@@ -87,6 +87,24 @@ enum Command {
         #[arg(long)]
         title: Option<String>,
     },
+    /// Convert a run's frames (particles.h5) to VTU (+ frames.pvd), VTKHDF, PLY or CSV, one file per
+    /// frame with every per-particle field, in OUTDIR/export/<format>/frame_NNNNNN.<ext>.
+    Export {
+        /// Output directory of a run (holds particles.h5).
+        outdir: PathBuf,
+        /// vtu, vtkhdf, ply or csv.
+        #[arg(long)]
+        format: String,
+        /// Frame index to export [default: the last frame].
+        #[arg(long, conflicts_with = "all")]
+        frame: Option<usize>,
+        /// Export every frame.
+        #[arg(long)]
+        all: bool,
+        /// Directory to write to [default: OUTDIR/export/<format>].
+        #[arg(long)]
+        dest: Option<PathBuf>,
+    },
     /// Write PNG pictures of a run's particles coloured by a field, with a colour bar.
     Render {
         /// Output directory of a run (holds particles.h5).
@@ -112,6 +130,7 @@ fn main() -> ExitCode {
         Command::Run { scene, out, set, threads, quiet } => run(&scene, out, &set, threads, quiet),
         Command::Check { scene, set } => check(&scene, &set),
         Command::Render { outdir, frame, all, field, width } => render_cmd(&outdir, frame, all, &field, width),
+        Command::Export { outdir, format, frame, all, dest } => export_cmd(&outdir, &format, frame, all, dest),
         Command::Study { scene, vary, metric, reference, quantity, set, out, jobs, threads, title } => {
             study::run(study::Args { scene, vary, metric, reference, quantity, set, out, jobs, threads, title })
         }
@@ -301,6 +320,56 @@ fn finish_interrupted(sim: &Simulation, output: &mut Output) -> Result<(), Error
     Ok(())
 }
 
+/// Open a run's particles.h5 and pick the frames named by `--frame`/`--all` (default: the last).
+fn open_frames(outdir: &Path, frame: Option<usize>, all: bool) -> Result<(sph_core::io::OutputReader, Vec<usize>), ExitCode> {
+    let reader = sph_core::io::read_output(outdir).map_err(|e| {
+        eprintln!("error: {e}");
+        ExitCode::from(2)
+    })?;
+    if reader.is_empty() {
+        eprintln!("error: {} holds no frame", outdir.display());
+        return Err(ExitCode::from(2));
+    }
+    let frames: Vec<usize> = if all {
+        (0..reader.len()).collect()
+    } else {
+        let i = frame.unwrap_or(reader.len() - 1);
+        if i >= reader.len() {
+            eprintln!("error: --frame {i}: the run has frames 0..{}", reader.len() - 1);
+            return Err(ExitCode::from(2));
+        }
+        vec![i]
+    };
+    Ok((reader, frames))
+}
+
+fn export_cmd(outdir: &Path, format: &str, frame: Option<usize>, all: bool, dest: Option<PathBuf>) -> ExitCode {
+    let format: sph_core::io::export::Format = match format.parse() {
+        Ok(f) => f,
+        Err(e) => {
+            eprintln!("error: --format: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let (reader, frames) = match open_frames(outdir, frame, all) {
+        Ok(r) => r,
+        Err(c) => return c,
+    };
+    let dest = dest.unwrap_or_else(|| outdir.join("export").join(format.extension()));
+    match sph_core::io::export::export(&reader, format, &frames, &dest) {
+        Ok(paths) => {
+            for p in paths {
+                println!("{}", p.display());
+            }
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(1)
+        }
+    }
+}
+
 fn render_cmd(outdir: &Path, frame: Option<usize>, all: bool, field: &str, width: usize) -> ExitCode {
     let field: Field = match field.parse() {
         Ok(f) => f,
@@ -309,26 +378,9 @@ fn render_cmd(outdir: &Path, frame: Option<usize>, all: bool, field: &str, width
             return ExitCode::from(2);
         }
     };
-    let reader = match sph_core::io::read_output(outdir) {
+    let (reader, frames) = match open_frames(outdir, frame, all) {
         Ok(r) => r,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return ExitCode::from(2);
-        }
-    };
-    if reader.is_empty() {
-        eprintln!("error: {} holds no frame", outdir.display());
-        return ExitCode::from(2);
-    }
-    let frames: Vec<usize> = if all {
-        (0..reader.len()).collect()
-    } else {
-        let i = frame.unwrap_or(reader.len() - 1);
-        if i >= reader.len() {
-            eprintln!("error: --frame {i}: the run has frames 0..{}", reader.len() - 1);
-            return ExitCode::from(2);
-        }
-        vec![i]
+        Err(c) => return c,
     };
     for i in frames {
         let path = outdir.join(format!("{}_{:06}.png", field_name(field), i));

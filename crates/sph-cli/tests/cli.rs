@@ -213,3 +213,71 @@ fn sigint_and_sigterm_stop_between_steps_and_keep_readable_frames() {
         assert_eq!(stdout.lines().count(), frames);
     }
 }
+
+#[test]
+fn export_writes_every_format_one_file_per_frame() {
+    let dir = tmp("export");
+    let out = dir.join("out");
+    let repo = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let case = repo.join("cases/hydrostatic_2d.toml");
+    let (code, _, err) = sph(&[
+        "run", case.to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet", "--threads", "1",
+        "--set", "simulation.end_time=0.004", "--set", "simulation.output_interval=0.002", "--set", "simulation.dx=0.05",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let outs = out.to_str().unwrap();
+    let n: usize = {
+        let (_, stdout, _) = sph(&["check", case.to_str().unwrap(), "--set", "simulation.dx=0.05"]);
+        stdout.lines().find(|l| l.starts_with("particles:")).unwrap().split_whitespace().nth(1).unwrap().parse().unwrap()
+    };
+    for (format, ext) in [("vtu", "vtu"), ("vtkhdf", "vtkhdf"), ("ply", "ply"), ("csv", "csv")] {
+        let (code, stdout, err) = sph(&["export", outs, "--format", format, "--all"]);
+        assert_eq!(code, 0, "{format}: {err}");
+        let d = out.join("export").join(format);
+        let files: Vec<String> = (0..3).map(|i| d.join(format!("frame_{i:06}.{ext}")).display().to_string()).collect();
+        let mut expect = files.clone();
+        if format == "vtu" {
+            expect.push(d.join("frames.pvd").display().to_string());
+        }
+        assert_eq!(stdout.lines().collect::<Vec<_>>(), expect, "{format}: the files written, in order");
+        let first = std::fs::read(&files[0]).unwrap();
+        match format {
+            "vtu" => {
+                let head = String::from_utf8_lossy(&first[..first.len().min(3000)]).to_string();
+                assert!(head.contains("<VTKFile type=\"UnstructuredGrid\""), "{head}");
+                assert!(head.contains(&format!("NumberOfPoints=\"{n}\" NumberOfCells=\"{n}\"")), "{head}");
+                for f in ["velocity", "density", "pressure", "mass", "\"id\"", "kind", "material"] {
+                    assert!(head.contains(f), "vtu lacks {f}");
+                }
+                let pvd = std::fs::read_to_string(d.join("frames.pvd")).unwrap();
+                assert_eq!(pvd.matches("<DataSet timestep=").count(), 3, "{pvd}");
+                assert!(pvd.contains("file=\"frame_000002.vtu\""), "{pvd}");
+            }
+            "vtkhdf" => assert_eq!(&first[..8], b"\x89HDF\r\n\x1a\n"),
+            "ply" => {
+                let head = String::from_utf8_lossy(&first[..400]).to_string();
+                assert!(head.starts_with("ply\nformat binary_little_endian 1.0\n"), "{head}");
+                assert!(head.contains(&format!("element vertex {n}\n")), "{head}");
+                let end = first.windows(11).position(|w| w == b"end_header\n").unwrap() + 11;
+                assert_eq!(first.len() - end, n * (9 * 8 + 4 + 1 + 4), "binary body: n records");
+            }
+            _ => {
+                let text = String::from_utf8(first).unwrap();
+                assert_eq!(text.lines().next().unwrap(), "id,kind,material,x,y,velocity_x,velocity_y,density,pressure,mass");
+                assert_eq!(text.lines().count(), 1 + n);
+            }
+        }
+    }
+    // One frame, somewhere else; a bad format or frame is an argument error (exit 2).
+    let dest = dir.join("dest");
+    let (code, stdout, err) = sph(&["export", outs, "--format", "csv", "--frame", "1", "--dest", dest.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(stdout.trim(), dest.join("frame_000001.csv").display().to_string());
+    let (code, _, err) = sph(&["export", outs, "--format", "obj"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("--format") && err.contains("obj"), "{err}");
+    let (code, _, err) = sph(&["export", outs, "--format", "csv", "--frame", "9"]);
+    assert_eq!(code, 2, "{err}");
+    let (code, _, err) = sph(&["export", dir.to_str().unwrap(), "--format", "csv"]);
+    assert_eq!(code, 2, "no particles.h5: {err}");
+}

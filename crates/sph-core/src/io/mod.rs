@@ -1,6 +1,7 @@
 //! Output of a run: `particles.h5` (+ `particles.xdmf` for ParaView), `diagnostics.csv`,
 //! `probes.csv`, `bodies.csv`, `run.json`. Layout in `docs/output.md`.
 
+pub mod export;
 pub mod hdf5_io;
 pub mod mesh;
 mod xdmf;
