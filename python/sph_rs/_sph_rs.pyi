@@ -10,6 +10,7 @@ import numpy.typing as npt
 
 __version__: Final[str]
 
+# The raw kind codes; the package re-exports them as members of the IntEnum ``sph_rs.Kind``.
 FLUID: Final[int]
 """Kind code of fluid particles (0)."""
 BOUNDARY: Final[int]
@@ -118,11 +119,14 @@ def study(
     set: list[str] = ...,
     out: _Path | None = None,
     jobs: int = 1,
+    threads: int | None = None,
 ) -> list[dict[str, Any]]:
     """Run ``scene`` once per combination of ``vary`` (``"KEY=V1,V2"`` strings, as ``sph study --vary``)
     and return one dict per run (settings, dx, particles, steps, wall_seconds, cpu_seconds,
     particle_steps_per_second, peak_rss_bytes, error, richardson_error, status); with ``out``, also
-    write study.csv, study.md and study.png. Raises ValueError for bad arguments before any run."""
+    write study.csv, study.md and study.png. ``threads``: worker threads of each run, on a pool
+    built for this call (default: all cores; needs ``jobs=1``). Raises ValueError for bad
+    arguments (``threads=0``, ``threads`` with ``jobs > 1``) before any run."""
 
 class Simulation:
     """A scene built and ready to step (the engine of ``sph run``, driven from Python)."""
@@ -138,8 +142,12 @@ class Simulation:
         """Build from a ``sph_rs.Scene`` (or any object with ``to_toml()``)."""
     def step(self, n: int = 1) -> None:
         """Take ``n`` time steps with the GIL released."""
-    def run(self, until: float | None = None, progress: bool = True, out: _Path | None = None) -> dict[str, Any]:
-        """Run to ``until`` (default: the scene's end time); returns the run.json summary."""
+    def run(
+        self, until: float | None = None, progress: bool = True, out: _Path | None = None, threads: int | None = None
+    ) -> dict[str, Any]:
+        """Run to ``until`` (default: the scene's end time); returns the run.json summary.
+        ``threads``: worker threads for this call, on a pool built for it (default: all cores;
+        the summary's ``threads`` reports it); ``threads=0`` raises ValueError."""
     def write_frame(self, out_dir: _Path) -> int:
         """Append the current state as a frame to ``out_dir``; returns its index."""
     def close_output(self, out_dir: _Path | None = None) -> int:

@@ -1,7 +1,7 @@
 """A scene builder: the tables and keys of a TOML scene file (docs/scenes.md), made in Python.
 
 A `Scene` holds the same structure as the TOML file: a ``[simulation]`` table and lists of
-``[[fluid]]``, ``[[fill]]``, ``[[boundary]]`` and ``[[probe]]`` tables. ``to_toml()`` writes it as
+``[[fluid]]``, ``[[fill]]``, ``[[boundary]]``, ``[[probe]]`` and ``[[body]]`` tables. ``to_toml()`` writes it as
 TOML that the CLI (``sph run file.toml``) and ``Simulation.from_toml`` read unchanged; the engine
 validates it when the simulation is built (unknown or bad keys raise ``SceneError``). No defaults
 are filled in here: a key left out takes the engine's default, as in a file.
@@ -23,7 +23,7 @@ if TYPE_CHECKING:
 __all__ = ["Scene"]
 
 # Top-level tables, in the order they are written.
-_ARRAYS = ("fluid", "fill", "boundary", "probe")
+_ARRAYS = ("fluid", "fill", "boundary", "probe", "body")
 
 
 def _plain(v: Any) -> Any:
@@ -65,9 +65,9 @@ class Scene:
 
     ``Scene(dimension=2, dx=0.01, end_time=1.0, gravity=[0.0, -9.81], ...)`` sets the
     ``[simulation]`` table (any key of docs/scenes.md as a keyword); ``add_fluid``, ``add_fill``,
-    ``add_boundary`` and ``add_probe`` append the other tables and return the scene, so calls
-    chain. The tables are plain dicts and lists in ``simulation``, ``fluid``, ``fill``,
-    ``boundary`` and ``probe``, free to edit. ``to_toml()`` / ``save(path)`` write the TOML file;
+    ``add_boundary``, ``add_probe`` and ``add_body`` append the other tables and return the scene,
+    so calls chain. The tables are plain dicts and lists in ``simulation``, ``fluid``, ``fill``,
+    ``boundary``, ``probe`` and ``body``, free to edit. ``to_toml()`` / ``save(path)`` write the TOML file;
     ``Simulation.from_scene(scene)`` (or ``scene.build()``) builds it.
     """
 
@@ -79,6 +79,7 @@ class Scene:
         self.fill: list[dict[str, Any]] = []
         self.boundary: list[dict[str, Any]] = []
         self.probe: list[dict[str, Any]] = []
+        self.body: list[dict[str, Any]] = []
 
     def set(self, **simulation: Any) -> Scene:
         """Set or replace keys of ``[simulation]`` (a value of None removes the key)."""
@@ -166,6 +167,23 @@ class Scene:
             t["name"] = name
         t["position"] = _plain(position)
         self.probe.append(t)
+        return self
+
+    def add_body(self, name: str, **keys: Any) -> Scene:
+        """Append a ``[[body]]`` rigid body: ``name`` and its keys as in docs/scenes.md, e.g. one
+        shape (``circle={"center": [..], "radius": r}``, ``box={"min": [..], "max": [..]}`` or a
+        ``(min, max)`` pair, ``ellipse``, ``polygon``, ``sphere``), ``density`` [kg/m³] or
+        ``mass``, ``fixed_until`` [s], ``motion`` (a dict, e.g. ``{"type": "sinusoid", ...}``),
+        ``coupling``."""
+        t: dict[str, Any] = {"name": name}
+        for k, v in keys.items():
+            if k == "box" and not isinstance(v, Mapping):
+                t[k] = _box(v)
+            elif k in ("circle", "sphere") and not isinstance(v, Mapping):
+                t[k] = _ball(v)
+            else:
+                t[k] = _plain(v)
+        self.body.append(t)
         return self
 
     def to_dict(self) -> dict[str, Any]:

@@ -214,3 +214,25 @@ pub fn py_toml_value(value: &Bound<'_, PyAny>) -> PyResult<String> {
 pub fn py_toml_key(key: &str) -> String {
     toml_key(key)
 }
+
+/// A rayon pool of `threads` workers for one call (`None`: use the global pool). Zero threads is
+/// a ValueError.
+pub fn thread_pool(threads: Option<usize>) -> PyResult<Option<rayon::ThreadPool>> {
+    match threads {
+        None => Ok(None),
+        Some(0) => Err(pyo3::exceptions::PyValueError::new_err("threads must be at least 1")),
+        Some(n) => rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .map(Some)
+            .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(format!("cannot start {n} threads: {e}"))),
+    }
+}
+
+/// Run `f` on `pool` when there is one (its parallel loops use the pool's workers), else here.
+pub fn install<R: Send>(pool: Option<&rayon::ThreadPool>, f: impl FnOnce() -> R + Send) -> R {
+    match pool {
+        Some(p) => p.install(f),
+        None => f(),
+    }
+}

@@ -188,7 +188,8 @@ impl PySimulation {
     ) -> PyResult<Self> {
         let set = convert::overrides(overrides)?;
         let r = py.detach(|| Simulation::from_toml_file(&path, &set));
-        r.map(Self::new).map_err(|e| scene_error(py, &e))
+        // A rejected value that came from an override names it (as the CLI's `--set`).
+        r.map(Self::new).map_err(|e| scene_error(py, &sph_core::scene::blame_override(e, &set)))
     }
 
     /// Build a simulation from scene TOML text. `file` names the scene in error messages and is
@@ -203,7 +204,8 @@ impl PySimulation {
     ) -> PyResult<Self> {
         let set = convert::overrides(overrides)?;
         let r = py.detach(|| Simulation::from_toml_str(text, file, &set));
-        r.map(Self::new).map_err(|e| scene_error(py, &e))
+        // A rejected value that came from an override names it (as the CLI's `--set`).
+        r.map(Self::new).map_err(|e| scene_error(py, &sph_core::scene::blame_override(e, &set)))
     }
 
     /// Build a simulation from a `sph_rs.Scene` made in Python (or any object with a `to_toml()`
@@ -263,14 +265,18 @@ impl PySimulation {
     /// releases the GIL. Ctrl-C stops cleanly between two steps (run.json says "interrupted")
     /// and raises `KeyboardInterrupt`; the simulation stays usable. An unstable run raises
     /// `InstabilityError` after writing run.json ("unstable"); frames so far are kept.
-    #[pyo3(signature = (until=None, progress=true, out=None))]
+    /// `threads` runs the steps on a thread pool of that many workers built for this call
+    /// (default: the global pool, all cores); run.json's `threads` reports it.
+    #[pyo3(signature = (until=None, progress=true, out=None, threads=None))]
     fn run<'py>(
         &mut self,
         py: Python<'py>,
         until: Option<f64>,
         progress: bool,
         out: Option<PathBuf>,
+        threads: Option<usize>,
     ) -> PyResult<Bound<'py, PyAny>> {
+        let pool = crate::convert::thread_pool(threads)?;
         let end = until.unwrap_or(self.sim.end_time());
         let key = match &out {
             Some(d) => Some(self.output_key(py, d)?),
@@ -289,7 +295,7 @@ impl PySimulation {
             let output = key.as_ref().and_then(|k| self.outputs.get_mut(k));
             let r = py.detach(|| {
                 let t = Instant::now();
-                sim.run(Some(end), output, &mut |_| t.elapsed() < CHUNK)
+                crate::convert::install(pool.as_ref(), || sim.run(Some(end), output, &mut |_| t.elapsed() < CHUNK))
             });
             self.cache = None;
             match r {
@@ -338,9 +344,8 @@ impl PySimulation {
         let wall = start.elapsed().as_secs_f64();
         let work = sph_core::with_world!(&self.sim.world, |w| w.particle_steps) - work0;
         let now = self.sim.time();
-        let mut summary = self
-            .sim
-            .run(Some(now), None, &mut |_| true)
+        let sim = &mut self.sim;
+        let mut summary = crate::convert::install(pool.as_ref(), || sim.run(Some(now), None, &mut |_| true))
             .map_err(|e| core_error(py, &e))?;
         summary.status = match &outcome {
             Ok(()) => "completed".into(),

@@ -10,9 +10,10 @@ use std::path::PathBuf;
 /// measure cost and error, and return one dict per run (settings, dx, particles, steps,
 /// wall_seconds, cpu_seconds, particle_steps_per_second, peak_rss_bytes, error, richardson_error,
 /// status). With `out`, also write study.csv, study.md and study.png there. Bad arguments raise
-/// ValueError before any run.
+/// ValueError before any run. `threads` runs each run's steps on a pool of that many workers
+/// built for this call (with `jobs = 1` only: runs in parallel jobs use the global pool).
 #[pyfunction]
-#[pyo3(signature = (scene, vary, metric=None, reference=None, quantity=None, set=Vec::new(), out=None, jobs=1))]
+#[pyo3(signature = (scene, vary, metric=None, reference=None, quantity=None, set=Vec::new(), out=None, jobs=1, threads=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn study<'py>(
     py: Python<'py>,
@@ -24,6 +25,7 @@ pub fn study<'py>(
     set: Vec<String>,
     out: Option<PathBuf>,
     jobs: usize,
+    threads: Option<usize>,
 ) -> PyResult<Bound<'py, PyList>> {
     let axes = vary.iter().map(|v| v.parse::<Axis>()).collect::<Result<Vec<_>, _>>().map_err(PyValueError::new_err)?;
     let name = metric.unwrap_or_else(|| default_name(&scene, reference.is_some()).to_string());
@@ -31,9 +33,13 @@ pub fn study<'py>(
     if jobs == 0 {
         return Err(PyValueError::new_err("jobs must be at least 1"));
     }
+    if threads.is_some() && jobs > 1 {
+        return Err(PyValueError::new_err("threads= needs jobs=1 (runs in parallel jobs use the global thread pool)"));
+    }
+    let pool = crate::convert::thread_pool(threads)?;
     let plan = Plan { scene, base: set, axes, metric, jobs };
     plan.check().map_err(PyValueError::new_err)?;
-    let result = py.detach(|| plan.run(&|_| {}));
+    let result = py.detach(|| crate::convert::install(pool.as_ref(), || plan.run(&|_| {})));
     if let Some(dir) = out {
         let write = || -> Result<(), String> {
             std::fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
