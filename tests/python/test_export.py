@@ -65,3 +65,32 @@ def test_pvd_lists_every_frame_with_its_time(run_dir):
     sets = ET.parse(run_dir / "export" / "vtu" / "frames.pvd").getroot().findall("./Collection/DataSet")
     assert [s.get("file") for s in sets] == [f"frame_{i:06d}.vtu" for i in range(3)]
     np.testing.assert_allclose([float(s.get("timestep")) for s in sets], [f["time"] for f in frames(run_dir)])
+
+
+def test_vtkhdf_layout_matches_particles_h5(run_dir):
+    r = run_cli("export", str(run_dir), "--format", "vtkhdf", "--frame", "1")
+    assert r.returncode == 0, r.stderr
+    ref = frames(run_dir)[1]
+    n, d = ref["position"].shape
+    with h5py.File(run_dir / "export" / "vtkhdf" / "frame_000001.vtkhdf") as f:
+        g = f["VTKHDF"]
+        assert list(g.attrs["Version"]) == [2, 0]
+        t = g.attrs["Type"]
+        assert (t.decode() if isinstance(t, bytes) else str(t)) == "UnstructuredGrid"
+        assert g["NumberOfPoints"][0] == g["NumberOfCells"][0] == g["NumberOfConnectivityIds"][0] == n
+        np.testing.assert_array_equal(g["Points"][:, :d], ref["position"])
+        np.testing.assert_array_equal(g["Offsets"][:], np.arange(n + 1))
+        np.testing.assert_array_equal(g["Types"][:], 1)
+        for k in ("density", "pressure", "mass", "id", "kind", "material"):
+            np.testing.assert_array_equal(g["PointData"][k][:], ref[k], err_msg=k)
+        assert g["FieldData"]["TimeValue"][0] == ref["time"]
+
+
+def test_xdmf_is_valid_xml_with_one_grid_per_frame(run_dir):
+    import xml.etree.ElementTree as ET
+
+    root = ET.parse(run_dir / "particles.xdmf").getroot()
+    grids = root.findall("./Domain/Grid/Grid")
+    assert len(grids) == len(frames(run_dir)) == 3
+    times = [float(g.find("Time").get("Value")) for g in grids]
+    np.testing.assert_allclose(times, [f["time"] for f in frames(run_dir)])
