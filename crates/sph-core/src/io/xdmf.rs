@@ -107,4 +107,33 @@ mod tests {
         assert_eq!(three.matches("</Xdmf>").count(), 1);
         let _ = std::fs::remove_dir_all(&dir);
     }
+
+    /// Cost of the index alone over a run of many frames, against rewriting it whole after each
+    /// frame (the former writer). `cargo test --release -p sph-core xdmf_cost -- --ignored --nocapture`
+    #[test]
+    #[ignore]
+    fn xdmf_cost() {
+        let dir = std::env::temp_dir().join(format!("sph-xdmf-bench-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        for frames in [1000usize, 4000] {
+            let t = std::time::Instant::now();
+            let mut w = XdmfWriter::create(&dir.join("a.xdmf"), "p.h5", 3).unwrap();
+            for i in 0..frames {
+                w.append(&format!("{i:06}"), i as f64, 100_000).unwrap();
+            }
+            let append = t.elapsed().as_secs_f64();
+            let t = std::time::Instant::now();
+            let mut body = String::new();
+            for i in 0..frames {
+                body += &grid("p.h5", 3, &format!("{i:06}"), i as f64, 100_000);
+                let tmp = dir.join("b.xdmf.tmp");
+                std::fs::write(&tmp, format!("{HEADER}{body}{FOOTER}")).unwrap();
+                std::fs::rename(&tmp, dir.join("b.xdmf")).unwrap();
+            }
+            let rewrite = t.elapsed().as_secs_f64();
+            assert_eq!(std::fs::read(dir.join("a.xdmf")).unwrap(), std::fs::read(dir.join("b.xdmf")).unwrap());
+            println!("{frames} frames: append {append:.3} s, rewrite-whole {rewrite:.3} s");
+        }
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 }
