@@ -1,7 +1,8 @@
 //! `sph`: run, check and render SPH scenes.
 //!
 //! Exit codes: 0 success, 2 bad scene or arguments, 3 the run went unstable (frames so far are
-//! kept), 1 any other failure (e.g. output not writable).
+//! kept), 130 interrupted by SIGINT/SIGTERM (the current state is written as a last frame), 1 any
+//! other failure (e.g. output not writable).
 
 use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -10,6 +11,8 @@ use sph_core::{Error, Kind, Output, Simulation};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 use std::time::Instant;
 
 mod study;
@@ -84,6 +87,24 @@ enum Command {
         #[arg(long)]
         title: Option<String>,
     },
+    /// Convert a run's frames (particles.h5) to VTU (+ frames.pvd), VTKHDF, PLY or CSV, one file per
+    /// frame with every per-particle field, in OUTDIR/export/<format>/frame_NNNNNN.<ext>.
+    Export {
+        /// Output directory of a run (holds particles.h5).
+        outdir: PathBuf,
+        /// vtu, vtkhdf, ply or csv.
+        #[arg(long)]
+        format: String,
+        /// Frame index to export [default: the last frame].
+        #[arg(long, conflicts_with = "all")]
+        frame: Option<usize>,
+        /// Export every frame.
+        #[arg(long)]
+        all: bool,
+        /// Directory to write to [default: OUTDIR/export/<format>].
+        #[arg(long)]
+        dest: Option<PathBuf>,
+    },
     /// Write PNG pictures of a run's particles coloured by a field, with a colour bar.
     Render {
         /// Output directory of a run (holds particles.h5).
@@ -109,6 +130,7 @@ fn main() -> ExitCode {
         Command::Run { scene, out, set, threads, quiet } => run(&scene, out, &set, threads, quiet),
         Command::Check { scene, set } => check(&scene, &set),
         Command::Render { outdir, frame, all, field, width } => render_cmd(&outdir, frame, all, &field, width),
+        Command::Export { outdir, format, frame, all, dest } => export_cmd(&outdir, &format, frame, all, dest),
         Command::Study { scene, vary, metric, reference, quantity, set, out, jobs, threads, title } => {
             study::run(study::Args { scene, vary, metric, reference, quantity, set, out, jobs, threads, title })
         }
@@ -117,6 +139,8 @@ fn main() -> ExitCode {
 
 fn load(scene: &Path, set: &[String]) -> Result<Simulation, ExitCode> {
     Simulation::from_toml_file(scene, set).map_err(|e| {
+        // A rejected value that came from `--set` names the override, not a line of the file.
+        let e = sph_core::scene::blame_override(e, set);
         eprintln!("error: {e}");
         ExitCode::from(2)
     })
@@ -171,6 +195,13 @@ fn run(scene: &Path, out: Option<PathBuf>, set: &[String], threads: Option<usize
             return ExitCode::from(2);
         }
     }
+    let stop = match stop_flag() {
+        Ok(f) => f,
+        Err(e) => {
+            eprintln!("error: cannot install the SIGINT/SIGTERM handler: {e}");
+            return ExitCode::from(1);
+        }
+    };
     let mut sim = match load(scene, set) {
         Ok(s) => s,
         Err(c) => return c,
@@ -211,7 +242,7 @@ fn run(scene: &Path, out: Option<PathBuf>, set: &[String], threads: Option<usize
             let eta = wall * (p.end_time - p.time) / p.time.max(1e-12);
             eprintln!("t = {:.4} s / {} s, step {}, dt {:.2e} s, {:.2} M particle-steps/s, ETA {:.0} s", p.time, p.end_time, p.steps, p.dt, rate / 1e6, eta);
         }
-        true
+        !stop.load(Ordering::Relaxed)
     };
     let result = sim.run(None, Some(&mut output), &mut on_step);
     if let Some(b) = &bar {
@@ -236,9 +267,104 @@ fn run(scene: &Path, out: Option<PathBuf>, set: &[String], threads: Option<usize
             }
             ExitCode::SUCCESS
         }
+        Err(Error::Interrupted) => match finish_interrupted(&sim, &mut output) {
+            Ok(()) => {
+                eprintln!(
+                    "interrupted at t = {:.6} s (step {}): the state is written as frame {}; {} frames and run.json (status \"interrupted\") in {}",
+                    sim.time(),
+                    sim.steps(),
+                    output.frames().saturating_sub(1),
+                    output.frames(),
+                    dir.display()
+                );
+                ExitCode::from(130)
+            }
+            Err(e) => {
+                eprintln!("error: interrupted, and the last frame could not be written: {e}");
+                ExitCode::from(1)
+            }
+        },
         Err(Error::Unstable(e)) => {
             eprintln!("error: {e}\n{} frames written so far are kept in {}", output.frames(), dir.display());
             ExitCode::from(3)
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(1)
+        }
+    }
+}
+
+/// A flag raised by SIGINT or SIGTERM; the run loop polls it between steps. A second signal while
+/// the flag is up ends the process at once with code 130.
+fn stop_flag() -> std::io::Result<Arc<AtomicBool>> {
+    use signal_hook::consts::{SIGINT, SIGTERM};
+    let flag = Arc::new(AtomicBool::new(false));
+    for sig in [SIGINT, SIGTERM] {
+        signal_hook::flag::register_conditional_shutdown(sig, 130, Arc::clone(&flag))?;
+        signal_hook::flag::register(sig, Arc::clone(&flag))?;
+    }
+    Ok(flag)
+}
+
+/// After an interrupt: write the current state as a last frame (unless it was just written) and
+/// bring run.json's frame count up to date (the core wrote it with status "interrupted").
+fn finish_interrupted(sim: &Simulation, output: &mut Output) -> Result<(), Error> {
+    if output.last_time().is_some_and(|t| t >= sim.time()) {
+        return Ok(());
+    }
+    output.write_frame(sim)?;
+    let path = output.dir().join("run.json");
+    let text = std::fs::read_to_string(&path)?;
+    let mut run: serde_json::Value = serde_json::from_str(&text).map_err(|e| Error::Output(format!("{}: {e}", path.display())))?;
+    run["frames"] = serde_json::Value::from(output.frames());
+    let text = serde_json::to_string_pretty(&run).map_err(|e| Error::Output(e.to_string()))?;
+    std::fs::write(&path, text + "\n")?;
+    Ok(())
+}
+
+/// Open a run's particles.h5 and pick the frames named by `--frame`/`--all` (default: the last).
+fn open_frames(outdir: &Path, frame: Option<usize>, all: bool) -> Result<(sph_core::io::OutputReader, Vec<usize>), ExitCode> {
+    let reader = sph_core::io::read_output(outdir).map_err(|e| {
+        eprintln!("error: {e}");
+        ExitCode::from(2)
+    })?;
+    if reader.is_empty() {
+        eprintln!("error: {} holds no frame", outdir.display());
+        return Err(ExitCode::from(2));
+    }
+    let frames: Vec<usize> = if all {
+        (0..reader.len()).collect()
+    } else {
+        let i = frame.unwrap_or(reader.len() - 1);
+        if i >= reader.len() {
+            eprintln!("error: --frame {i}: the run has frames 0..{}", reader.len() - 1);
+            return Err(ExitCode::from(2));
+        }
+        vec![i]
+    };
+    Ok((reader, frames))
+}
+
+fn export_cmd(outdir: &Path, format: &str, frame: Option<usize>, all: bool, dest: Option<PathBuf>) -> ExitCode {
+    let format: sph_core::io::export::Format = match format.parse() {
+        Ok(f) => f,
+        Err(e) => {
+            eprintln!("error: --format: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let (reader, frames) = match open_frames(outdir, frame, all) {
+        Ok(r) => r,
+        Err(c) => return c,
+    };
+    let dest = dest.unwrap_or_else(|| outdir.join("export").join(format.extension()));
+    match sph_core::io::export::export(&reader, format, &frames, &dest) {
+        Ok(paths) => {
+            for p in paths {
+                println!("{}", p.display());
+            }
+            ExitCode::SUCCESS
         }
         Err(e) => {
             eprintln!("error: {e}");
@@ -255,26 +381,9 @@ fn render_cmd(outdir: &Path, frame: Option<usize>, all: bool, field: &str, width
             return ExitCode::from(2);
         }
     };
-    let reader = match sph_core::io::read_output(outdir) {
+    let (reader, frames) = match open_frames(outdir, frame, all) {
         Ok(r) => r,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return ExitCode::from(2);
-        }
-    };
-    if reader.is_empty() {
-        eprintln!("error: {} holds no frame", outdir.display());
-        return ExitCode::from(2);
-    }
-    let frames: Vec<usize> = if all {
-        (0..reader.len()).collect()
-    } else {
-        let i = frame.unwrap_or(reader.len() - 1);
-        if i >= reader.len() {
-            eprintln!("error: --frame {i}: the run has frames 0..{}", reader.len() - 1);
-            return ExitCode::from(2);
-        }
-        vec![i]
+        Err(c) => return c,
     };
     for i in frames {
         let path = outdir.join(format!("{}_{:06}.png", field_name(field), i));

@@ -139,3 +139,145 @@ fn unstable_run_exits_3_and_keeps_frames() {
     let reader = std::process::Command::new(env!("CARGO_BIN_EXE_sph")).args(["render", out.to_str().unwrap()]).output().unwrap();
     assert!(reader.status.success(), "the frames written before the failure can be read back");
 }
+
+#[test]
+fn set_errors_name_the_override_not_a_line() {
+    let dir = tmp("set");
+    let scene = write(&dir, "good.toml", GOOD);
+    // (override, words the message must hold)
+    let cases: &[(&str, &[&str])] = &[
+        ("no_such_section.key=1", &["no_such_section"]),
+        ("simulation.no_such_key=1", &["no_such_key"]),
+        ("simulation.end_time=soon", &["simulation.end_time"]),
+        ("fluid[0].density=\"heavy\"", &["fluid[0].density"]),
+        ("simulation.dx=0.0", &["simulation.dx"]),
+        ("fluid[0].density=-5", &["fluid[0].density"]),
+    ];
+    for (o, words) in cases {
+        for cmd in ["check", "run"] {
+            let out = dir.join("out");
+            let mut args = vec![cmd, &scene, "--set", o];
+            let outs = out.to_str().unwrap();
+            if cmd == "run" {
+                args.extend(["--out", outs]);
+            }
+            let (code, _, err) = sph(&args);
+            assert_eq!(code, 2, "{o} ({cmd}): {err}");
+            assert!(err.starts_with(&format!("error: --set {o}: ")), "{o} ({cmd}): the message does not name the override: {err}");
+            assert!(!err.contains("good.toml:"), "{o} ({cmd}): the message names a line of the file: {err}");
+            for w in *words {
+                assert!(err.contains(w), "{o} ({cmd}): the message lacks `{w}`: {err}");
+            }
+            assert!(!out.exists(), "{o}: output written");
+        }
+    }
+    // An error in the file itself still names its line, also when overrides are given.
+    let bad = write(&dir, "bad.toml", &GOOD.replacen("dx = 0.02", "dx = 0.02\nspeed = 3", 1));
+    let (code, _, err) = sph(&["check", &bad, "--set", "simulation.end_time=0.1"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("bad.toml:4:") && err.contains("speed"), "{err}");
+}
+
+#[test]
+fn sigint_and_sigterm_stop_between_steps_and_keep_readable_frames() {
+    for sig in ["INT", "TERM"] {
+        let dir = tmp(&format!("signal-{sig}"));
+        let scene = write(&dir, "long.toml", &GOOD.replace("end_time = 0.05", "end_time = 1000.0"));
+        let out = dir.join("out");
+        let child = Command::new(env!("CARGO_BIN_EXE_sph"))
+            .args(["run", &scene, "--out", out.to_str().unwrap(), "--threads", "1", "--quiet"])
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .expect("spawn sph");
+        // Wait for the second frame (the first is written before the first step).
+        let t0 = std::time::Instant::now();
+        while std::fs::read_to_string(out.join("diagnostics.csv")).map(|d| d.lines().count()).unwrap_or(0) < 3 {
+            assert!(t0.elapsed().as_secs() < 60, "no frame after 60 s");
+            std::thread::sleep(std::time::Duration::from_millis(20));
+        }
+        let kill = Command::new("kill").args([&format!("-{sig}"), &child.id().to_string()]).status().unwrap();
+        assert!(kill.success());
+        let res = child.wait_with_output().unwrap();
+        let err = String::from_utf8_lossy(&res.stderr);
+        assert_eq!(res.status.code(), Some(130), "SIG{sig}: {err}");
+        assert!(err.contains("interrupted at t = "), "SIG{sig}: {err}");
+        let run: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("run.json")).unwrap()).unwrap();
+        assert_eq!(run["status"], "interrupted", "SIG{sig}");
+        let frames = run["frames"].as_u64().unwrap() as usize;
+        let diag = std::fs::read_to_string(out.join("diagnostics.csv")).unwrap();
+        assert_eq!(diag.lines().count(), 1 + frames, "SIG{sig}: one diagnostics row per frame");
+        let last_t: f64 = diag.lines().last().unwrap().split(',').nth(1).unwrap().parse().unwrap();
+        assert!((last_t - run["time"].as_f64().unwrap()).abs() < 1e-9, "SIG{sig}: the last frame is the state at the interrupt");
+        let (code, stdout, err) = sph(&["render", out.to_str().unwrap(), "--all", "--width", "100"]);
+        assert_eq!(code, 0, "SIG{sig}: the frames can be read back: {err}");
+        assert_eq!(stdout.lines().count(), frames);
+    }
+}
+
+#[test]
+fn export_writes_every_format_one_file_per_frame() {
+    let dir = tmp("export");
+    let out = dir.join("out");
+    let repo = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let case = repo.join("cases/hydrostatic_2d.toml");
+    let (code, _, err) = sph(&[
+        "run", case.to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet", "--threads", "1",
+        "--set", "simulation.end_time=0.004", "--set", "simulation.output_interval=0.002", "--set", "simulation.dx=0.05",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let outs = out.to_str().unwrap();
+    let n: usize = {
+        let (_, stdout, _) = sph(&["check", case.to_str().unwrap(), "--set", "simulation.dx=0.05"]);
+        stdout.lines().find(|l| l.starts_with("particles:")).unwrap().split_whitespace().nth(1).unwrap().parse().unwrap()
+    };
+    for (format, ext) in [("vtu", "vtu"), ("vtkhdf", "vtkhdf"), ("ply", "ply"), ("csv", "csv")] {
+        let (code, stdout, err) = sph(&["export", outs, "--format", format, "--all"]);
+        assert_eq!(code, 0, "{format}: {err}");
+        let d = out.join("export").join(format);
+        let files: Vec<String> = (0..3).map(|i| d.join(format!("frame_{i:06}.{ext}")).display().to_string()).collect();
+        let mut expect = files.clone();
+        if format == "vtu" {
+            expect.push(d.join("frames.pvd").display().to_string());
+        }
+        assert_eq!(stdout.lines().collect::<Vec<_>>(), expect, "{format}: the files written, in order");
+        let first = std::fs::read(&files[0]).unwrap();
+        match format {
+            "vtu" => {
+                let head = String::from_utf8_lossy(&first[..first.len().min(3000)]).to_string();
+                assert!(head.contains("<VTKFile type=\"UnstructuredGrid\""), "{head}");
+                assert!(head.contains(&format!("NumberOfPoints=\"{n}\" NumberOfCells=\"{n}\"")), "{head}");
+                for f in ["velocity", "density", "pressure", "mass", "\"id\"", "kind", "material"] {
+                    assert!(head.contains(f), "vtu lacks {f}");
+                }
+                let pvd = std::fs::read_to_string(d.join("frames.pvd")).unwrap();
+                assert_eq!(pvd.matches("<DataSet timestep=").count(), 3, "{pvd}");
+                assert!(pvd.contains("file=\"frame_000002.vtu\""), "{pvd}");
+            }
+            "vtkhdf" => assert_eq!(&first[..8], b"\x89HDF\r\n\x1a\n"),
+            "ply" => {
+                let head = String::from_utf8_lossy(&first[..400]).to_string();
+                assert!(head.starts_with("ply\nformat binary_little_endian 1.0\n"), "{head}");
+                assert!(head.contains(&format!("element vertex {n}\n")), "{head}");
+                let end = first.windows(11).position(|w| w == b"end_header\n").unwrap() + 11;
+                assert_eq!(first.len() - end, n * (9 * 8 + 4 + 1 + 4), "binary body: n records");
+            }
+            _ => {
+                let text = String::from_utf8(first).unwrap();
+                assert_eq!(text.lines().next().unwrap(), "id,kind,material,x,y,velocity_x,velocity_y,density,pressure,mass");
+                assert_eq!(text.lines().count(), 1 + n);
+            }
+        }
+    }
+    // One frame, somewhere else; a bad format or frame is an argument error (exit 2).
+    let dest = dir.join("dest");
+    let (code, stdout, err) = sph(&["export", outs, "--format", "csv", "--frame", "1", "--dest", dest.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(stdout.trim(), dest.join("frame_000001.csv").display().to_string());
+    let (code, _, err) = sph(&["export", outs, "--format", "obj"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("--format") && err.contains("obj"), "{err}");
+    let (code, _, err) = sph(&["export", outs, "--format", "csv", "--frame", "9"]);
+    assert_eq!(code, 2, "{err}");
+    let (code, _, err) = sph(&["export", dir.to_str().unwrap(), "--format", "csv"]);
+    assert_eq!(code, 2, "no particles.h5: {err}");
+}

@@ -1,6 +1,7 @@
 //! Output of a run: `particles.h5` (+ `particles.xdmf` for ParaView), `diagnostics.csv`,
 //! `probes.csv`, `bodies.csv`, `run.json`. Layout in `docs/output.md`.
 
+pub mod export;
 mod frame;
 pub mod hdf5_io;
 pub mod mesh;
@@ -56,6 +57,7 @@ pub struct Output {
     diagnostics: File,
     probes: Option<File>,
     bodies: Option<File>,
+    xdmf: xdmf::XdmfWriter,
 }
 
 impl Output {
@@ -88,12 +90,18 @@ impl Output {
             writeln!(f, "{}", BODY_HEADER)?;
             Some(f)
         };
-        Ok(Self { dir: dir.to_path_buf(), h5, frames: Vec::new(), dimension: sim.dimension(), diagnostics, probes, bodies })
+        let xdmf = xdmf::XdmfWriter::create(&dir.join("particles.xdmf"), "particles.h5", sim.dimension())?;
+        Ok(Self { dir: dir.to_path_buf(), h5, frames: Vec::new(), dimension: sim.dimension(), diagnostics, probes, bodies, xdmf })
     }
 
     /// Frames written so far.
     pub fn frames(&self) -> usize {
         self.frames.len()
+    }
+
+    /// Simulated time [s] of the last frame written, if any.
+    pub fn last_time(&self) -> Option<f64> {
+        self.frames.last().map(|f| f.1)
     }
 
     /// The output directory.
@@ -127,8 +135,8 @@ impl Output {
             }
             f.flush()?;
         }
+        self.xdmf.append(&name, sim.time(), sim.n_particles())?;
         self.frames.push((name, sim.time(), sim.steps(), sim.n_particles()));
-        xdmf::write(&self.dir.join("particles.xdmf"), "particles.h5", self.dimension, &self.frames)?;
         writeln!(self.diagnostics, "{}", sim.diagnostics().csv_row())?;
         self.diagnostics.flush()?;
         if let Some(f) = &mut self.probes {

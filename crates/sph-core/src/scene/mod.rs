@@ -9,7 +9,7 @@ mod quality;
 mod validate;
 
 pub use assemble::{build, Built};
-pub use load::{load_file, load_str, locate};
+pub use load::{blame_override, load_file, load_str, locate};
 pub use quality::{Preset, Quality};
 
 use crate::equations::density_diffusion::DiffusionModel;
