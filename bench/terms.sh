@@ -29,6 +29,7 @@ reference_speed = 4.0
 [[fill]]
 box = { min = [0.0, 0.0], max = [0.146, 0.292] }
 [[boundary]]
+model = "force_particles"   # the walls every committed measurement used (the default is now adami2012)
 box = { min = [0.0, 0.0], max = [0.584, 1.2] }
 open = ["top"]
 TOML

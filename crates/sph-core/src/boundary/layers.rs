@@ -1,8 +1,8 @@
 //! Layers of wall particles behind any wall shape: the points of the fluid's own lattice (spacing
 //! dx, shifted by `origin`) that lie on the wall side of the shape and no deeper than `depth`
 //! behind it. Which side is the wall's is decided by the fluid: the side holding most of the fill
-//! particles within `depth` of the shape is the fluid's (for a shape no fluid touches: the left of
-//! a polyline's direction of travel, the inside of a circle).
+//! particles within `depth` of the shape is the fluid's (for a shape no fluid touches, the side
+//! holding most of all the fill particles).
 
 /// Distance from `p` to the segment a→b and the side of p relative to the direction a→b (+1 left).
 fn segment_distance(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> (f64, f64) {
@@ -72,13 +72,19 @@ fn candidates(lo: [f64; 2], hi: [f64; 2], depth: f64, origin: &[f64], dx: f64) -
 }
 
 /// Which side (+1 left / −1 right) of a signed distance `f` the fluid is on, by a vote of the
-/// fluid points within `depth`; `default` when none is that close.
+/// fluid points within `depth` (of all fluid points when none is that close); `default` when
+/// there is no fluid.
 fn fluid_side(f: impl Fn([f64; 2]) -> f64, fluid: &[[f64; 3]], depth: f64, default: f64) -> f64 {
     let mut vote = 0i64;
-    for q in fluid {
-        let d = f([q[0], q[1]]);
-        if d.abs() <= depth {
-            vote += if d > 0.0 { 1 } else { -1 };
+    for reach in [depth, f64::INFINITY] {
+        for q in fluid {
+            let d = f([q[0], q[1]]);
+            if d.abs() <= reach {
+                vote += if d > 0.0 { 1 } else { -1 };
+            }
+        }
+        if vote != 0 {
+            break;
         }
     }
     match vote.signum() {

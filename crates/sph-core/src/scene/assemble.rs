@@ -277,10 +277,10 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>) -> R
     let mut boundary_sets = Vec::new();
     for (i, b) in scene.boundary.iter().enumerate() {
         let key = format!("boundary[{i}]");
-        let default_offset = b.model == BoundaryModel::ForceParticles && (b.box_.is_some() || b.circle.is_some());
+        let default_offset = b.model() == BoundaryModel::ForceParticles && (b.box_.is_some() || b.circle.is_some());
         let fp = force_setup::<D>(cx, &key, b.stiffness, b.beta, b.offset, default_offset.then_some(fluid_depth), &env)?;
         let (k, strength) = (fp.k, fp.strength);
-        let offset = if b.model.is_layered() { 0.0 } else { fp.offset };
+        let offset = if b.model().is_layered() { 0.0 } else { fp.offset };
         let fluid_points: Vec<[f64; 3]> = seeds.iter().map(|sd| sd.x).collect();
         let pts = boundary_points::<D>(cx, &key, b, dx, support, offset, &fluid_points, &regions[0].lo)?;
         if pts.is_empty() {
@@ -292,7 +292,7 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>) -> R
                 bounds_hi[a] = bounds_hi[a].max(p[a]);
             }
         }
-        match b.model {
+        match b.model() {
             BoundaryModel::ForceParticles => {
                 let gi = groups.len() as u16;
                 groups.push(BoundaryGroup { name: key.clone(), k, beta: b.beta, strength, offset, free_body: false });

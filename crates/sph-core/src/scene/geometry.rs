@@ -97,7 +97,7 @@ pub(super) fn boundary_points<D: Dim>(cx: &Ctx, key: &str, b: &BoundaryCfg, dx: 
             }
         }
     }
-    if b.model.is_layered() {
+    if b.model().is_layered() {
         // Default: the kernel's reach (a wall thinner than the support lets fluid leak at h = 2 dx).
         let layers = b.layers.unwrap_or(((support / dx) - 1e-9).ceil().max(1.0) as usize);
         if layers == 0 {

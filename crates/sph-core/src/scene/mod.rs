@@ -298,8 +298,9 @@ impl Value {
 #[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq, Eq, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum BoundaryModel {
-    /// Monaghan & Kajtar 2009 boundary force particles (default).
+    /// Monaghan & Kajtar 2009 boundary force particles: a force of distance only.
     #[default]
+    #[serde(alias = "monaghan_kajtar2009")]
     ForceParticles,
     /// Fixed wall particles in layers (dynamic boundary condition, Crespo et al. 2007): no-slip.
     DynamicParticles,
@@ -307,6 +308,16 @@ pub enum BoundaryModel {
     /// wall boundary condition, Adami, Hu & Adams 2012, JCP 231, 7057): no-slip with viscosity.
     #[serde(rename = "adami2012", alias = "wall_particles")]
     Adami2012,
+}
+
+impl BoundaryCfg {
+    /// The boundary model: the scene's `model`, else `adami2012` (wall particles with extrapolated
+    /// pressure: measured to hold still water and to give the dam-break front nearest the
+    /// experiments, docs/choosing-settings.md) for boxes, polylines and circles, and
+    /// `force_particles` for meshes (wall-particle layers along meshes are not built).
+    pub fn model(&self) -> BoundaryModel {
+        self.model_name.unwrap_or(if self.mesh.is_some() { BoundaryModel::ForceParticles } else { BoundaryModel::Adami2012 })
+    }
 }
 
 impl BoundaryModel {
@@ -332,9 +343,10 @@ pub struct MeshCfg {
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq, Default)]
 #[serde(deny_unknown_fields)]
 pub struct BoundaryCfg {
-    /// Boundary model (default `force_particles`).
-    #[serde(default)]
-    pub model: BoundaryModel,
+    /// Boundary model (default: `adami2012` for boxes, polylines and circles, `force_particles`
+    /// for meshes; see [`BoundaryCfg::model`]).
+    #[serde(rename = "model", default, skip_serializing_if = "Option::is_none")]
+    pub model_name: Option<BoundaryModel>,
     /// Box walls (inner faces at min/max).
     #[serde(rename = "box")]
     pub box_: Option<BoxCfg>,

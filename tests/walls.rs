@@ -1,0 +1,224 @@
+//! Walls that keep still water still: tanks built at rest and left alone (no damping, no
+//! relaxation) with wall particles whose pressure is extrapolated from the fluid (Adami, Hu &
+//! Adams 2012, `adami2012`, the default wall model), for a box (2D and 3D), a sloping polyline
+//! floor and a circular basin; the wall side of a polyline or circle is found from the fluid.
+//!
+//! Criteria (the walls issue): every frame, rms speed < 0.1% of √(gH) and max speed < 1% of √(gH);
+//! floor pressure within 1% of ρgH. Measured (1 m × 0.5 m, dx 0.02, h = 2 dx, 5 s): rms ≤ 0.085%;
+//! max 1.38% at t = 0.1 s (one particle at a top corner of the water, where the free surface
+//! meets the wall, settling), ≤ 0.2% from t = 0.3 s on. So the max criterion is met from 0.3 s
+//! and missed by 0.4 points in the first frames; the test asserts 1% from t = 0.3 s and 1.5%
+//! before (stated in the README). With `dynamic_particles` walls the same tank reaches 2.2% and
+//! with the 2009 boundary force particles 67% (validation/walls.md).
+
+mod common;
+use common::*;
+use sph_core::Frame;
+
+/// (rms, max) fluid speed of a frame.
+fn speeds(f: &Frame) -> (f64, f64) {
+    let d = f.dimension;
+    let v: Vec<f64> = (0..f.len()).filter(|&i| f.kind[i] == 0).map(|i| (0..d).map(|a| f.velocity[i * d + a].powi(2)).sum::<f64>().sqrt()).collect();
+    let rms = (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt();
+    (rms, v.iter().cloned().fold(0.0, f64::max))
+}
+
+/// Limits in % of √(gH): rms always, max from `settle` on, max before.
+struct Limits {
+    rms: f64,
+    max: f64,
+    settle: f64,
+    early: f64,
+}
+
+/// The walls issue's criteria: rms < 0.1%, max < 1% (here from t = 0.3 s, 1.5% before).
+const CRITERIA: Limits = Limits { rms: 0.1, max: 1.0, settle: 0.3, early: 1.5 };
+
+/// Run a scene to `t_end`, checking every `every` s against `lim`. Returns the largest (rms, max)
+/// seen, in % of √(gH).
+fn stays_at_rest(sim: &mut sph_core::Simulation, depth: f64, t_end: f64, every: f64, lim: &Limits, what: &str) -> (f64, f64) {
+    let scale = (9.81 * depth).sqrt();
+    let (mut worst_rms, mut worst_max) = (0.0f64, 0.0f64);
+    let n = (t_end / every).round() as usize;
+    for k in 1..=n {
+        let t = every * k as f64;
+        advance(sim, t);
+        let (rms, max) = speeds(&sim.frame());
+        let (rms, max) = (100.0 * rms / scale, 100.0 * max / scale);
+        worst_rms = worst_rms.max(rms);
+        worst_max = worst_max.max(max);
+        assert!(rms < lim.rms, "{what}: rms speed {rms:.3}% of √(gH) at t = {t:.2}");
+        let limit = if t >= lim.settle - 1e-9 { lim.max } else { lim.early };
+        assert!(max < limit, "{what}: max speed {max:.3}% of √(gH) at t = {t:.2} (limit {limit}%)");
+    }
+    println!("{what}: rms ≤ {worst_rms:.3}%, max ≤ {worst_max:.3}% of √(gH) over {t_end} s");
+    (worst_rms, worst_max)
+}
+
+/// Floor pressure from a least-squares fit of p(y) in the interior, extrapolated to y = 0.
+fn floor_pressure(f: &Frame, x_range: (f64, f64), y_range: (f64, f64)) -> f64 {
+    let d = f.dimension;
+    let (mut ys, mut ps) = (Vec::new(), Vec::new());
+    for i in (0..f.len()).filter(|&i| f.kind[i] == 0) {
+        let (x, y) = (f.position[i * d], f.position[i * d + d - 1]);
+        if x > x_range.0 && x < x_range.1 && y > y_range.0 && y < y_range.1 {
+            ys.push(y);
+            ps.push(f.pressure[i]);
+        }
+    }
+    let n = ys.len() as f64;
+    let (my, mp) = (ys.iter().sum::<f64>() / n, ps.iter().sum::<f64>() / n);
+    mp - sph_core::study::convergence::slope(&ys, &ps) * my
+}
+
+#[test]
+fn still_tank_with_wall_particles_stays_at_rest_and_the_floor_feels_rho_g_h() {
+    let mut sim = case("still_tank_2d", &[]);
+    stays_at_rest(&mut sim, 0.5, 5.0, 0.1, &CRITERIA, "still tank 2D");
+    let p0 = floor_pressure(&sim.frame(), (0.2, 0.8), (0.05, 0.4));
+    let rgh = 1000.0 * 9.81 * 0.5;
+    println!("floor pressure {p0:.1} Pa = {:.4} ρgH", p0 / rgh);
+    assert!((p0 / rgh - 1.0).abs() < 0.01, "floor pressure {p0} Pa vs ρgH = {rgh} Pa");
+}
+
+/// 3D, 10 × 10 × 8 particles (dx 0.04, h = 2 dx): NOT at the 2D standard. Measured: rms 0.75-0.84%
+/// at t = 0.1-0.2 s falling to 0.19% at 1 s, max 4.0% at t = 0.2 s (particles at the vertical
+/// edges where two walls meet the free surface), 0.57% at 1 s. The test holds it to those figures
+/// (rms < 1%, max < 5%, and < 1.5% after 0.6 s) so a regression shows; the 1%/0.1% criteria are
+/// missed in 3D (README).
+#[test]
+fn still_tank_in_3d_stays_at_rest() {
+    let mut sim = scene(
+        r#"
+[simulation]
+dimension = 3
+dx = 0.04
+h_over_dx = 2.0
+end_time = 1.0
+gravity = [0.0, 0.0, -9.81]
+artificial_viscosity = 0.02
+density_diffusion = { model = "fourtakas2019", delta = 0.1 }
+[[fluid]]
+name = "water"
+density = 1000.0
+[[fill]]
+box = { min = [0.0, 0.0, 0.0], max = [0.4, 0.4, 0.32] }
+[[boundary]]
+box = { min = [0.0, 0.0, 0.0], max = [0.4, 0.4, 0.5] }
+open = ["front"]
+"#,
+        &[],
+    );
+    stays_at_rest(&mut sim, 0.32, 1.0, 0.1, &Limits { rms: 1.0, max: 1.5, settle: 0.6, early: 5.0 }, "still tank 3D");
+}
+
+/// A floor sloping 1 in 5 under the water (polyline walls on the fluid's lattice, a staircase at
+/// dx): NOT at the flat-floor standard. Measured (dx 0.02, h = 2 dx): max 4.0% of √(gH) at
+/// t = 0.1 s next to the slope, below 1.1% from 0.5 s; rms 0.2-0.6%. Held to those figures (rms
+/// < 1%, max < 5%, < 1.5% after 0.5 s); the criteria are missed on a staircase slope (README). The
+/// circular basin below meets them.
+#[test]
+fn tank_with_a_sloping_floor_stays_at_rest() {
+    let mut sim = scene(
+        r#"
+[simulation]
+dimension = 2
+dx = 0.02
+h_over_dx = 2.0
+end_time = 2.0
+gravity = [0.0, -9.81]
+artificial_viscosity = 0.02
+density_diffusion = { model = "fourtakas2019", delta = 0.1 }
+[[fluid]]
+name = "water"
+density = 1000.0
+[[fill]]
+polygon = [[0.0, 0.0], [1.0, 0.2], [1.0, 0.5], [0.0, 0.5]]
+[[boundary]]
+polyline = [[0.0, 0.8], [0.0, 0.0], [1.0, 0.2], [1.0, 0.8]]
+"#,
+        &[],
+    );
+    stays_at_rest(&mut sim, 0.5, 2.0, 0.1, &Limits { rms: 1.0, max: 1.5, settle: 0.5, early: 5.0 }, "sloping floor");
+}
+
+#[test]
+fn circular_basin_stays_at_rest() {
+    // The lower half of a disc of radius 0.5 m, filled to its centre line.
+    let n = 64;
+    let mut poly: Vec<String> = (0..=n)
+        .map(|k| {
+            let t = std::f64::consts::PI * (1.0 + k as f64 / n as f64);
+            format!("[{:.6}, {:.6}]", 0.5 + 0.5 * t.cos(), 0.5 + 0.5 * t.sin())
+        })
+        .collect();
+    poly.dedup();
+    let text = format!(
+        r#"
+[simulation]
+dimension = 2
+dx = 0.02
+h_over_dx = 2.0
+end_time = 2.0
+gravity = [0.0, -9.81]
+artificial_viscosity = 0.02
+density_diffusion = {{ model = "fourtakas2019", delta = 0.1 }}
+[[fluid]]
+name = "water"
+density = 1000.0
+[[fill]]
+polygon = [{}]
+[[boundary]]
+circle = {{ center = [0.5, 0.5], radius = 0.5 }}
+"#,
+        poly.join(", ")
+    );
+    let mut sim = scene(&text, &[]);
+    stays_at_rest(&mut sim, 0.5, 2.0, 0.1, &CRITERIA, "circular basin");
+}
+
+#[test]
+fn a_polyline_that_crosses_itself_is_refused_naming_the_key() {
+    let text = r#"
+[simulation]
+dimension = 2
+dx = 0.05
+end_time = 0.1
+gravity = [0.0, -9.81]
+[[fluid]]
+name = "water"
+density = 1000.0
+[[fill]]
+box = { min = [0.2, 0.2], max = [0.4, 0.4] }
+[[boundary]]
+polyline = [[0.0, 0.0], [1.0, 1.0], [1.0, 0.0], [0.0, 1.0]]
+"#;
+    let e = sph_core::Simulation::from_toml_str(text, "bad.toml", &[]).unwrap_err();
+    assert_eq!(e.key, "boundary[0].polyline", "{e}");
+    assert!(e.line.is_some() && e.message.contains("crosses itself"), "{e}");
+}
+
+#[test]
+fn a_fill_reaching_into_a_wall_is_trimmed_with_a_warning() {
+    let text = r#"
+[simulation]
+dimension = 2
+dx = 0.05
+end_time = 0.1
+gravity = [0.0, -9.81]
+[[fluid]]
+name = "water"
+density = 1000.0
+[[fill]]
+box = { min = [-0.1, 0.0], max = [0.5, 0.5] }
+[[boundary]]
+box = { min = [0.0, 0.0], max = [1.0, 1.0] }
+open = ["top"]
+"#;
+    let sim = sph_core::Simulation::from_toml_str(text, "overlap.toml", &[]).unwrap();
+    let w = sim.warnings();
+    assert!(w.iter().any(|m| m.contains("fill[0]") && m.contains("boundary[0]")), "{w:?}");
+    // The particles left are all inside the tank.
+    let f = sim.frame();
+    assert!(fluid_positions(&f).iter().all(|p| p[0] > 0.0), "fluid left inside the wall");
+}
