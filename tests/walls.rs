@@ -79,6 +79,15 @@ fn still_tank_with_wall_particles_stays_at_rest_and_the_floor_feels_rho_g_h() {
     let rgh = 1000.0 * 9.81 * 0.5;
     println!("floor pressure {p0:.1} Pa = {:.4} ρgH", p0 / rgh);
     assert!((p0 / rgh - 1.0).abs() < 0.01, "floor pressure {p0} Pa vs ρgH = {rgh} Pa");
+    // Force gauges on the wall groups: the hydrostatic thrust ρgH²/2 on the right wall (the
+    // gauge's box holds the wall's particles at x ≥ 1 m, the corner below the floor included) and the
+    // water's weight ρgHL on the floor, both within 1%; the elevation gauge reads H within dx/4.
+    let g = sim.sample_gauges();
+    let (thrust, weight) = (1000.0 * 9.81 * 0.5 * 0.5 / 2.0, 1000.0 * 9.81 * 0.5 * 1.0);
+    println!("right wall {:.1} N/m = {:.4} ρgH²/2; floor {:.1} N/m = {:.4} ρgHL; elevation {:.5} m", g[0][0], g[0][0] / thrust, -g[1][1], -g[1][1] / weight, g[2][0]);
+    assert!((g[0][0] / thrust - 1.0).abs() < 0.01, "wall thrust {} N/m vs {thrust}", g[0][0]);
+    assert!((-g[1][1] / weight - 1.0).abs() < 0.01, "floor load {} N/m vs {weight}", -g[1][1]);
+    assert!((g[2][0] - 0.5).abs() < 0.005, "elevation {} m vs 0.5", g[2][0]);
 }
 
 /// 3D, 10 × 10 × 8 particles (dx 0.04, h = 2 dx): NOT at the 2D standard. Measured: rms 0.75-0.84%

@@ -22,6 +22,7 @@ pub mod boundary;
 pub mod diagnostics;
 pub mod dim;
 pub mod equations;
+pub mod gauge;
 pub mod error;
 pub mod io;
 pub mod kernel;

@@ -64,6 +64,8 @@ pub struct Simulation {
     pub probes: Vec<Probe>,
     /// Warnings of the scene assembly (also in [`Simulation::warnings`]).
     pub build_warnings: Vec<String>,
+    /// Gauges (`gauges.csv`).
+    pub gauges: Vec<crate::gauge::Gauge>,
     next_output: f64,
     peak_density: PeakDensityError,
 }
@@ -71,7 +73,7 @@ pub struct Simulation {
 impl Simulation {
     /// Wrap a built world.
     pub fn new(world: AnyWorld, scene: Scene, scene_text: String, output_interval: f64, probes: Vec<Probe>) -> Self {
-        let mut s = Self { world, scene, scene_text, output_interval, probes, build_warnings: Vec::new(), next_output: 0.0, peak_density: Default::default() };
+        let mut s = Self { world, scene, scene_text, output_interval, probes, build_warnings: Vec::new(), gauges: Vec::new(), next_output: 0.0, peak_density: Default::default() };
         s.track_density_error();
         s
     }
@@ -139,6 +141,7 @@ impl Simulation {
         let b = crate::scene::build(&scene, &text, file)?;
         let mut sim = Self::new(b.world, scene, text, b.output_interval, b.probes);
         sim.build_warnings = b.warnings;
+        sim.gauges = b.gauges;
         Ok(sim)
     }
 
@@ -206,6 +209,11 @@ impl Simulation {
             out
         }
         with_world!(&self.world, |w| lines(w))
+    }
+
+    /// The gauges' values at the current state, in gauge order (see [`crate::gauge`]).
+    pub fn sample_gauges(&self) -> Vec<Vec<f64>> {
+        with_world!(&self.world, |w| self.gauges.iter().map(|g| crate::gauge::sample(&w.world, g)).collect())
     }
 
     /// Diagnostics of the current state.
@@ -429,5 +437,11 @@ impl FrameSource for Simulation {
     }
     fn scene_text(&self) -> &str {
         &self.scene_text
+    }
+    fn gauge_columns(&self) -> Vec<String> {
+        self.gauges.iter().flat_map(|g| g.columns(self.dimension())).collect()
+    }
+    fn sample_gauges(&self) -> Vec<f64> {
+        Simulation::sample_gauges(self).concat()
     }
 }

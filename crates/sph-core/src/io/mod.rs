@@ -46,6 +46,10 @@ pub trait FrameSource {
     fn sample_probes(&self) -> Vec<Sample>;
     /// The scene TOML as run.
     fn scene_text(&self) -> &str;
+    /// Columns of `gauges.csv` after `time` (empty: no gauge file).
+    fn gauge_columns(&self) -> Vec<String>;
+    /// Gauge values, one per column.
+    fn sample_gauges(&self) -> Vec<f64>;
 }
 
 /// An output directory being written.
@@ -56,6 +60,7 @@ pub struct Output {
     dimension: usize,
     diagnostics: File,
     probes: Option<File>,
+    gauges: Option<File>,
     bodies: Option<File>,
     xdmf: xdmf::XdmfWriter,
 }
@@ -83,6 +88,14 @@ impl Output {
             writeln!(f, "{}", cols.join(","))?;
             Some(f)
         };
+        let gauge_columns = sim.gauge_columns();
+        let gauges = if gauge_columns.is_empty() {
+            None
+        } else {
+            let mut f = File::create(dir.join("gauges.csv"))?;
+            writeln!(f, "time,{}", gauge_columns.join(","))?;
+            Some(f)
+        };
         let bodies = if sim.bodies().is_empty() {
             None
         } else {
@@ -91,7 +104,7 @@ impl Output {
             Some(f)
         };
         let xdmf = xdmf::XdmfWriter::create(&dir.join("particles.xdmf"), "particles.h5", sim.dimension())?;
-        Ok(Self { dir: dir.to_path_buf(), h5, frames: Vec::new(), dimension: sim.dimension(), diagnostics, probes, bodies, xdmf })
+        Ok(Self { dir: dir.to_path_buf(), h5, frames: Vec::new(), dimension: sim.dimension(), diagnostics, probes, gauges, bodies, xdmf })
     }
 
     /// Frames written so far.
@@ -139,6 +152,11 @@ impl Output {
         self.frames.push((name, sim.time(), sim.steps(), sim.n_particles()));
         writeln!(self.diagnostics, "{}", sim.diagnostics().csv_row())?;
         self.diagnostics.flush()?;
+        if let Some(f) = &mut self.gauges {
+            let row: Vec<String> = std::iter::once(sim.time()).chain(sim.sample_gauges()).map(|x| format!("{x:.9e}")).collect();
+            writeln!(f, "{}", row.join(","))?;
+            f.flush()?;
+        }
         if let Some(f) = &mut self.probes {
             let mut row = vec![format!("{:.9e}", sim.time())];
             for s in sim.sample_probes() {

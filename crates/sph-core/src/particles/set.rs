@@ -64,6 +64,9 @@ pub struct ParticleSet {
     pub kind: SetKind,
     /// Its particles in the storage.
     pub range: Range<usize>,
+    /// A fixed wall whose force from the fluid is measured (a force gauge names it): its
+    /// particles then get the reaction of their pair terms each step.
+    pub measured: bool,
 }
 
 impl ParticleSet {

@@ -12,6 +12,7 @@ use crate::error::SceneError;
 use crate::model::{AnyWorld, Model};
 use crate::particles::{ParticleSet, Particles, SetKind};
 use crate::physics::{ArtificialViscosity, BoundaryGroup, DensityDiffusion, Material, Physics, Viscosity};
+use crate::gauge::{Gauge, GaugeKind};
 use crate::probe::Probe;
 use crate::scheme::wcsph::Wcsph;
 use crate::world::{Settings, World};
@@ -26,6 +27,8 @@ pub struct Built {
     pub output_interval: f64,
     /// What the assembly changed or doubts (e.g. fill particles inside a wall left out).
     pub warnings: Vec<String>,
+    /// Gauges.
+    pub gauges: Vec<Gauge>,
 }
 
 
@@ -34,9 +37,10 @@ pub fn build(scene: &Scene, text: &str, file: &str) -> Result<Built, SceneError>
     let cx = Ctx { text, file };
     let s = &scene.simulation;
     let mut warnings = Vec::new();
+    let mut gauges = Vec::new();
     let world = match s.dimension {
-        2 => AnyWorld::D2(build_world::<D2>(scene, &cx, &mut warnings)?),
-        3 => AnyWorld::D3(build_world::<D3>(scene, &cx, &mut warnings)?),
+        2 => AnyWorld::D2(build_world::<D2>(scene, &cx, &mut warnings, &mut gauges)?),
+        3 => AnyWorld::D3(build_world::<D3>(scene, &cx, &mut warnings, &mut gauges)?),
         d => return Err(cx.err("simulation.dimension", format!("must be 2 or 3, got {d}"))),
     };
     let probes = scene
@@ -46,7 +50,7 @@ pub fn build(scene: &Scene, text: &str, file: &str) -> Result<Built, SceneError>
         .map(|(i, p)| Probe { name: p.name.clone().unwrap_or_else(|| format!("probe{i}")), position: p.position.clone() })
         .collect();
     let output_interval = s.output_interval.unwrap_or(s.end_time / 50.0);
-    Ok(Built { world, probes, output_interval, warnings })
+    Ok(Built { world, probes, output_interval, warnings, gauges })
 }
 
 /// What the default strength and set-back of boundary force particles depend on.
@@ -108,7 +112,7 @@ pub(super) fn force_setup<D: Dim>(cx: &Ctx, key: &str, stiffness: Option<f64>, b
     Ok(ForceSetup { k, strength, offset })
 }
 
-fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>) -> Result<Model<D>, SceneError> {
+fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>, gauges: &mut Vec<Gauge>) -> Result<Model<D>, SceneError> {
     let s = &scene.simulation;
     positive(cx, "simulation.dx", s.dx)?;
     positive(cx, "simulation.end_time", s.end_time)?;
@@ -369,7 +373,7 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>) -> R
             ps.push(id as u64, D::from_slice(&sd.x), D::from_slice(&sd.v), rho, rho * vol);
         }
         if ps.len() > start {
-            sets.push(ParticleSet { name: mat.name.clone(), kind: SetKind::Fluid { fluid: f }, range: start..ps.len() });
+            sets.push(ParticleSet { name: mat.name.clone(), kind: SetKind::Fluid { fluid: f }, range: start..ps.len(), measured: false });
         }
     }
     drop(seeds);
@@ -378,7 +382,7 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>) -> R
         for p in pts {
             ps.push(ps.len() as u64, D::from_slice(&p), D::Vector::default(), rho0, rho0 * vol);
         }
-        sets.push(ParticleSet { name, kind, range: start..ps.len() });
+        sets.push(ParticleSet { name, kind, range: start..ps.len(), measured: false });
     }
     // Each body's solid particles continue the lattice of the fill around its centroid (else the
     // first fill), so at rest the fluid meets a solid of its own arrangement.
@@ -452,6 +456,29 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>) -> R
     }
     for (i, p) in scene.probe.iter().enumerate() {
         vector::<D>(cx, &format!("probe[{i}].position"), &p.position)?;
+    }
+    for (i, g) in scene.gauge.iter().enumerate() {
+        let key = format!("gauge[{i}]");
+        let (name, kind) = match g {
+            super::GaugeCfg::Force { name, boundary, region } => {
+                let set = sets.iter().position(|st| st.name == format!("boundary[{boundary}]")).ok_or_else(|| {
+                    cx.err(&format!("{key}.boundary"), format!("there is no boundary[{boundary}] (the scene has {} [[boundary]] tables)", scene.boundary.len()))
+                })?;
+                sets[set].measured = true;
+                let region = match region {
+                    Some(b) => Some((D::to_vec(vector::<D>(cx, &format!("{key}.region.min"), &b.min)?), D::to_vec(vector::<D>(cx, &format!("{key}.region.max"), &b.max)?))),
+                    None => None,
+                };
+                (name, GaugeKind::Force { set, region })
+            }
+            super::GaugeCfg::Elevation { name, position } => {
+                if position.len() != D::N - 1 || position.iter().any(|c| !c.is_finite()) {
+                    return Err(cx.err(&format!("{key}.position"), format!("needs {} finite horizontal component(s) (x{})", D::N - 1, if D::N == 3 { ", y" } else { "" })));
+                }
+                (name, GaugeKind::Elevation { at: position.clone() })
+            }
+        };
+        gauges.push(Gauge { name: name.clone().unwrap_or_else(|| format!("gauge{i}")), kind });
     }
 
     let physics = Physics {

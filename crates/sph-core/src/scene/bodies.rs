@@ -288,7 +288,7 @@ pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, shapes: &[Shape], origins: 
             ps.push(ps.len() as u64, D::from_slice(p), D::Vector::default(), rho0, rho0 * v);
         }
         let members: Vec<u64> = (first..ps.len() as u64).collect();
-        sets.push(ParticleSet { name: format!("body {name}"), kind: SetKind::Body { body: bodies.len(), group: group as usize, solid }, range: first as usize..ps.len() });
+        sets.push(ParticleSet { name: format!("body {name}"), kind: SetKind::Body { body: bodies.len(), group: group as usize, solid }, range: first as usize..ps.len(), measured: false });
         let mut body = Body::new(name, dynamics, group, members, &points, center, D::N == 2);
         let v = match &b.velocity {
             Some(v) => vec3::<D>(cx, &format!("{key}.velocity"), v)?,

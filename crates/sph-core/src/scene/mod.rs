@@ -35,6 +35,9 @@ pub struct Scene {
     /// Points sampled into `probes.csv`.
     #[serde(default)]
     pub probe: Vec<ProbeCfg>,
+    /// Gauges sampled into `gauges.csv`: wall forces and free-surface elevations.
+    #[serde(default)]
+    pub gauge: Vec<GaugeCfg>,
     /// Rigid bodies: free (moved by the fluid) or prescribed (moving on a motion law).
     #[serde(default)]
     pub body: Vec<BodyCfg>,
@@ -377,6 +380,29 @@ pub struct BoundaryCfg {
     /// Wendland C2, 4 at h = 2 dx).
     #[serde(default)]
     pub layers: Option<usize>,
+}
+
+/// `[[gauge]]`: `type = "force"` (the fluid's force on a `[[boundary]]`) or `type = "elevation"`
+/// (the free surface above a horizontal position).
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum GaugeCfg {
+    /// Force of the fluid on a wall [N; per metre in 2D].
+    Force {
+        /// Column prefix (default `gauge<N>`).
+        name: Option<String>,
+        /// The boundary: its index in the `[[boundary]]` list.
+        boundary: usize,
+        /// Only the boundary's particles inside this box (e.g. one wall of a tank) [m].
+        region: Option<BoxCfg>,
+    },
+    /// Free-surface elevation [m] along the vertical line through `position`.
+    Elevation {
+        /// Column prefix (default `gauge<N>`).
+        name: Option<String>,
+        /// Horizontal position: x (2D) or [x, y] (3D) [m].
+        position: Vec<f64>,
+    },
 }
 
 /// `[[probe]]`.

@@ -11,6 +11,7 @@
 //! | solid ← fluid | the reaction: pressure, viscosity, artificial viscosity | — |
 //! | body boundary force particle ← fluid | boundary force reaction | — |
 //! | free body ← wall, boundary, other bodies | contact (boundary force) | — |
+//! | measured wall ← fluid (force gauge) | the reaction (as for solids / boundary force particles) | — |
 //! | wall ← fluid, wall | — | continuity, density diffusion |
 //! | wall ← solid | — | continuity |
 
@@ -89,6 +90,16 @@ pub fn force_terms<D: Dim>(phys: &Physics<D>, sets: &[ParticleSet], dst: usize, 
                 }
                 SetKind::Body { .. } => {}
             }
+        }
+        // A measured wall (a force gauge names it) feels the reaction of the fluid's pair terms.
+        (SetKind::Wall { fluid: b } | SetKind::SolidWall { fluid: b }, SetKind::Fluid { fluid: a }) if d.measured => {
+            core = Some(ForceCore::Pressure(Pressure));
+            // The same Π as the fluid ← wall binding, so the reaction is exact.
+            let c_mean = if matches!(d.kind, SetKind::SolidWall { .. }) { mats[a].eos.c0 } else { 0.5 * (mats[a].eos.c0 + mats[b].eos.c0) };
+            viscous(phys, (mats[a].nu, mats[a].nu), c_mean, Mirror::Destination, &mut t);
+        }
+        (SetKind::BoundaryForce { group }, SetKind::Fluid { .. }) if d.measured => {
+            core = Some(ForceCore::BoundaryForce(BoundaryForce { strength: strength(group), inv_h, role: Role::Reaction }));
         }
         (SetKind::Wall { .. } | SetKind::SolidWall { .. } | SetKind::BoundaryForce { .. }, _) => {}
     }
