@@ -27,10 +27,10 @@ model = "force_particles"   # the walls every committed measurement used (the de
 box = { min = [0.0, 0.0], max = [0.584, 1.2] }
 open = ["top"]
 TOML
-ir() { # binary scene steps
+ir() { # binary scene steps (both scenes with the boundary force particle walls of every earlier measurement)
   local f=$tmp/cg.$RANDOM
   valgrind --tool=callgrind --callgrind-out-file=$f "$1" run "$2" --out $tmp/o --quiet --threads 1 \
-    --set simulation.max_steps=$3 --set simulation.output_interval=1000 >/dev/null 2>&1
+    --set simulation.max_steps=$3 --set simulation.output_interval=1000 --set 'boundary[0].model="force_particles"' >/dev/null 2>&1
   grep -m1 '^summary:' $f | awk '{print $2}'; rm -f $f
 }
 echo "| binary | scene | instructions/step |"
