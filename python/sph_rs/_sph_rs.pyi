@@ -161,6 +161,12 @@ class Simulation:
     def bodies(self) -> list[dict[str, Any]]:
         """Rigid bodies: name, motion, mass, position, velocity, angle, orientation,
         angular_velocity, force, torque (3-component lists; z = 0 in 2D)."""
+    def sample_gauges(self) -> dict[str, list[float]]:
+        """Gauges: name → force on the wall [N, per metre in 2D] per axis, or [elevation in m]."""
+        ...
+    def pipeline(self) -> list[str]:
+        """The assembled pipeline (scheme, particle sets, stages with their terms), as `sph check` prints it."""
+        ...
     def sample_probes(self) -> dict[str, dict[str, Any]]:
         """Samples at the scene's probes."""
     def frame(self) -> Frame:

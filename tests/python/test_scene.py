@@ -109,3 +109,14 @@ def test_builder_error_and_bad_overrides():
     with pytest.raises(sph_rs.SceneError) as info:
         sph_rs.Simulation.from_toml(REPO / "cases" / "does_not_exist.toml")
     assert "cannot read" in str(info.value)
+
+
+def test_pipeline_and_gauges_are_exposed() -> None:
+    sim = sph_rs.Simulation.from_toml(str(REPO / "cases" / "still_tank_2d.toml"), overrides={"simulation.dx": 0.05})
+    lines = sim.pipeline()
+    assert lines[0] == "scheme: wcsph"
+    assert any("water ← boundary[0]" in l for l in lines)
+    g = sim.sample_gauges()
+    assert set(g) == {"right_wall", "floor", "mid"}
+    assert g["right_wall"][0] > 0 and g["floor"][1] < 0
+    assert abs(g["mid"][0] - 0.5) < 0.05

@@ -450,6 +450,22 @@ impl PySimulation {
         Ok(out)
     }
 
+    /// Samples at the scene's gauges: a dict gauge name → list of values (force gauges: the fluid's
+    /// force on the wall [N, per metre in 2D], one value per axis; elevation gauges: [elevation m]).
+    fn sample_gauges<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let out = PyDict::new(py);
+        for (g, v) in self.sim.gauges.iter().zip(self.sim.sample_gauges()) {
+            out.set_item(&g.name, v)?;
+        }
+        Ok(out)
+    }
+
+    /// The assembled pipeline, one line per entry: the scheme, the particle sets, and each stage
+    /// with its terms and the sets they act between (what `sph check` prints).
+    fn pipeline(&self) -> Vec<String> {
+        self.sim.pipeline()
+    }
+
     /// Samples at the scene's probes: a dict probe name → {"pressure", "density", "velocity"}
     /// (Shepard-interpolated over fluid particles; None where no fluid particle is within reach).
     fn sample_probes<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
