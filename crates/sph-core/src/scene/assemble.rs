@@ -12,7 +12,7 @@ use crate::error::SceneError;
 use crate::model::{AnyWorld, Model};
 use crate::particles::{ParticleSet, Particles, SetKind};
 use crate::physics::{ArtificialViscosity, BoundaryGroup, DensityDiffusion, Material, Physics, Viscosity};
-use crate::gauge::{Gauge, GaugeKind};
+use crate::gauge::Gauge;
 use crate::probe::Probe;
 use crate::scheme::wcsph::Wcsph;
 use crate::world::{Settings, World};
@@ -313,23 +313,7 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>, gaug
         if matches!(kind, SetKind::BoundaryForce { .. }) {
             continue;
         }
-        let cell = |p: &[f64]| -> [i64; 3] { [0, 1, 2].map(|a| if a < p.len() { (p[a] / dx).floor() as i64 } else { 0 }) };
-        let mut grid: std::collections::HashMap<[i64; 3], Vec<usize>> = std::collections::HashMap::new();
-        for (k, p) in pts.iter().enumerate() {
-            grid.entry(cell(p)).or_default().push(k);
-        }
-        let near = |x: &[f64]| {
-            let c = cell(x);
-            (-1..=1).any(|i| {
-                (-1..=1).any(|j| {
-                    (-1i64..=1).filter(|&k| D::N == 3 || k == 0).any(|k| {
-                        grid.get(&[c[0] + i, c[1] + j, c[2] + k]).is_some_and(|l| {
-                            l.iter().any(|&q| pts[q].iter().zip(x).map(|(a, b)| (a - b) * (a - b)).sum::<f64>() < 0.25 * dx * dx * (1.0 - 1e-9))
-                        })
-                    })
-                })
-            })
-        };
+        let near = super::geometry::near_points(pts, 0.5 * dx * (1.0 - 1e-9), D::N);
         let before = seeds.len();
         let mut per_fill = vec![0usize; scene.fill.len()];
         seeds.retain(|sd| {
@@ -457,29 +441,7 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>, gaug
     for (i, p) in scene.probe.iter().enumerate() {
         vector::<D>(cx, &format!("probe[{i}].position"), &p.position)?;
     }
-    for (i, g) in scene.gauge.iter().enumerate() {
-        let key = format!("gauge[{i}]");
-        let (name, kind) = match g {
-            super::GaugeCfg::Force { name, boundary, region } => {
-                let set = sets.iter().position(|st| st.name == format!("boundary[{boundary}]")).ok_or_else(|| {
-                    cx.err(&format!("{key}.boundary"), format!("there is no boundary[{boundary}] (the scene has {} [[boundary]] tables)", scene.boundary.len()))
-                })?;
-                sets[set].measured = true;
-                let region = match region {
-                    Some(b) => Some((D::to_vec(vector::<D>(cx, &format!("{key}.region.min"), &b.min)?), D::to_vec(vector::<D>(cx, &format!("{key}.region.max"), &b.max)?))),
-                    None => None,
-                };
-                (name, GaugeKind::Force { set, region })
-            }
-            super::GaugeCfg::Elevation { name, position } => {
-                if position.len() != D::N - 1 || position.iter().any(|c| !c.is_finite()) {
-                    return Err(cx.err(&format!("{key}.position"), format!("needs {} finite horizontal component(s) (x{})", D::N - 1, if D::N == 3 { ", y" } else { "" })));
-                }
-                (name, GaugeKind::Elevation { at: position.clone() })
-            }
-        };
-        gauges.push(Gauge { name: name.clone().unwrap_or_else(|| format!("gauge{i}")), kind });
-    }
+    gauges.extend(super::gauges::build::<D>(scene, cx, &mut sets)?);
 
     let physics = Physics {
         solid_bodies: sets.iter().any(|s| matches!(s.kind, SetKind::Body { solid: true, .. })),

@@ -206,3 +206,24 @@ pub(super) fn boundary_points<D: Dim>(cx: &Ctx, key: &str, b: &BoundaryCfg, dx: 
     Ok(geometry::dedup(pts, 1e-3 * ds))
 }
 
+
+/// A test "is `x` within `radius` of one of `points`" (a hash grid over the points).
+pub(super) fn near_points(points: &[Vec<f64>], radius: f64, dim: usize) -> impl Fn(&[f64]) -> bool + '_ {
+    let cell = move |p: &[f64]| -> [i64; 3] { [0, 1, 2].map(|a| if a < p.len() { (p[a] / radius).floor() as i64 } else { 0 }) };
+    let mut grid: std::collections::HashMap<[i64; 3], Vec<usize>> = std::collections::HashMap::new();
+    for (k, p) in points.iter().enumerate() {
+        grid.entry(cell(p)).or_default().push(k);
+    }
+    move |x: &[f64]| {
+        let c = cell(x);
+        (-1..=1).any(|i| {
+            (-1..=1).any(|j| {
+                (-1i64..=1).filter(|&k| dim == 3 || k == 0).any(|k| {
+                    grid.get(&[c[0] + i, c[1] + j, c[2] + k]).is_some_and(|l| {
+                        l.iter().any(|&q| points[q].iter().zip(x).map(|(a, b)| (a - b) * (a - b)).sum::<f64>() < radius * radius)
+                    })
+                })
+            })
+        })
+    }
+}

@@ -1,0 +1,60 @@
+//! Numbers or expressions of position in scenes (initial velocity and pressure fields).
+
+use serde::{Deserialize, Serialize};
+
+/// A number, or an expression of position `x`, `y`, `z` (constants `pi`, `e`).
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(untagged)]
+pub enum Value {
+    /// A constant.
+    Number(f64),
+    /// An expression, e.g. `"0.5*sin(2*pi*x)"`.
+    Expr(String),
+}
+
+impl Value {
+    /// Compile into a function of position; errors carry the parser's message.
+    pub fn compile(&self) -> Result<Box<dyn Fn(&[f64]) -> f64>, String> {
+        use exmex::Express;
+        match self {
+            Value::Number(v) => {
+                let v = *v;
+                Ok(Box::new(move |_| v))
+            }
+            Value::Expr(s) => {
+                // `pi` and `e` as whole words become exmex's PI and E.
+                let mut text = String::new();
+                let mut word = String::new();
+                for c in s.chars().chain(std::iter::once(' ')) {
+                    if c.is_alphanumeric() || c == '_' || (c == '.' && word.is_empty()) {
+                        word.push(c);
+                        continue;
+                    }
+                    text += match word.as_str() {
+                        "pi" => "PI",
+                        "e" => "E",
+                        w => w,
+                    };
+                    word.clear();
+                    text.push(c);
+                }
+                let ex = exmex::parse::<f64>(&text).map_err(|e| format!("cannot parse `{s}`: {e}"))?;
+                let names: Vec<String> = ex.var_names().iter().map(|n| n.to_string()).collect();
+                let mut slots = Vec::new();
+                for n in &names {
+                    match n.as_str() {
+                        "x" => slots.push(0),
+                        "y" => slots.push(1),
+                        "z" => slots.push(2),
+                        other => return Err(format!("unknown variable `{other}` in `{s}` (use x, y, z, pi)")),
+                    }
+                }
+                Ok(Box::new(move |p: &[f64]| {
+                    let args: Vec<f64> = slots.iter().map(|&k| p.get(k).copied().unwrap_or(0.0)).collect();
+                    ex.eval(&args).unwrap_or(f64::NAN)
+                }))
+            }
+        }
+    }
+}
+
