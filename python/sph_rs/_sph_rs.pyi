@@ -161,6 +161,12 @@ class Simulation:
     def bodies(self) -> list[dict[str, Any]]:
         """Rigid bodies: name, motion, mass, position, velocity, angle, orientation,
         angular_velocity, force, torque (3-component lists; z = 0 in 2D)."""
+    @property
+    def joints(self) -> list[dict[str, Any]]:
+        """Joints then springs: kind ("joint"), name, angle [rad], angular_velocity [rad/s],
+        force [N, (x, y) on the second body], torque [N m], power [W], residual; kind ("spring"),
+        name, length, extension [m], rate [m/s], tension [N], dissipated_power [W]. Empty without
+        [[joint]]/[[spring]]."""
     def sample_probes(self) -> dict[str, dict[str, Any]]:
         """Samples at the scene's probes."""
     def frame(self) -> Frame:

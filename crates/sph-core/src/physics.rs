@@ -96,6 +96,8 @@ pub struct Physics<D: Dim> {
     pub dx: f64,
     /// Some body is pressure-coupled (its solid particles need the pressure pass).
     pub solid_bodies: bool,
+    /// Pairs of bodies (indices) joined by a `[[joint]]`: no contact force between them.
+    pub linked_bodies: Vec<(usize, usize)>,
 }
 
 impl<D: Dim> Physics<D> {

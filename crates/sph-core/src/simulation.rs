@@ -112,7 +112,7 @@ impl Simulation {
             ));
         }
         let h_over_dx = self.scene.simulation.h_over_dx;
-        if h_over_dx < 2.0 && self.scene.body.iter().any(|b| b.coupling == crate::scene::Coupling::Pressure) {
+        if h_over_dx < 2.0 && !self.scene.fill.is_empty() && self.scene.body.iter().any(|b| b.coupling == crate::scene::Coupling::Pressure) {
             w.push(format!(
                 "simulation.h_over_dx = {h_over_dx} with pressure-coupled bodies: below 2 a held body's buoyancy was 3-6% \
                  off, a neutral one wandered 2-6% of its size and a piston's waves came out 14-20% low \
@@ -188,6 +188,12 @@ impl Simulation {
     /// The state of every rigid body, in scene order.
     pub fn bodies(&self) -> Vec<BodyState> {
         with_world!(&self.world, |w| w.bodies.iter().map(BodyState::from).collect())
+    }
+
+    /// What every `[[joint]]` does now and what every `[[spring]]` did at the last kick (empty
+    /// without them).
+    pub fn joints(&self) -> (Vec<crate::body::joints::JointReport>, Vec<crate::body::joints::SpringReport>) {
+        with_world!(&self.world, |w| (w.constraints.joint_reports(&w.bodies, w.time), w.constraints.spring_reports()))
     }
 
     /// The assembled pipeline (scheme and stages with their terms and particle sets), one line per
@@ -420,6 +426,9 @@ impl FrameSource for Simulation {
     }
     fn diagnostics(&self) -> Diagnostics {
         Simulation::diagnostics(self)
+    }
+    fn joints(&self) -> (Vec<crate::body::joints::JointReport>, Vec<crate::body::joints::SpringReport>) {
+        Simulation::joints(self)
     }
     fn probe_names(&self) -> Vec<String> {
         self.probes.iter().map(|p| p.name.clone()).collect()

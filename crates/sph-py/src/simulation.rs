@@ -450,6 +450,41 @@ impl PySimulation {
         Ok(out)
     }
 
+    /// The scene's joints and springs: a list of dicts, one per `[[joint]]` ("kind": "joint",
+    /// "name", "angle" [rad, relative to t = 0], "angular_velocity" [rad/s], "force" [N, on the
+    /// second body, (x, y)], "torque" [N m], "power" [W], "residual" [m or rad]) then one per
+    /// `[[spring]]` ("kind": "spring", "name", "length", "extension" [m], "rate" [m/s],
+    /// "tension" [N], "dissipated_power" [W]); empty without them.
+    #[getter]
+    fn joints<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
+        let out = PyList::empty(py);
+        let (jr, sr) = self.sim.joints();
+        for j in jr {
+            let d = PyDict::new(py);
+            d.set_item("kind", "joint")?;
+            d.set_item("name", &j.name)?;
+            d.set_item("angle", j.angle)?;
+            d.set_item("angular_velocity", j.angular_velocity)?;
+            d.set_item("force", (j.force.x, j.force.y))?;
+            d.set_item("torque", j.torque.z)?;
+            d.set_item("power", j.power)?;
+            d.set_item("residual", j.residual_length.max(j.residual_angle))?;
+            out.append(d)?;
+        }
+        for s in sr {
+            let d = PyDict::new(py);
+            d.set_item("kind", "spring")?;
+            d.set_item("name", &s.name)?;
+            d.set_item("length", s.length)?;
+            d.set_item("extension", s.extension)?;
+            d.set_item("rate", s.rate)?;
+            d.set_item("tension", s.tension)?;
+            d.set_item("dissipated_power", s.dissipated)?;
+            out.append(d)?;
+        }
+        Ok(out)
+    }
+
     /// Samples at the scene's probes: a dict probe name → {"pressure", "density", "velocity"}
     /// (Shepard-interpolated over fluid particles; None where no fluid particle is within reach).
     fn sample_probes<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {

@@ -14,7 +14,17 @@ pub trait Constraints: Send + Sync + Debug {
     /// scaled by `damp`, the optional initial relaxation); `t` is the time at the start of the step.
     fn kick(&mut self, bodies: &mut [Body], dt: f64, g: DVec3, damp: f64, t: f64) -> Result<(), String>;
     /// Called after the bodies' second drift (e.g. to project positions back onto the constraints).
-    fn after_drift(&mut self, _bodies: &mut [Body], _t: f64) {}
+    fn after_drift(&mut self, _bodies: &mut [Body], _t: f64) -> Result<(), String> {
+        Ok(())
+    }
+    /// What each joint does now (none without joints), for `joints.csv` and `sim.joints`.
+    fn joint_reports(&self, _bodies: &[Body], _t: f64) -> Vec<super::joints::JointReport> {
+        Vec::new()
+    }
+    /// What each spring did at the last kick (none without springs).
+    fn spring_reports(&self) -> Vec<super::joints::SpringReport> {
+        Vec::new()
+    }
     /// A boxed copy.
     fn boxed(&self) -> Box<dyn Constraints>;
 }

@@ -12,11 +12,13 @@
 
 pub mod constraints;
 pub mod joints;
+pub mod linked;
 pub mod state;
 pub mod motion;
 pub mod shape;
 
 pub use constraints::{Constraints, Unconstrained};
+pub use linked::Linked;
 pub use state::BodyState;
 pub use motion::Motion;
 pub use shape::Shape;

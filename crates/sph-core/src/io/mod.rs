@@ -1,5 +1,5 @@
 //! Output of a run: `particles.h5` (+ `particles.xdmf` for ParaView), `diagnostics.csv`,
-//! `probes.csv`, `bodies.csv`, `run.json`. Layout in `docs/output.md`.
+//! `probes.csv`, `bodies.csv`, `joints.csv`, `springs.csv`, `run.json`. Layout in `docs/output.md`.
 
 pub mod export;
 mod frame;
@@ -12,6 +12,7 @@ pub use frame::Frame;
 pub use hdf5_io::{read_output, Column, OutputReader};
 pub use summary::RunSummary;
 
+use crate::body::joints::{JointReport, SpringReport};
 use crate::body::BodyState;
 use crate::diagnostics::Diagnostics;
 use crate::error::Error;
@@ -22,6 +23,12 @@ use std::path::{Path, PathBuf};
 
 /// Columns of `bodies.csv`: one row per body per frame.
 pub const BODY_HEADER: &str = "time,body,x,y,z,vx,vy,vz,angle,omega_x,omega_y,omega_z,fx,fy,fz,torque_x,torque_y,torque_z";
+
+/// Columns of `joints.csv`: one row per `[[joint]]` per frame.
+pub const JOINT_HEADER: &str = "time,joint,angle,angular_velocity,fx,fy,torque,power,residual";
+
+/// Columns of `springs.csv`: one row per `[[spring]]` per frame.
+pub const SPRING_HEADER: &str = "time,spring,length,extension,rate,tension,dissipated_power";
 
 /// What the writers read from a running simulation (implemented by
 /// [`crate::simulation::Simulation`]; the run loop sits above the writers, which know nothing of it).
@@ -40,6 +47,8 @@ pub trait FrameSource {
     fn bodies(&self) -> Vec<BodyState>;
     /// The diagnostics row of the current state.
     fn diagnostics(&self) -> Diagnostics;
+    /// The joints' reports now and the springs' at the last kick (both empty without them).
+    fn joints(&self) -> (Vec<JointReport>, Vec<SpringReport>);
     /// Probe names, in order.
     fn probe_names(&self) -> Vec<String>;
     /// Samples at the probes.
@@ -57,6 +66,8 @@ pub struct Output {
     diagnostics: File,
     probes: Option<File>,
     bodies: Option<File>,
+    joints: Option<File>,
+    springs: Option<File>,
     xdmf: xdmf::XdmfWriter,
 }
 
@@ -90,8 +101,19 @@ impl Output {
             writeln!(f, "{}", BODY_HEADER)?;
             Some(f)
         };
+        let (jr, sr) = sim.joints();
+        let csv = |name: &str, header: &str, any: bool| -> Result<Option<File>, Error> {
+            if !any {
+                return Ok(None);
+            }
+            let mut f = File::create(dir.join(name))?;
+            writeln!(f, "{header}")?;
+            Ok(Some(f))
+        };
+        let joints = csv("joints.csv", JOINT_HEADER, !jr.is_empty())?;
+        let springs = csv("springs.csv", SPRING_HEADER, !sr.is_empty())?;
         let xdmf = xdmf::XdmfWriter::create(&dir.join("particles.xdmf"), "particles.h5", sim.dimension())?;
-        Ok(Self { dir: dir.to_path_buf(), h5, frames: Vec::new(), dimension: sim.dimension(), diagnostics, probes, bodies, xdmf })
+        Ok(Self { dir: dir.to_path_buf(), h5, frames: Vec::new(), dimension: sim.dimension(), diagnostics, probes, bodies, joints, springs, xdmf })
     }
 
     /// Frames written so far.
@@ -134,6 +156,23 @@ impl Output {
                 )?;
             }
             f.flush()?;
+        }
+        if self.joints.is_some() || self.springs.is_some() {
+            let (jr, sr) = sim.joints();
+            let t = sim.time();
+            if let Some(f) = &mut self.joints {
+                for j in &jr {
+                    let res = j.residual_length.max(j.residual_angle);
+                    writeln!(f, "{t:.9e},{},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{res:.3e}", j.name, j.angle, j.angular_velocity, j.force.x, j.force.y, j.torque.z, j.power)?;
+                }
+                f.flush()?;
+            }
+            if let Some(f) = &mut self.springs {
+                for s in &sr {
+                    writeln!(f, "{t:.9e},{},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e}", s.name, s.length, s.extension, s.rate, s.tension, s.dissipated)?;
+                }
+                f.flush()?;
+            }
         }
         self.xdmf.append(&name, sim.time(), sim.n_particles())?;
         self.frames.push((name, sim.time(), sim.steps(), sim.n_particles()));

@@ -135,7 +135,9 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>) -> R
     let support = s.kernel.support_over_h() * h;
     let vol = dx.powi(D::N as i32);
 
-    if scene.fluid.is_empty() {
+    // Bodies alone (no [[fill]]: e.g. linked bodies in air) need no fluid; see `no_fluid` below.
+    let no_fluid = scene.fill.is_empty() && !scene.body.is_empty();
+    if scene.fluid.is_empty() && !no_fluid {
         return Err(cx.err("fluid", "the scene has no [[fluid]]: add one with name and density"));
     }
     for (i, f) in scene.fluid.iter().enumerate() {
@@ -148,8 +150,16 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>) -> R
             return Err(cx.err(&format!("fluid[{i}].name"), format!("fluid `{}` is defined twice", f.name)));
         }
     }
-    if scene.fill.is_empty() {
-        return Err(cx.err("fill", "the scene has no [[fill]]: no fluid particles"));
+    if scene.fill.is_empty() && !no_fluid {
+        return Err(cx.err("fill", "the scene has no [[fill]]: no fluid particles (and no [[body]])"));
+    }
+    if no_fluid {
+        if !scene.boundary.is_empty() {
+            return Err(cx.err("boundary", "a scene without fluid (no [[fill]]) takes no [[boundary]]: walls are built on the fluid's lattice"));
+        }
+        if s.dt.is_none() {
+            return Err(cx.err("simulation.dt", "a scene without fluid (no [[fill]]) needs a fixed simulation.dt: no sound speed sets the step"));
+        }
     }
 
     // Fluid particles from the fills, later fills replacing earlier ones where they overlap.
@@ -268,7 +278,8 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>) -> R
     }
 
     // Boundaries.
-    let rho0 = materials[0].eos.rho0;
+    // Without fluid the body particles' nominal density (their mass plays no part then).
+    let rho0 = materials.first().map_or(1000.0, |m| m.eos.rho0);
     let surface = seeds.iter().map(|sd| height(&sd.x)).fold(f64::MIN, f64::max) + 0.5 * dx;
     let env = ForceEnv { g_mag, up: up.clone(), surface, fluid_depth, c0_max: materials.iter().map(|m| m.eos.c0).fold(0.0, f64::max), dx, h, support };
     let mut groups = Vec::new();
@@ -341,7 +352,7 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>) -> R
             }
         }
     }
-    if seeds.is_empty() {
+    if seeds.is_empty() && !no_fluid {
         return Err(cx.err("fill", "every fill particle lies inside a wall"));
     }
 
@@ -386,10 +397,11 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>) -> R
         .iter()
         .map(|s| {
             let c = s.mass_properties().centroid;
-            regions.iter().find(|r| (r.inside)(&c[..D::N])).unwrap_or(&regions[0]).lo.clone()
+            regions.iter().find(|r| (r.inside)(&c[..D::N])).or(regions.first()).map_or(vec![0.0; D::N], |r| r.lo.clone())
         })
         .collect();
-    let bodies = super::bodies::build::<D>(scene, cx, &shapes, &origins, &env, rho0, &mut ps, &mut sets, &mut groups)?;
+    let mut bodies = super::bodies::build::<D>(scene, cx, &shapes, &origins, &env, rho0, &mut ps, &mut sets, &mut groups)?;
+    let linked = super::joints::build::<D>(scene, cx, &shapes, &mut bodies)?;
     for s in &shapes {
         let (l, u) = s.bounds();
         for a in 0..D::N {
@@ -456,6 +468,7 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>) -> R
 
     let physics = Physics {
         solid_bodies: sets.iter().any(|s| matches!(s.kind, SetKind::Body { solid: true, .. })),
+        linked_bodies: super::joints::linked_pairs(linked.as_ref()),
         kernel: s.kernel,
         h,
         gravity: if g_mag > 0.0 { Some(gravity) } else { None },
@@ -499,7 +512,10 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>) -> R
         boundary_groups: groups,
     };
     let settings = Settings { cfl: s.cfl, fixed_dt: s.dt, max_density_error: s.max_density_error, periodic: per };
-    let world = World::new(ps, sets, physics, settings, (lo, hi), bodies);
+    let mut world = World::new(ps, sets, physics, settings, (lo, hi), bodies);
+    if let Some(l) = linked {
+        world.constraints = Box::new(l);
+    }
     let scheme = match s.scheme {
         SchemeKind::Wcsph => Box::new(Wcsph::new(&world)),
     };

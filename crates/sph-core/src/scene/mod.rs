@@ -4,12 +4,14 @@
 mod assemble;
 mod bodies;
 mod geometry;
+mod joints;
 mod load;
 mod quality;
 mod validate;
 
 pub use assemble::{build, Built};
 pub use load::{blame_override, load_file, load_str, locate};
+pub use joints::{GaitCfg, JointCfg, JointType, SpringCfg};
 pub use quality::{Preset, Quality};
 
 use crate::equations::density_diffusion::DiffusionModel;
@@ -38,6 +40,12 @@ pub struct Scene {
     /// Rigid bodies: free (moved by the fluid) or prescribed (moving on a motion law).
     #[serde(default)]
     pub body: Vec<BodyCfg>,
+    /// Joints between bodies or a body and the world (2D; `docs/scenes.md`, joints).
+    #[serde(default)]
+    pub joint: Vec<JointCfg>,
+    /// Springs and dampers between body points or a body point and a world point (2D).
+    #[serde(default)]
+    pub spring: Vec<SpringCfg>,
 }
 
 fn d_h_over_dx() -> f64 {

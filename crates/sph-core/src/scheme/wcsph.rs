@@ -53,7 +53,8 @@ impl<D: Dim> Wcsph<D> {
             rates,
             wall_velocity: w.physics.viscosity.is_some() && has_wall,
             volumes: w.physics.density_diffusion.is_some(),
-            solids: w.sets.iter().any(|s| s.is_solid()),
+            // Solid pressure is extrapolated from the fluid: none without fluid (bodies in air).
+            solids: w.sets.iter().any(|s| s.is_solid()) && w.fluid_sets().next().is_some(),
             pr2: Vec::new(),
             vol: Vec::new(),
             v_wall: Vec::new(),
@@ -178,7 +179,11 @@ impl<D: Dim> Scheme<D> for Wcsph<D> {
             }]),
         ];
         if !w.bodies.is_empty() {
-            out.push(st("body dynamics", vec![format!("{} bodies: gather force and torque → {} → drift", w.bodies.len(), w.constraints.describe())]));
+            let d = w.constraints.describe();
+            let mut lines = d.lines();
+            let mut body = vec![format!("{} bodies: gather force and torque → {} → drift", w.bodies.len(), lines.next().unwrap_or_default())];
+            body.extend(lines.map(|l| l.trim().to_string()));
+            out.push(st("body dynamics", body));
         }
         out.push(st("density", self.rates.describe(&w.sets)));
         if let Some(sh) = w.physics.shifting {
@@ -268,7 +273,9 @@ impl<D: Dim> Scheme<D> for Wcsph<D> {
             for b in &mut w.bodies {
                 b.drift(half, t1);
             }
-            w.constraints.after_drift(&mut w.bodies, t1);
+            if let Err(msg) = w.constraints.after_drift(&mut w.bodies, t1) {
+                return Err(w.fail(w.bodies[0].particles.start, "constraint", msg));
+            }
             w.place_bodies();
         }
         w.wrap_periodic();

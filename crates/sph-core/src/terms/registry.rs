@@ -10,7 +10,7 @@
 //! | fluid ← boundary force particles (fixed or on a body) | boundary force | — |
 //! | solid ← fluid | the reaction: pressure, viscosity, artificial viscosity | — |
 //! | body boundary force particle ← fluid | boundary force reaction | — |
-//! | free body ← wall, boundary, other bodies | contact (boundary force) | — |
+//! | free body ← wall, boundary, other bodies (not those joined to it) | contact (boundary force) | — |
 //! | wall ← fluid, wall | — | continuity, density diffusion |
 //! | wall ← solid | — | continuity |
 
@@ -84,7 +84,7 @@ pub fn force_terms<D: Dim>(phys: &Physics<D>, sets: &[ParticleSet], dst: usize, 
                 SetKind::BoundaryForce { group: g2 } => {
                     core = Some(ForceCore::BoundaryForce(BoundaryForce { strength: 0.5 * (strength(group) + strength(g2)), inv_h, role: Role::Contact }))
                 }
-                SetKind::Body { body: other, group: g2, .. } if other != body => {
+                SetKind::Body { body: other, group: g2, .. } if other != body && !phys.linked_bodies.iter().any(|&(a, b)| (a, b) == (body, other) || (b, a) == (body, other)) => {
                     core = Some(ForceCore::BoundaryForce(BoundaryForce { strength: 0.5 * (strength(group) + strength(g2)), inv_h, role: Role::Contact }))
                 }
                 SetKind::Body { .. } => {}

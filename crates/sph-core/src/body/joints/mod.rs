@@ -117,6 +117,7 @@ pub enum VelocityRule {
 
 /// A prescribed relative angle φ(t) \[rad\] of a hinge: θ_b − θ_a − θ_ref = φ(t), θ_ref the relative
 /// angle when the joint was made (so φ(0) should be 0, or the first projection snaps to it).
+#[derive(Clone)]
 pub enum Gait {
     /// φ = offset + A sin(ωt + ψ).
     Sinusoid {
@@ -136,8 +137,8 @@ pub enum Gait {
         /// Angles \[rad\].
         angle: Vec<f64>,
     },
-    /// A user law t ↦ (φ, φ', φ'').
-    Custom(Box<dyn Fn(f64) -> (f64, f64, f64) + Send + Sync>),
+    /// A user law t ↦ (φ, φ', φ'') (shared, so that a copy of the constraints follows the same law).
+    Custom(std::sync::Arc<dyn Fn(f64) -> (f64, f64, f64) + Send + Sync>),
 }
 
 impl std::fmt::Debug for Gait {
@@ -196,7 +197,7 @@ pub enum JointKind {
 }
 
 /// A joint between bodies `a` and `b` (`None` = the world).
-#[derive(Debug)]
+#[derive(Clone, Debug)]
 pub struct Joint {
     /// Name (used in errors and reports).
     pub name: String,
@@ -270,7 +271,7 @@ pub struct Projection {
 }
 
 /// All joints and springs of a scene.
-#[derive(Debug, Default)]
+#[derive(Clone, Debug, Default)]
 pub struct Constraints {
     /// Joints.
     pub joints: Vec<Joint>,

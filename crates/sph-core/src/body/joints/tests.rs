@@ -415,7 +415,7 @@ fn driven_arm(dt: f64) {
     let mut b = vec![free("arm", 1.0, 1.0 / 12.0, DVec3::new(0.5, 0.0, 0.0), 0.0)];
     let mut c = Constraints::new();
     let j = c.hinge(&b, "shoulder", None, Some(0), DVec3::ZERO).unwrap();
-    c.set_gait(j, Gait::Custom(Box::new(|t| (0.3 * t * t, 0.6 * t, 0.6))));
+    c.set_gait(j, Gait::Custom(std::sync::Arc::new(|t| (0.3 * t * t, 0.6 * t, 0.6))));
     c.project(&mut b, 0.0).unwrap();
     let (mut worst_torque, mut worst_angle, mut work) = (0.0_f64, 0.0_f64, 0.0);
     for s in 0..(2.0 / dt).round() as usize {
@@ -582,7 +582,7 @@ fn gaits_and_dense_solver() {
     let e = 1e-5;
     assert!((dp - (s.eval(0.7 + e).0 - s.eval(0.7 - e).0) / (2.0 * e)).abs() < 1e-8);
     assert!((ddp + 9.0 * (p - 0.1)).abs() < 1e-12);
-    let cu = Gait::Custom(Box::new(|t| (t * t, 2.0 * t, 2.0)));
+    let cu = Gait::Custom(std::sync::Arc::new(|t| (t * t, 2.0 * t, 2.0)));
     assert_eq!(cu.eval(3.0), (9.0, 6.0, 2.0));
     let g = vec![vec![4.0, 2.0, 0.0], vec![2.0, 5.0, 1.0], vec![0.0, 1.0, 3.0]];
     let x = dense::cholesky_solve(&g, &[2.0, 1.0, 4.0]).unwrap();

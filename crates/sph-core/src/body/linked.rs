@@ -1,0 +1,73 @@
+//! The [`Constraints`](super::Constraints) hook of a scene with `[[joint]]`s or `[[spring]]`s: it
+//! wraps the planar Lagrange-multiplier solver of [`super::joints`] (Kajtar & Monaghan 2008,
+//! J. Comput. Phys. 227) into the engine's step. Per step: drift ½dt (scheme) → gather fluid
+//! forces (scheme) → [`joints::Constraints::add_spring_forces`] → [`joints::Constraints::solve_kick`]
+//! (this hook's `kick`) → drift ½dt (scheme) → [`joints::Constraints::project`] (this hook's
+//! `after_drift`). The assembly projects once at t = 0 ([`Linked::start`]).
+
+use super::joints::{self, JointReport, SpringReport};
+use super::{Body, Constraints};
+use glam::DVec3;
+
+/// Joints and springs of a scene, stepped with the bodies.
+#[derive(Clone, Debug)]
+pub struct Linked {
+    /// The solver.
+    pub inner: joints::Constraints,
+    /// One line per joint and spring for `sph check`.
+    pub lines: Vec<String>,
+    /// What the springs did at the last kick.
+    springs: Vec<SpringReport>,
+}
+
+impl Linked {
+    /// Wrap `inner`, described by `lines`.
+    pub fn new(inner: joints::Constraints, lines: Vec<String>) -> Self {
+        Linked { inner, lines, springs: Vec::new() }
+    }
+
+    /// Project the initial state onto the constraints (t = 0) and evaluate the springs once so
+    /// the first frame reports them. Returns the solver's error text.
+    pub fn start(&mut self, bodies: &mut [Body], t: f64) -> Result<(), joints::JointError> {
+        self.inner.project(bodies, t)?;
+        let mut scratch = bodies.to_vec();
+        self.springs = self.inner.add_spring_forces(&mut scratch);
+        Ok(())
+    }
+}
+
+impl Constraints for Linked {
+    fn describe(&self) -> String {
+        let mut s = format!(
+            "{} joints, {} springs (Lagrange multipliers, Kajtar & Monaghan 2008; midpoint velocity rule, projection after the drift)",
+            self.inner.joints.len(),
+            self.inner.springs.len()
+        );
+        for l in &self.lines {
+            s.push_str("\n    ");
+            s.push_str(l);
+        }
+        s
+    }
+
+    fn kick(&mut self, bodies: &mut [Body], dt: f64, g: DVec3, damp: f64, t: f64) -> Result<(), String> {
+        self.springs = self.inner.add_spring_forces(bodies);
+        self.inner.solve_kick(bodies, dt, g, damp, t).map_err(|e| e.to_string())
+    }
+
+    fn after_drift(&mut self, bodies: &mut [Body], t: f64) -> Result<(), String> {
+        self.inner.project(bodies, t).map(|_| ()).map_err(|e| e.to_string())
+    }
+
+    fn joint_reports(&self, bodies: &[Body], t: f64) -> Vec<JointReport> {
+        self.inner.reports(bodies, t)
+    }
+
+    fn spring_reports(&self) -> Vec<SpringReport> {
+        self.springs.clone()
+    }
+
+    fn boxed(&self) -> Box<dyn Constraints> {
+        Box::new(self.clone())
+    }
+}

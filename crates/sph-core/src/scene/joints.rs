@@ -1,0 +1,312 @@
+//! `[[joint]]` and `[[spring]]` (planar links between rigid bodies): the serde types, their
+//! validation, and their assembly into the [`Linked`] constraint hook around the Lagrange-multiplier
+//! solver of [`crate::body::joints`] (Kajtar & Monaghan 2008, "SPH simulations of swimming linked
+//! bodies", J. Comput. Phys. 227). Errors name the file, line and key.
+
+use super::validate::{vector, Ctx};
+use super::Scene;
+use crate::body::joints::{self, Gait, JointError};
+use crate::body::{Body, Linked, Shape};
+use crate::dim::Dim;
+use crate::error::SceneError;
+use glam::DVec3;
+use serde::{Deserialize, Serialize};
+use std::f64::consts::{PI, TAU};
+
+/// `joint.type`.
+#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum JointType {
+    /// Pin: the anchor points of the two bodies coincide; free relative rotation (or a gait).
+    Hinge,
+    /// Fixed: pin plus a constant relative angle.
+    Weld,
+    /// Prismatic: the anchor of the second body slides along `axis` (fixed in the first), no
+    /// relative rotation.
+    Slider,
+}
+
+/// `[[joint]]`: a planar joint between two bodies, or between one body and the world.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct JointCfg {
+    /// Label in `joints.csv` (default `joint<N>`).
+    pub name: Option<String>,
+    /// `hinge`, `weld` or `slider`.
+    #[serde(rename = "type")]
+    pub kind: JointType,
+    /// Names of the two bodies `[a, b]`, or one name `[b]` for a joint to the world.
+    pub bodies: Vec<String>,
+    /// World point [m] at t = 0 where the bodies are joined (fixed in each body from then on).
+    pub anchor: Vec<f64>,
+    /// Slider axis (world direction at t = 0; it turns with the first body). Sliders only.
+    pub axis: Option<Vec<f64>>,
+    /// Prescribed relative angle θ_b − θ_a − θ₀ (θ₀ at t = 0) [rad]. Hinges only.
+    pub gait: Option<GaitCfg>,
+}
+
+/// `joint.gait`: `type = "sinusoid" | "table"`.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum GaitCfg {
+    /// φ(t) = s(t) (offset + A sin(2π f t + phase)), s a start-up ramp (1 − cos(π t/ramp))/2 for
+    /// t < ramp, 1 after (ramp = 0: none).
+    Sinusoid {
+        /// A [rad].
+        amplitude: f64,
+        /// f [Hz] (give frequency or period).
+        frequency: Option<f64>,
+        /// 1/f [s].
+        period: Option<f64>,
+        /// Phase [rad] (default 0).
+        #[serde(default)]
+        phase: f64,
+        /// Constant offset [rad] (default 0).
+        #[serde(default)]
+        offset: f64,
+        /// Start-up ramp duration [s] (default 0: none; then φ(0) ≠ 0 snaps the pose at t = 0).
+        #[serde(default)]
+        ramp: f64,
+    },
+    /// Piecewise-linear through (time, angle) points, held outside them.
+    Table {
+        /// Increasing times [s].
+        time: Vec<f64>,
+        /// Angles [rad].
+        angle: Vec<f64>,
+    },
+}
+
+/// `[[spring]]`: a linear spring–damper between two body points, or a body point and a world point.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct SpringCfg {
+    /// Label in `springs.csv` (default `spring<N>`).
+    pub name: Option<String>,
+    /// One or two body names; with one, the second end is fixed in the world.
+    pub bodies: Vec<String>,
+    /// The two end points [m] at t = 0: on the first body, then on the second body (or the fixed
+    /// world point).
+    pub points: Vec<Vec<f64>>,
+    /// Rest length ℓ₀ [m] (default: the initial distance between the points).
+    pub rest_length: Option<f64>,
+    /// k [N/m] (per metre of depth in 2D).
+    pub stiffness: f64,
+    /// c [N s/m] (default 0).
+    #[serde(default)]
+    pub damping: f64,
+    /// Pull only, never push (a slack mooring line; default false).
+    #[serde(default)]
+    pub tension_only: bool,
+}
+
+fn finite(cx: &Ctx, key: &str, v: f64) -> Result<f64, SceneError> {
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(cx.err(key, format!("must be a finite number, got {v}")))
+    }
+}
+
+fn non_negative(cx: &Ctx, key: &str, v: f64) -> Result<f64, SceneError> {
+    if v.is_finite() && v >= 0.0 {
+        Ok(v)
+    } else {
+        Err(cx.err(key, format!("must be ≥ 0, got {v}")))
+    }
+}
+
+/// Body indices of `names` (1 or 2 distinct bodies).
+fn ends(cx: &Ctx, key: &str, names: &[String], bodies: &[Body]) -> Result<Vec<usize>, SceneError> {
+    if names.is_empty() || names.len() > 2 {
+        return Err(cx.err(key, format!("needs one or two body names, got {}", names.len())));
+    }
+    let idx = names
+        .iter()
+        .map(|n| {
+            bodies.iter().position(|b| &b.name == n).ok_or_else(|| {
+                let known: Vec<&str> = bodies.iter().map(|b| b.name.as_str()).collect();
+                cx.err(key, format!("no [[body]] is named `{n}` (bodies: {})", if known.is_empty() { "none".into() } else { known.join(", ") }))
+            })
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    if idx.len() == 2 && idx[0] == idx[1] {
+        return Err(cx.err(key, format!("names body `{}` twice: a joint links two different bodies (or one body to the world)", names[0])));
+    }
+    Ok(idx)
+}
+
+/// The gait law: ramp × (offset + A sin(ωt + ψ)), with exact first and second derivatives.
+fn sinusoid(amplitude: f64, omega: f64, phase: f64, offset: f64, ramp: f64) -> Gait {
+    if ramp == 0.0 {
+        return Gait::Sinusoid { amplitude, omega, phase, offset };
+    }
+    Gait::Custom(std::sync::Arc::new(move |t: f64| {
+        let (s, c) = (omega * t + phase).sin_cos();
+        let (g, g1, g2) = (offset + amplitude * s, amplitude * omega * c, -amplitude * omega * omega * s);
+        let (r, r1, r2) = if t < ramp {
+            let a = PI / ramp;
+            (0.5 * (1.0 - (a * t).cos()), 0.5 * a * (a * t).sin(), 0.5 * a * a * (a * t).cos())
+        } else {
+            (1.0, 0.0, 0.0)
+        };
+        (r * g, r1 * g + r * g1, r2 * g + 2.0 * r1 * g1 + r * g2)
+    }))
+}
+
+fn gait(cx: &Ctx, key: &str, g: &GaitCfg) -> Result<(Gait, String), SceneError> {
+    Ok(match g {
+        GaitCfg::Sinusoid { amplitude, frequency, period, phase, offset, ramp } => {
+            let f = match (frequency, period) {
+                (Some(f), None) if f.is_finite() && *f > 0.0 => *f,
+                (None, Some(p)) if p.is_finite() && *p > 0.0 => 1.0 / p,
+                (Some(_), Some(_)) => return Err(cx.err(&format!("{key}.period"), "give frequency or period, not both")),
+                (None, None) => return Err(cx.err(key, "a sinusoid gait needs frequency [Hz] or period [s]")),
+                (Some(f), None) => return Err(cx.err(&format!("{key}.frequency"), format!("must be a positive number, got {f}"))),
+                (None, Some(p)) => return Err(cx.err(&format!("{key}.period"), format!("must be a positive number, got {p}"))),
+            };
+            let a = finite(cx, &format!("{key}.amplitude"), *amplitude)?;
+            let ph = finite(cx, &format!("{key}.phase"), *phase)?;
+            let off = finite(cx, &format!("{key}.offset"), *offset)?;
+            let r = non_negative(cx, &format!("{key}.ramp"), *ramp)?;
+            (sinusoid(a, TAU * f, ph, off, r), format!("gait {off} + {a} sin(2π·{f} t + {ph}) rad{}", if r > 0.0 { format!(", ramp {r} s") } else { String::new() }))
+        }
+        GaitCfg::Table { time, angle } => {
+            if time.len() < 2 || time.windows(2).any(|w| !(w[1] > w[0])) || time.iter().any(|t| !t.is_finite()) {
+                return Err(cx.err(&format!("{key}.time"), "needs at least 2 finite, strictly increasing times"));
+            }
+            if angle.len() != time.len() || angle.iter().any(|a| !a.is_finite()) {
+                return Err(cx.err(&format!("{key}.angle"), format!("needs {} finite angles (one per time)", time.len())));
+            }
+            (Gait::Table { time: time.clone(), angle: angle.clone() }, format!("gait table of {} points", time.len()))
+        }
+    })
+}
+
+/// True when `p` lies within one body size (the largest side of its bounding box) of `shape`.
+fn near(shape: &Shape, p: DVec3) -> bool {
+    let (lo, hi) = shape.bounds();
+    let size = (0..2).map(|a| hi[a] - lo[a]).fold(0.0, f64::max);
+    shape.contains(&[p.x, p.y], size)
+}
+
+/// The error for a solver refusal of joint `i` (singular names its joints).
+fn solver_err(cx: &Ctx, scene: &Scene, e: JointError, fallback: &str) -> SceneError {
+    let key = match &e {
+        JointError::Singular(names) => names
+            .first()
+            .and_then(|n| scene.joint.iter().enumerate().position(|(i, j)| j.name.clone().unwrap_or_else(|| format!("joint{i}")) == *n))
+            .map(|i| format!("joint[{i}]"))
+            .unwrap_or_else(|| fallback.into()),
+        _ => fallback.into(),
+    };
+    let hint = if matches!(e, JointError::Singular(_)) { ": remove a redundant joint, or free a body (a joint between prescribed bodies or a prescribed body and the world cannot move)" } else { "" };
+    cx.err(&key, format!("{e}{hint}"))
+}
+
+/// Build the scene's joints and springs on the built `bodies` (their t = 0 state), project the
+/// initial state onto the constraints, and return the hook; `None` when the scene has neither
+/// (the bodies are then kicked alone, exactly as before).
+pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, shapes: &[Shape], bodies: &mut [Body]) -> Result<Option<Linked>, SceneError> {
+    if scene.joint.is_empty() && scene.spring.is_empty() {
+        return Ok(None);
+    }
+    if D::N != 2 {
+        let key = if scene.joint.is_empty() { "spring[0]" } else { "joint[0]" };
+        return Err(cx.err(key, "joints and springs need simulation.dimension = 2: 3D joints are not supported"));
+    }
+    let mut c = joints::Constraints::new();
+    let mut lines = Vec::new();
+    let mut names: Vec<String> = Vec::new();
+    for (i, j) in scene.joint.iter().enumerate() {
+        let key = format!("joint[{i}]");
+        let name = j.name.clone().unwrap_or_else(|| format!("joint{i}"));
+        if names.contains(&name) {
+            return Err(cx.err(&format!("{key}.name"), format!("joint `{name}` is defined twice")));
+        }
+        names.push(name.clone());
+        let idx = ends(cx, &format!("{key}.bodies"), &j.bodies, bodies)?;
+        let anchor = crate::body::to3::<D>(vector::<D>(cx, &format!("{key}.anchor"), &j.anchor)?);
+        if !idx.iter().any(|&b| near(&shapes[b], anchor)) {
+            return Err(cx.err(
+                &format!("{key}.anchor"),
+                format!("{:?} is more than one body size away from {}: the anchor is the world point at t = 0 where the bodies are joined", j.anchor, j.bodies.join(" and ")),
+            ));
+        }
+        let (a, b) = if idx.len() == 2 { (Some(idx[0]), Some(idx[1])) } else { (None, Some(idx[0])) };
+        if j.axis.is_some() && j.kind != JointType::Slider {
+            return Err(cx.err(&format!("{key}.axis"), "applies to sliders only"));
+        }
+        if j.gait.is_some() && j.kind != JointType::Hinge {
+            return Err(cx.err(&format!("{key}.gait"), format!("a gait drives a hinge's angle; a {} has no free angle to drive", if j.kind == JointType::Weld { "weld" } else { "slider" })));
+        }
+        let fail = |e: JointError| cx.err(&key, e.to_string());
+        let k = match j.kind {
+            JointType::Hinge => c.hinge(bodies, &name, a, b, anchor).map_err(fail)?,
+            JointType::Weld => c.weld(bodies, &name, a, b, anchor).map_err(fail)?,
+            JointType::Slider => {
+                let Some(ax) = &j.axis else { return Err(cx.err(&key, "a slider needs axis = [x, y]")) };
+                let ax = crate::body::to3::<D>(vector::<D>(cx, &format!("{key}.axis"), ax)?);
+                if ax.length() == 0.0 {
+                    return Err(cx.err(&format!("{key}.axis"), "must not be zero"));
+                }
+                c.slider(bodies, &name, a, b, anchor, ax.normalize()).map_err(fail)?
+            }
+        };
+        let kind = match j.kind {
+            JointType::Hinge => "hinge",
+            JointType::Weld => "weld",
+            JointType::Slider => "slider",
+        };
+        let mut line = format!("joint {name}: {kind} {} at {:?}", j.bodies.join("–"), j.anchor);
+        if idx.len() == 1 {
+            line.push_str(" (to the world)");
+        }
+        if let Some(g) = &j.gait {
+            let (law, text) = gait(cx, &format!("{key}.gait"), g)?;
+            c.set_gait(k, law);
+            line.push_str(&format!(", {text}"));
+        }
+        lines.push(line);
+    }
+    let mut spring_names: Vec<String> = Vec::new();
+    for (i, s) in scene.spring.iter().enumerate() {
+        let key = format!("spring[{i}]");
+        let name = s.name.clone().unwrap_or_else(|| format!("spring{i}"));
+        if spring_names.contains(&name) {
+            return Err(cx.err(&format!("{key}.name"), format!("spring `{name}` is defined twice")));
+        }
+        spring_names.push(name.clone());
+        let idx = ends(cx, &format!("{key}.bodies"), &s.bodies, bodies)?;
+        if s.points.len() != 2 {
+            return Err(cx.err(&format!("{key}.points"), format!("needs 2 points (one per end; a world end's fixed point), got {}", s.points.len())));
+        }
+        let p: Vec<DVec3> = (0..2).map(|e| Ok(crate::body::to3::<D>(vector::<D>(cx, &format!("{key}.points[{e}]"), &s.points[e])?))).collect::<Result<_, SceneError>>()?;
+        let k = non_negative(cx, &format!("{key}.stiffness"), s.stiffness)?;
+        let damping = non_negative(cx, &format!("{key}.damping"), s.damping)?;
+        let rest = match s.rest_length {
+            Some(l) => Some(non_negative(cx, &format!("{key}.rest_length"), l)?),
+            None => None,
+        };
+        let b = idx.get(1).copied();
+        let n = c.spring(bodies, &name, Some(idx[0]), p[0], b, p[1], rest, k, damping).map_err(|e| cx.err(&key, e.to_string()))?;
+        c.springs[n].tension_only = s.tension_only;
+        lines.push(format!(
+            "spring {name}: {} k {k} N/m, c {damping} N s/m, rest {:.6} m{}",
+            if b.is_some() { s.bodies.join("–") } else { format!("{}–world", s.bodies[0]) },
+            c.springs[n].rest,
+            if s.tension_only { ", tension only" } else { "" }
+        ));
+    }
+    let mut linked = Linked::new(c, lines);
+    linked.start(bodies, 0.0).map_err(|e| solver_err(cx, scene, e, "joint"))?;
+    Ok(Some(linked))
+}
+
+/// Pairs of bodies joined by a joint: they take no contact force from each other (they overlap
+/// at the joint by construction).
+pub(super) fn linked_pairs(linked: Option<&Linked>) -> Vec<(usize, usize)> {
+    linked
+        .map(|l| l.inner.joints.iter().filter_map(|j| Some((j.a?, j.b?))).collect())
+        .unwrap_or_default()
+}

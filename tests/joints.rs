@@ -1,0 +1,207 @@
+//! Linked bodies (`[[joint]]`, `[[spring]]`; issue 14): a compound pendulum of two hinged bars in
+//! air against small-angle theory, its energy and hinge residual, and the scene errors.
+//!
+//! **Small-angle theory of the compound pendulum.** Bar 1 (mass m₁, moment of inertia I₁ about its
+//! centre, centre c₁ below the pivot) hangs from a hinge to the world; bar 2 (m₂, I₂, centre c₂
+//! below its own hinge) hangs from a hinge L₁ below the pivot. With θ₁, θ₂ the bars' absolute
+//! angles from the vertical, T = ½(I₁ + m₁c₁²)θ̇₁² + ½m₂(L₁θ̇₁ + c₂θ̇₂)² + ½I₂θ̇₂² (to second order)
+//! and V = g[(m₁c₁ + m₂L₁)(1 − cos θ₁) + m₂c₂(1 − cos θ₂)], so M θ̈ + K θ = 0 with
+//! M = [[I₁ + m₁c₁² + m₂L₁², m₂L₁c₂], [m₂L₁c₂, I₂ + m₂c₂²]] = [[a, b], [b, d]] and
+//! K = g diag(m₁c₁ + m₂L₁, m₂c₂) = diag(k₁, k₂). The normal frequencies ω² = λ solve
+//! det(K − λM) = (ad − b²)λ² − (a k₂ + d k₁)λ + k₁k₂ = 0, with mode shape v = (λb, k₁ − λa).
+//! Started from θ = 0 with θ̇ = ε ω v the bars swing in that mode alone, θ = ε v sin ωt, of period
+//! T = 2π/ω (amplitude correction ε²/16 ≈ 6e-6 at ε = 0.01, below the 0.5% tolerance).
+
+mod common;
+use common::*;
+use sph_core::Simulation;
+
+const G: f64 = 9.81;
+/// Bar width and length [m], mass [kg per metre of depth].
+const W: f64 = 0.04;
+const L: f64 = 0.5;
+const M: f64 = 1.0;
+
+fn inertia() -> f64 {
+    M * (W * W + L * L) / 12.0
+}
+
+/// (ω, v₂/v₁) of the slow (in-phase) normal mode of two equal bars (module documentation).
+fn slow_mode() -> (f64, f64) {
+    let (c, i) = (0.5 * L, inertia());
+    let (a, b, d) = (i + M * c * c + M * L * L, M * L * c, i + M * c * c);
+    let (k1, k2) = (G * (M * c + M * L), G * M * c);
+    let (qa, qb, qc) = (a * d - b * b, a * k2 + d * k1, k1 * k2);
+    let lambda = (qb - (qb * qb - 4.0 * qa * qc).sqrt()) / (2.0 * qa);
+    (lambda.sqrt(), (k1 - lambda * a) / (lambda * b))
+}
+
+/// The compound pendulum of `cases/compound_pendulum_2d.toml`, started hanging straight with
+/// angular velocities `w1`, `w2` (and the consistent centre velocities), fixed step `dt`.
+fn pendulum(dt: f64, w1: f64, w2: f64) -> Simulation {
+    let (c, i) = (0.5 * L, inertia());
+    let text = format!(
+        r#"
+[simulation]
+dimension = 2
+dx = 0.02
+end_time = 10.0
+dt = {dt}
+gravity = [0.0, -{G}]
+domain = {{ min = [-2.0, -2.0], max = [2.0, 1.0] }}
+
+[[body]]
+name = "upper"
+box = {{ min = [-{hw}, -{L}], max = [{hw}, 0.0] }}
+mass = {M}
+inertia = {i}
+angular_velocity = {w1}
+velocity = [{v1}, 0.0]
+
+[[body]]
+name = "lower"
+box = {{ min = [-{hw}, -{L2}], max = [{hw}, -{L}] }}
+mass = {M}
+inertia = {i}
+angular_velocity = {w2}
+velocity = [{v2}, 0.0]
+
+[[joint]]
+name = "pivot"
+type = "hinge"
+bodies = ["upper"]
+anchor = [0.0, 0.0]
+
+[[joint]]
+name = "knee"
+type = "hinge"
+bodies = ["upper", "lower"]
+anchor = [0.0, -{L}]
+"#,
+        hw = 0.5 * W,
+        L2 = 2.0 * L,
+        v1 = w1 * c,
+        v2 = w1 * L + w2 * c,
+    );
+    scene(&text, &[])
+}
+
+/// Kinetic + potential energy of the bars [J per metre].
+fn energy(sim: &Simulation) -> f64 {
+    sim.bodies()
+        .iter()
+        .map(|b| {
+            let v2: f64 = b.velocity.iter().map(|x| x * x).sum();
+            0.5 * b.mass * v2 + 0.5 * inertia() * b.angular_velocity[2].powi(2) + b.mass * G * b.position[1]
+        })
+        .sum()
+}
+
+#[test]
+fn compound_pendulum_swings_at_the_small_angle_period() {
+    let (omega, ratio) = slow_mode();
+    let eps = 0.01;
+    let mut sim = pendulum(1e-3, eps * omega, eps * omega * ratio);
+    let period = std::f64::consts::TAU / omega;
+    // Upward zero crossings of θ₁ (the pivot joint's angle), interpolated within the step.
+    let mut crossings = Vec::new();
+    let (mut t_prev, mut a_prev) = (0.0, 0.0);
+    let mut worst_ratio = 0.0f64;
+    while sim.time() < 3.2 * period {
+        let t_next = sim.time() + 1e-3;
+        sim.step_toward(t_next).unwrap();
+        let (j, _) = sim.joints();
+        let (t, a) = (sim.time(), j[0].angle);
+        if a_prev < 0.0 && a >= 0.0 {
+            crossings.push(t_prev + (t - t_prev) * (-a_prev) / (a - a_prev));
+        }
+        // In the mode, the knee's relative angle stays (v₂ − 1) times the pivot's.
+        if a.abs() > 0.5 * eps {
+            worst_ratio = worst_ratio.max(((j[1].angle / a) - (ratio - 1.0)).abs());
+        }
+        (t_prev, a_prev) = (t, a);
+    }
+    assert!(crossings.len() >= 2, "{crossings:?}");
+    let measured = (crossings[crossings.len() - 1] - crossings[0]) / (crossings.len() - 1) as f64;
+    let err = (measured - period).abs() / period;
+    println!("compound pendulum: period {measured:.6} s against {period:.6} s (error {err:.2e}); mode ratio v2/v1 = {ratio:.5}, knee/pivot off by at most {worst_ratio:.2e}");
+    assert!(err < 5e-3, "period {measured} against {period}");
+    assert!(worst_ratio < 1e-2, "the swing left the normal mode: {worst_ratio}");
+}
+
+/// Largest |E − E₀| over `t_end` at step `dt`, and the largest hinge residual / bar length.
+fn energy_drift(dt: f64, t_end: f64) -> (f64, f64) {
+    let mut sim = pendulum(dt, 3.0, -1.0);
+    let e0 = energy(&sim);
+    let (mut worst, mut residual) = (0.0f64, 0.0f64);
+    while sim.time() < t_end - 0.5 * dt {
+        let t = sim.time() + dt;
+        sim.step_toward(t).unwrap();
+        worst = worst.max((energy(&sim) - e0).abs());
+        residual = sim.joints().0.iter().map(|j| j.residual_length / L).fold(residual, f64::max);
+    }
+    (worst, residual)
+}
+
+#[test]
+fn compound_pendulum_energy_error_is_second_order_and_hinges_hold() {
+    // A large, chaotic-looking swing (3 rad/s and −1 rad/s): the energy is ½ m v² + ½ I ω² + m g y.
+    let scale = M * G * L;
+    let (e1, r1) = energy_drift(2e-3, 2.0);
+    let (e2, r2) = energy_drift(1e-3, 2.0);
+    println!("compound pendulum energy: max |ΔE|/(m g L) {:.3e} at dt = 2e-3, {:.3e} at dt = 1e-3 (ratio {:.2}); hinge residual / L {:.2e}, {:.2e}", e1 / scale, e2 / scale, e1 / e2, r1, r2);
+    assert!(r1.max(r2) < 1e-8, "hinge residual {r1:e} {r2:e}");
+    assert!(e1 / e2 >= 3.0, "energy error {e1:e} -> {e2:e} not second order");
+}
+
+#[test]
+fn case_runs_and_check_lists_the_joints() {
+    let mut sim = case("compound_pendulum_2d", &["simulation.end_time=0.1"]);
+    let pipeline = sim.pipeline().join("\n");
+    assert!(pipeline.contains("joint pivot: hinge upper at [0.0, 0.0] (to the world)"), "{pipeline}");
+    assert!(pipeline.contains("joint knee: hinge upper–lower"), "{pipeline}");
+    advance(&mut sim, 0.1);
+    let j = sim.joints().0;
+    assert_eq!(j.len(), 2);
+    assert!(j[0].angle > 0.05 && j[0].residual_length < 1e-12, "{j:?}");
+}
+
+fn scene_error(text: &str) -> String {
+    match Simulation::from_toml_str(text, "s.toml", &[]) {
+        Ok(_) => panic!("accepted:\n{text}"),
+        Err(e) => e.to_string(),
+    }
+}
+
+#[test]
+fn bad_joints_name_their_key() {
+    let base = std::fs::read_to_string(root().join("cases/compound_pendulum_2d.toml")).unwrap();
+    let with = |extra: &str| format!("{base}\n{extra}");
+    let cases = [
+        ("[[joint]]\ntype = \"hinge\"\nbodies = [\"upper\", \"nobody\"]\nanchor = [0.0, -0.5]\n", "joint[2].bodies", "no [[body]] is named `nobody`"),
+        ("[[joint]]\ntype = \"hinge\"\nbodies = [\"upper\", \"lower\"]\nanchor = [5.0, 0.0]\n", "joint[2].anchor", "more than one body size away"),
+        ("[[joint]]\ntype = \"weld\"\nbodies = [\"upper\", \"lower\"]\nanchor = [0.0, -0.5]\ngait = { type = \"sinusoid\", amplitude = 0.1, period = 1.0 }\n", "joint[2].gait", "a weld has no free angle"),
+        ("[[joint]]\nname = \"again\"\ntype = \"hinge\"\nbodies = [\"upper\"]\nanchor = [0.0, 0.0]\n", "joint[", "singular"),
+        ("[[joint]]\ntype = \"hinge\"\nbodies = [\"upper\"]\nanchor = [0.0, 0.0]\ncolour = 1\n", "colour", "unknown field"),
+        ("[[spring]]\nbodies = [\"lower\"]\npoints = [[0.0, -1.0]]\nstiffness = 10.0\n", "spring[0].points", "needs 2 points"),
+    ];
+    for (extra, key, msg) in cases {
+        let e = scene_error(&with(extra));
+        assert!(e.contains(key) && e.contains(msg) && e.contains("s.toml:"), "{extra}\n→ {e}");
+    }
+    let e3 = scene_error(
+        "[simulation]\ndimension = 3\ndx = 0.05\nend_time = 1.0\ndt = 1e-3\n[[body]]\nname = \"a\"\nsphere = { center = [0.0, 0.0, 0.0], radius = 0.2 }\nmass = 1.0\n\
+         [[joint]]\ntype = \"hinge\"\nbodies = [\"a\"]\nanchor = [0.0, 0.0, 0.0]\n",
+    );
+    assert!(e3.contains("joint[0]") && e3.contains("3D joints are not supported"), "{e3}");
+    let nodt = scene_error(&base.replace("dt = 1.0e-3\n", ""));
+    assert!(nodt.contains("simulation.dt"), "{nodt}");
+}
+
+#[test]
+fn scenes_without_joints_kick_bodies_alone() {
+    let sim = case("floating_box_2d", &[]);
+    let p = sim.pipeline().join("\n");
+    assert!(p.contains("each kicked alone (no joints)"), "{p}");
+    assert!(sim.joints().0.is_empty() && sim.joints().1.is_empty());
+}
