@@ -23,7 +23,7 @@ if TYPE_CHECKING:
 __all__ = ["Scene"]
 
 # Top-level tables, in the order they are written.
-_ARRAYS = ("fluid", "fill", "boundary", "probe", "body")
+_ARRAYS = ("fluid", "fill", "boundary", "probe", "body", "joint", "spring")
 
 
 def _plain(v: Any) -> Any:
@@ -65,9 +65,10 @@ class Scene:
 
     ``Scene(dimension=2, dx=0.01, end_time=1.0, gravity=[0.0, -9.81], ...)`` sets the
     ``[simulation]`` table (any key of docs/scenes.md as a keyword); ``add_fluid``, ``add_fill``,
-    ``add_boundary``, ``add_probe`` and ``add_body`` append the other tables and return the scene,
-    so calls chain. The tables are plain dicts and lists in ``simulation``, ``fluid``, ``fill``,
-    ``boundary``, ``probe`` and ``body``, free to edit. ``to_toml()`` / ``save(path)`` write the TOML file;
+    ``add_boundary``, ``add_probe``, ``add_body``, ``add_joint`` and ``add_spring`` append the other
+    tables and return the scene, so calls chain. The tables are plain dicts and lists in
+    ``simulation``, ``fluid``, ``fill``, ``boundary``, ``probe``, ``body``, ``joint`` and ``spring``,
+    free to edit. ``to_toml()`` / ``save(path)`` write the TOML file;
     ``Simulation.from_scene(scene)`` (or ``scene.build()``) builds it.
     """
 
@@ -80,6 +81,8 @@ class Scene:
         self.boundary: list[dict[str, Any]] = []
         self.probe: list[dict[str, Any]] = []
         self.body: list[dict[str, Any]] = []
+        self.joint: list[dict[str, Any]] = []
+        self.spring: list[dict[str, Any]] = []
 
     def set(self, **simulation: Any) -> Scene:
         """Set or replace keys of ``[simulation]`` (a value of None removes the key)."""
@@ -184,6 +187,21 @@ class Scene:
             else:
                 t[k] = _plain(v)
         self.body.append(t)
+        return self
+
+    def add_joint(self, name: str, type: str, bodies: Sequence[str], anchor: Sequence[float], **keys: Any) -> Scene:
+        """Append a ``[[joint]]`` (2D): ``name``, ``type`` (``"hinge"``, ``"weld"``, ``"slider"``),
+        ``bodies`` (two body names, or one for a joint to the world), ``anchor`` [m] at t = 0, and
+        optional ``axis`` (sliders) and ``gait`` (hinges; a dict, e.g. ``{"type": "sinusoid",
+        "amplitude": 0.5, "frequency": 1.0}``)."""
+        self.joint.append({"name": name, "type": type, "bodies": list(bodies), "anchor": _plain(anchor), **_plain(keys)})
+        return self
+
+    def add_spring(self, name: str, bodies: Sequence[str], points: Sequence[Sequence[float]], stiffness: float, **keys: Any) -> Scene:
+        """Append a ``[[spring]]`` (2D): ``name``, ``bodies`` (one or two names), ``points`` (the two
+        end points [m] at t = 0; a world end's fixed point), ``stiffness`` [N/m], and optional
+        ``damping`` [N s/m], ``rest_length`` [m], ``tension_only``."""
+        self.spring.append({"name": name, "bodies": list(bodies), "points": _plain(points), "stiffness": stiffness, **_plain(keys)})
         return self
 
     def to_dict(self) -> dict[str, Any]:

@@ -21,3 +21,19 @@ def test_pendulum_joints_and_csv(tmp_path):
     assert rows[0].keys() >= {"time", "joint", "angle", "angular_velocity", "fx", "fy", "torque", "power"}
     assert {r["joint"] for r in rows} == {"pivot", "knee"}
     assert not (tmp_path / "springs.csv").exists()
+
+
+def test_scene_builder_makes_a_spring_pendulum():
+    # A 1 kg (per metre) disc on a vertical spring to the world, in air: the first frame reports
+    # the spring at its rest length; the scene round-trips through TOML.
+    s = sph_rs.Scene(dimension=2, dx=0.02, end_time=0.05, dt=1e-3, gravity=[0.0, -9.81])
+    s.add_body("bob", circle=([0.0, -0.5], 0.05), mass=1.0)
+    s.add_spring("line", ["bob"], [[0.0, -0.5], [0.0, 0.0]], stiffness=100.0, damping=0.5)
+    assert sph_rs.Scene.from_toml(s.to_toml()) == s
+    sim = s.build()
+    (spring,) = sim.joints
+    assert spring["kind"] == "spring" and spring["name"] == "line"
+    assert abs(spring["length"] - 0.5) < 1e-12 and abs(spring["extension"]) < 1e-12
+    sim.run(progress=False)
+    (spring,) = sim.joints
+    assert spring["extension"] > 0.0 and spring["tension"] > 0.0  # the bob fell: the spring stretched and pulls
