@@ -273,3 +273,115 @@ fn swimmer_swims_conserves_momentum_and_reverses_with_the_phase() {
     // Periodic box, no gravity, internal joints: momentum stays zero to round-off.
     assert!(mom_f.max(mom_r) < 1e-10, "momentum {mom_f:e} {mom_r:e}");
 }
+
+/// Surface elevation at `x`: the mean of the three highest fluid particles within 1.5 dx, plus
+/// dx/2, minus the still depth (as tests/bodies.rs measures the piston's waves).
+fn elevation(sim: &Simulation, x: f64, dx: f64, depth: f64) -> f64 {
+    let f = sim.frame();
+    let mut ys: Vec<f64> = fluid_positions(&f).iter().filter(|p| (p[0] - x).abs() < 1.5 * dx).map(|p| p[1]).collect();
+    ys.sort_by(f64::total_cmp);
+    ys[ys.len() - 3..].iter().sum::<f64>() / 3.0 + 0.5 * dx - depth
+}
+
+/// A flap wave maker (`cases/flap_wave_maker_2d.toml`): a paddle hinged to the world at the floor,
+/// driven by a gait on the hinge, θ = A sin ωt. Its wet face moves by −y θ, a stroke
+/// S = 2 d |A| at the still-water level, and linear theory (Biesel 1951; Dean & Dalrymple §6.2)
+/// gives H/S = 4 (sinh kd / kd)(kd sinh kd − cosh kd + 1)/(sinh 2kd + 2kd), ω² = g k tanh kd.
+/// H is twice the first-harmonic amplitude of the elevation at x = 1 m over t = 2-4 s, as for the
+/// piston in tests/bodies.rs. The hinge holds the paddle on its gait to the projection tolerance.
+#[test]
+fn flap_wave_maker_follows_its_gait_and_makes_the_biesel_flap_height() {
+    let (d, period, amp, dx) = (0.25, 1.0, -0.08f64, 0.0125);
+    let stroke = 2.0 * d * amp.abs();
+    let mut sim = case("flap_wave_maker_2d", &[]);
+    let omega = std::f64::consts::TAU / period;
+    let (mut worst, mut first, mut n, mut k) = (0.0f64, (0.0, 0.0), 0, 0);
+    while sim.time() < 4.0 - 1e-9 {
+        k += 1;
+        let t = 0.02 * k as f64;
+        advance(&mut sim, t);
+        let j = &sim.joints().0[0];
+        worst = worst.max((j.angle - amp * (omega * t).sin()).abs()).max(j.residual_length);
+        if t > 2.0 + 1e-9 {
+            let eta = elevation(&sim, 1.0, dx, d);
+            first = (first.0 + eta * (omega * t).cos(), first.1 + eta * (omega * t).sin());
+            n += 1;
+        }
+    }
+    let h = 2.0 * 2.0 * (first.0 * first.0 + first.1 * first.1).sqrt() / n as f64;
+    let mut kw = omega * omega / 9.81;
+    for _ in 0..50 {
+        let f = 9.81 * kw * (kw * d).tanh() - omega * omega;
+        let df = 9.81 * ((kw * d).tanh() + kw * d / (kw * d).cosh().powi(2));
+        kw -= f / df;
+    }
+    let kd = kw * d;
+    let h_theory = stroke * 4.0 * (kd.sinh() / kd) * (kd * kd.sinh() - kd.cosh() + 1.0) / ((2.0 * kd).sinh() + 2.0 * kd);
+    println!("flap: gait/hinge error {worst:.2e}; kd = {kd:.3}; H = {h:.4} m vs Biesel flap {h_theory:.4} m ({:+.1}%) from {n} samples", 100.0 * (h / h_theory - 1.0));
+    assert!(worst < 1e-9, "the paddle left its gait or hinge by {worst:.3e}");
+    assert!((h / h_theory - 1.0).abs() < 0.10, "H = {h:.4} m vs {h_theory:.4} m");
+}
+
+/// Small-amplitude theory (Taylor 1952; the scaling Kajtar & Monaghan fit) makes the mean speed of
+/// an undulating swimmer grow as A². Over two periods at A = 0.4 and 0.6 rad the swimmer's
+/// displacement ratio is within 15% of (0.6/0.4)² = 2.25. (At A = 0.8 against 0.4 this set-up
+/// gave 4.76 against 4, +19%: the A² law is a small-amplitude law.)
+#[test]
+fn swimmer_speed_grows_as_the_amplitude_squared() {
+    let half_pi = std::f64::consts::FRAC_PI_2;
+    let (small, _, _) = swim(0.4, half_pi);
+    let (large, _, _) = swim(0.6, half_pi);
+    let ratio = large / small;
+    println!("swimmer: Δx over 2 periods {small:.5} m at A = 0.4, {large:.5} m at A = 0.6; ratio {ratio:.3} against 2.25 ({:+.1}%)", 100.0 * (ratio / 2.25 - 1.0));
+    assert!((ratio / 2.25 - 1.0).abs() < 0.15, "ratio {ratio}");
+}
+
+/// A scene of bodies in air with the given `[[body]]`/`[[joint]]`/`[[spring]]` tables.
+fn in_air(dt: f64, gravity: f64, tables: &str) -> Simulation {
+    scene(&format!("[simulation]\ndimension = 2\ndx = 0.02\nend_time = 10.0\ndt = {dt}\ngravity = [0.0, -{gravity}]\ndomain = {{ min = [-3.0, -3.0], max = [3.0, 3.0] }}\n{tables}"), &[])
+}
+
+#[test]
+fn slider_weld_and_spring_scenes_follow_their_mechanics() {
+    // A block on a frictionless slider to the world inclined 30° below +x: it slides with
+    // g sin 30° along the axis, s = ½ g sin(α) t², and does not turn.
+    let block = "[[body]]\nname = \"block\"\nbox = { min = [-0.1, -0.05], max = [0.1, 0.05] }\nmass = 2.0\n";
+    let (c, s) = (30f64.to_radians().cos(), 30f64.to_radians().sin());
+    let slider = format!("{block}[[joint]]\nname = \"rail\"\ntype = \"slider\"\nbodies = [\"block\"]\nanchor = [0.0, 0.0]\naxis = [{c}, {}]\n", -s);
+    let mut sim = in_air(1e-3, G, &slider);
+    advance(&mut sim, 0.5);
+    let b = &sim.bodies()[0];
+    let along = b.position[0] * c - b.position[1] * s;
+    let across = b.position[0] * s + b.position[1] * c;
+    let expect = 0.5 * G * s * 0.25;
+    println!("slider: {along:.9} m along the rail against {expect:.9} m; {across:.2e} m off it; angle {:.2e}", b.angle);
+    assert!((along / expect - 1.0).abs() < 1e-9 && across.abs() < 1e-12 && b.angle.abs() < 1e-12);
+    // Two bars welded into an L, one of them spun at the start, turn freely as one rigid body.
+    let weld = "[[body]]\nname = \"a\"\nbox = { min = [0.0, 0.0], max = [0.4, 0.04] }\nmass = 1.0\nangular_velocity = 2.0\n\
+                [[body]]\nname = \"b\"\nbox = { min = [0.0, 0.04], max = [0.04, 0.3] }\nmass = 0.5\n\
+                [[joint]]\nname = \"corner\"\ntype = \"weld\"\nbodies = [\"a\", \"b\"]\nanchor = [0.02, 0.04]\n";
+    let mut sim = in_air(1e-3, 0.0, weld);
+    advance(&mut sim, 1.0);
+    let j = &sim.joints().0[0];
+    let bodies = sim.bodies();
+    println!("weld: relative angle {:.2e} rad after the L turned {:.3} rad; residual {:.2e}", j.angle, bodies[0].angle, j.residual_length);
+    assert!(j.angle.abs() < 1e-10 && j.residual_length < 1e-10 && bodies[0].angle.abs() > 0.5);
+    // A 2 kg block on a spring (k = 50 N/m) to a world point, no gravity, started 0.1 m from rest
+    // length: it oscillates with T = 2π √(m/k).
+    let spring = format!("{block}velocity = [0.0, 0.0]\n[[spring]]\nname = \"s\"\nbodies = [\"block\"]\npoints = [[0.1, 0.0], [1.0, 0.0]]\nrest_length = 1.0\nstiffness = 50.0\n");
+    let mut sim = in_air(1e-3, 0.0, &spring);
+    let period = std::f64::consts::TAU * (2.0f64 / 50.0).sqrt();
+    let (mut last, mut crossings) = (sim.joints().1[0].extension, Vec::new());
+    while sim.time() < 3.5 * period {
+        let t = sim.time() + 1e-3;
+        sim.step_toward(t).unwrap();
+        let e = sim.joints().1[0].extension;
+        if last < 0.0 && e >= 0.0 {
+            crossings.push(sim.time() - 1e-3 * e / (e - last));
+        }
+        last = e;
+    }
+    let measured = (crossings[crossings.len() - 1] - crossings[0]) / (crossings.len() - 1) as f64;
+    println!("spring: period {measured:.6} s against 2π√(m/k) = {period:.6} s");
+    assert!((measured / period - 1.0).abs() < 1e-3, "{measured} {period}");
+}
