@@ -281,3 +281,22 @@ fn export_writes_every_format_one_file_per_frame() {
     let (code, _, err) = sph(&["export", dir.to_str().unwrap(), "--format", "csv"]);
     assert_eq!(code, 2, "no particles.h5: {err}");
 }
+
+/// `sph check` lists a scene's joints; a bad joint exits 2 naming file, line and key, writing nothing.
+#[test]
+fn joints_are_checked_and_bad_joints_exit_2() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let case = root.join("cases/compound_pendulum_2d.toml");
+    let (code, stdout, stderr) = sph(&["check", case.to_str().unwrap()]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stdout.contains("joint pivot: hinge upper at [0.0, 0.0] (to the world)") && stdout.contains("joint knee: hinge upper–lower"), "{stdout}");
+    let dir = tmp("joints");
+    let text = std::fs::read_to_string(&case).unwrap() + "\n[[joint]]\ntype = \"hinge\"\nbodies = [\"upper\", \"ghost\"]\nanchor = [0.0, -0.5]\n";
+    let line = text.lines().position(|l| l.starts_with("bodies = [\"upper\", \"ghost\"]")).unwrap() + 1;
+    let scene = write(&dir, "bad.toml", &text);
+    let out = dir.join("out");
+    let (code, _, stderr) = sph(&["run", &scene, "--out", out.to_str().unwrap()]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains(&format!("bad.toml:{line}")) && stderr.contains("joint[2].bodies") && stderr.contains("`ghost`"), "{stderr}");
+    assert!(!out.exists(), "nothing is written for a bad scene");
+}
