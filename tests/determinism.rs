@@ -1,8 +1,9 @@
 //! Results do not depend on the number of threads: the same scene run on 1 and on 2 rayon threads
 //! writes identical frames (every particle's position, velocity, density and pressure bit for
 //! bit), identical diagnostics (sums are taken in a fixed order, `sph_core::reduce`) and identical
-//! body states. Cases: the dam break (boundary force walls, every optional term of the case) and
-//! the floating box (a pressure-coupled body, dynamic-particle walls).
+//! body states. Cases: the dam break (boundary force walls, every optional term of the case),
+//! the floating box (a pressure-coupled body, dynamic-particle walls), the swimmer (three bodies
+//! linked by driven hinges).
 
 mod common;
 use common::*;
@@ -38,4 +39,10 @@ fn dam_break_frames_are_identical_on_1_and_2_threads() {
 #[test]
 fn floating_body_frames_are_identical_on_1_and_2_threads() {
     same_on_1_and_2_threads("floating_box_2d", &["simulation.dx=0.04"], 0.1);
+}
+
+#[test]
+fn linked_swimmer_frames_are_identical_on_1_and_2_threads() {
+    // Joints with gaits (the Lagrange-multiplier solve is serial) between pressure-coupled bodies.
+    same_on_1_and_2_threads("swimmer_2d", &[], 0.05);
 }
