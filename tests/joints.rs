@@ -184,6 +184,7 @@ fn bad_joints_name_their_key() {
         ("[[joint]]\nname = \"again\"\ntype = \"hinge\"\nbodies = [\"upper\"]\nanchor = [0.0, 0.0]\n", "joint[", "singular"),
         ("[[joint]]\ntype = \"hinge\"\nbodies = [\"upper\"]\nanchor = [0.0, 0.0]\ncolour = 1\n", "colour", "unknown field"),
         ("[[spring]]\nbodies = [\"lower\"]\npoints = [[0.0, -1.0]]\nstiffness = 10.0\n", "spring[0].points", "needs 2 points"),
+        ("[[body]]\nname = \"held\"\nbox = { min = [1.0, 0.0], max = [1.2, 0.2] }\nmass = 1.0\nfixed_until = 0.5\n[[joint]]\ntype = \"hinge\"\nbodies = [\"held\"]\nanchor = [1.0, 0.0]\n", "joint[2].bodies", "neither end can move"),
     ];
     for (extra, key, msg) in cases {
         let e = scene_error(&with(extra));

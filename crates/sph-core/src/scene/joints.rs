@@ -6,7 +6,7 @@
 use super::validate::{vector, Ctx};
 use super::Scene;
 use crate::body::joints::{self, Gait, JointError};
-use crate::body::{Body, Linked, Shape};
+use crate::body::{Body, Dynamics, Linked, Shape};
 use crate::dim::Dim;
 use crate::error::SceneError;
 use glam::DVec3;
@@ -234,6 +234,18 @@ pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, shapes: &[Shape], bodies: &
             ));
         }
         let (a, b) = if idx.len() == 2 { (Some(idx[0]), Some(idx[1])) } else { (None, Some(idx[0])) };
+        // The solver gives the world, prescribed bodies and bodies held by fixed_until infinite
+        // mass: a joint between two of them has nothing to move.
+        let immovable = |e: Option<usize>| match e.map(|i| &bodies[i].dynamics) {
+            None | Some(Dynamics::Prescribed { .. }) => true,
+            Some(Dynamics::Free { fixed_until, .. }) => *fixed_until > 0.0,
+        };
+        if immovable(a) && immovable(b) {
+            return Err(cx.err(
+                &format!("{key}.bodies"),
+                "neither end can move (the world, a prescribed body, or a body held by fixed_until): the joint has nothing to act on; joints on held bodies are not supported",
+            ));
+        }
         if j.axis.is_some() && j.kind != JointType::Slider {
             return Err(cx.err(&format!("{key}.axis"), "applies to sliders only"));
         }
