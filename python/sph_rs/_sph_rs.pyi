@@ -167,6 +167,12 @@ class Simulation:
     def pipeline(self) -> list[str]:
         """The assembled pipeline (scheme, particle sets, stages with their terms), as `sph check` prints it."""
         ...
+    @property
+    def joints(self) -> list[dict[str, Any]]:
+        """Joints then springs: kind ("joint"), name, angle [rad], angular_velocity [rad/s],
+        force [N, (x, y) on the second body], torque [N m], power [W], residual; kind ("spring"),
+        name, length, extension [m], rate [m/s], tension [N], dissipated_power [W]. Empty without
+        [[joint]]/[[spring]]."""
     def sample_probes(self) -> dict[str, dict[str, Any]]:
         """Samples at the scene's probes."""
     def frame(self) -> Frame:

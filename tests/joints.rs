@@ -1,0 +1,388 @@
+//! Linked bodies (`[[joint]]`, `[[spring]]`; issue 14): a compound pendulum of two hinged bars in
+//! air against small-angle theory, its energy and hinge residual, and the scene errors.
+//!
+//! **Small-angle theory of the compound pendulum.** Bar 1 (mass m₁, moment of inertia I₁ about its
+//! centre, centre c₁ below the pivot) hangs from a hinge to the world; bar 2 (m₂, I₂, centre c₂
+//! below its own hinge) hangs from a hinge L₁ below the pivot. With θ₁, θ₂ the bars' absolute
+//! angles from the vertical, T = ½(I₁ + m₁c₁²)θ̇₁² + ½m₂(L₁θ̇₁ + c₂θ̇₂)² + ½I₂θ̇₂² (to second order)
+//! and V = g[(m₁c₁ + m₂L₁)(1 − cos θ₁) + m₂c₂(1 − cos θ₂)], so M θ̈ + K θ = 0 with
+//! M = [[I₁ + m₁c₁² + m₂L₁², m₂L₁c₂], [m₂L₁c₂, I₂ + m₂c₂²]] = [[a, b], [b, d]] and
+//! K = g diag(m₁c₁ + m₂L₁, m₂c₂) = diag(k₁, k₂). The normal frequencies ω² = λ solve
+//! det(K − λM) = (ad − b²)λ² − (a k₂ + d k₁)λ + k₁k₂ = 0, with mode shape v = (λb, k₁ − λa).
+//! Started from θ = 0 with θ̇ = ε ω v the bars swing in that mode alone, θ = ε v sin ωt, of period
+//! T = 2π/ω (amplitude correction ε²/16 ≈ 6e-6 at ε = 0.01, below the 0.5% tolerance).
+
+mod common;
+use common::*;
+use sph_core::Simulation;
+
+const G: f64 = 9.81;
+/// Bar width and length [m], mass [kg per metre of depth].
+const W: f64 = 0.04;
+const L: f64 = 0.5;
+const M: f64 = 1.0;
+
+fn inertia() -> f64 {
+    M * (W * W + L * L) / 12.0
+}
+
+/// (ω, v₂/v₁) of the slow (in-phase) normal mode of two equal bars (module documentation).
+fn slow_mode() -> (f64, f64) {
+    let (c, i) = (0.5 * L, inertia());
+    let (a, b, d) = (i + M * c * c + M * L * L, M * L * c, i + M * c * c);
+    let (k1, k2) = (G * (M * c + M * L), G * M * c);
+    let (qa, qb, qc) = (a * d - b * b, a * k2 + d * k1, k1 * k2);
+    let lambda = (qb - (qb * qb - 4.0 * qa * qc).sqrt()) / (2.0 * qa);
+    (lambda.sqrt(), (k1 - lambda * a) / (lambda * b))
+}
+
+/// The compound pendulum of `cases/compound_pendulum_2d.toml`, started hanging straight with
+/// angular velocities `w1`, `w2` (and the consistent centre velocities), fixed step `dt`.
+fn pendulum(dt: f64, w1: f64, w2: f64) -> Simulation {
+    let (c, i) = (0.5 * L, inertia());
+    let text = format!(
+        r#"
+[simulation]
+dimension = 2
+dx = 0.02
+end_time = 10.0
+dt = {dt}
+gravity = [0.0, -{G}]
+domain = {{ min = [-2.0, -2.0], max = [2.0, 1.0] }}
+
+[[body]]
+name = "upper"
+box = {{ min = [-{hw}, -{L}], max = [{hw}, 0.0] }}
+mass = {M}
+inertia = {i}
+angular_velocity = {w1}
+velocity = [{v1}, 0.0]
+
+[[body]]
+name = "lower"
+box = {{ min = [-{hw}, -{L2}], max = [{hw}, -{L}] }}
+mass = {M}
+inertia = {i}
+angular_velocity = {w2}
+velocity = [{v2}, 0.0]
+
+[[joint]]
+name = "pivot"
+type = "hinge"
+bodies = ["upper"]
+anchor = [0.0, 0.0]
+
+[[joint]]
+name = "knee"
+type = "hinge"
+bodies = ["upper", "lower"]
+anchor = [0.0, -{L}]
+"#,
+        hw = 0.5 * W,
+        L2 = 2.0 * L,
+        v1 = w1 * c,
+        v2 = w1 * L + w2 * c,
+    );
+    scene(&text, &[])
+}
+
+/// Kinetic + potential energy of the bars [J per metre].
+fn energy(sim: &Simulation) -> f64 {
+    sim.bodies()
+        .iter()
+        .map(|b| {
+            let v2: f64 = b.velocity.iter().map(|x| x * x).sum();
+            0.5 * b.mass * v2 + 0.5 * inertia() * b.angular_velocity[2].powi(2) + b.mass * G * b.position[1]
+        })
+        .sum()
+}
+
+#[test]
+fn compound_pendulum_swings_at_the_small_angle_period() {
+    let (omega, ratio) = slow_mode();
+    let eps = 0.01;
+    let mut sim = pendulum(1e-3, eps * omega, eps * omega * ratio);
+    let period = std::f64::consts::TAU / omega;
+    // Upward zero crossings of θ₁ (the pivot joint's angle), interpolated within the step.
+    let mut crossings = Vec::new();
+    let (mut t_prev, mut a_prev) = (0.0, 0.0);
+    let mut worst_ratio = 0.0f64;
+    while sim.time() < 3.2 * period {
+        let t_next = sim.time() + 1e-3;
+        sim.step_toward(t_next).unwrap();
+        let (j, _) = sim.joints();
+        let (t, a) = (sim.time(), j[0].angle);
+        if a_prev < 0.0 && a >= 0.0 {
+            crossings.push(t_prev + (t - t_prev) * (-a_prev) / (a - a_prev));
+        }
+        // In the mode, the knee's relative angle stays (v₂ − 1) times the pivot's.
+        if a.abs() > 0.5 * eps {
+            worst_ratio = worst_ratio.max(((j[1].angle / a) - (ratio - 1.0)).abs());
+        }
+        (t_prev, a_prev) = (t, a);
+    }
+    assert!(crossings.len() >= 2, "{crossings:?}");
+    let measured = (crossings[crossings.len() - 1] - crossings[0]) / (crossings.len() - 1) as f64;
+    let err = (measured - period).abs() / period;
+    println!("compound pendulum: period {measured:.6} s against {period:.6} s (error {err:.2e}); mode ratio v2/v1 = {ratio:.5}, knee/pivot off by at most {worst_ratio:.2e}");
+    assert!(err < 5e-3, "period {measured} against {period}");
+    assert!(worst_ratio < 1e-2, "the swing left the normal mode: {worst_ratio}");
+}
+
+/// Largest |E − E₀| over `t_end` at step `dt`, and the largest hinge residual / bar length.
+fn energy_drift(dt: f64, t_end: f64) -> (f64, f64) {
+    let mut sim = pendulum(dt, 3.0, -1.0);
+    let e0 = energy(&sim);
+    let (mut worst, mut residual) = (0.0f64, 0.0f64);
+    while sim.time() < t_end - 0.5 * dt {
+        let t = sim.time() + dt;
+        sim.step_toward(t).unwrap();
+        worst = worst.max((energy(&sim) - e0).abs());
+        residual = sim.joints().0.iter().map(|j| j.residual_length / L).fold(residual, f64::max);
+    }
+    (worst, residual)
+}
+
+#[test]
+fn compound_pendulum_energy_error_is_second_order_and_hinges_hold() {
+    // A large, chaotic-looking swing (3 rad/s and −1 rad/s): the energy is ½ m v² + ½ I ω² + m g y.
+    let scale = M * G * L;
+    let (e1, r1) = energy_drift(2e-3, 2.0);
+    let (e2, r2) = energy_drift(1e-3, 2.0);
+    println!("compound pendulum energy: max |ΔE|/(m g L) {:.3e} at dt = 2e-3, {:.3e} at dt = 1e-3 (ratio {:.2}); hinge residual / L {:.2e}, {:.2e}", e1 / scale, e2 / scale, e1 / e2, r1, r2);
+    assert!(r1.max(r2) < 1e-8, "hinge residual {r1:e} {r2:e}");
+    assert!(e1 / e2 >= 3.0, "energy error {e1:e} -> {e2:e} not second order");
+}
+
+#[test]
+fn case_runs_and_check_lists_the_joints() {
+    let mut sim = case("compound_pendulum_2d", &["simulation.end_time=0.1"]);
+    let pipeline = sim.pipeline().join("\n");
+    assert!(pipeline.contains("joint pivot: hinge upper at [0.0, 0.0] (to the world)"), "{pipeline}");
+    assert!(pipeline.contains("joint knee: hinge upper–lower"), "{pipeline}");
+    advance(&mut sim, 0.1);
+    let j = sim.joints().0;
+    assert_eq!(j.len(), 2);
+    assert!(j[0].angle > 0.05 && j[0].residual_length < 1e-12, "{j:?}");
+}
+
+fn scene_error(text: &str) -> String {
+    match Simulation::from_toml_str(text, "s.toml", &[]) {
+        Ok(_) => panic!("accepted:\n{text}"),
+        Err(e) => e.to_string(),
+    }
+}
+
+#[test]
+fn bad_joints_name_their_key() {
+    let base = std::fs::read_to_string(root().join("cases/compound_pendulum_2d.toml")).unwrap();
+    let with = |extra: &str| format!("{base}\n{extra}");
+    let cases = [
+        ("[[joint]]\ntype = \"hinge\"\nbodies = [\"upper\", \"nobody\"]\nanchor = [0.0, -0.5]\n", "joint[2].bodies", "no [[body]] is named `nobody`"),
+        ("[[joint]]\ntype = \"hinge\"\nbodies = [\"upper\", \"lower\"]\nanchor = [5.0, 0.0]\n", "joint[2].anchor", "more than one body size away"),
+        ("[[joint]]\ntype = \"weld\"\nbodies = [\"upper\", \"lower\"]\nanchor = [0.0, -0.5]\ngait = { type = \"sinusoid\", amplitude = 0.1, period = 1.0 }\n", "joint[2].gait", "a weld has no free angle"),
+        ("[[joint]]\nname = \"again\"\ntype = \"hinge\"\nbodies = [\"upper\"]\nanchor = [0.0, 0.0]\n", "joint[", "singular"),
+        ("[[joint]]\ntype = \"hinge\"\nbodies = [\"upper\"]\nanchor = [0.0, 0.0]\ncolour = 1\n", "colour", "unknown field"),
+        ("[[spring]]\nbodies = [\"lower\"]\npoints = [[0.0, -1.0]]\nstiffness = 10.0\n", "spring[0].points", "needs 2 points"),
+        ("[[body]]\nname = \"held\"\nbox = { min = [1.0, 0.0], max = [1.2, 0.2] }\nmass = 1.0\nfixed_until = 0.5\n[[joint]]\ntype = \"hinge\"\nbodies = [\"held\"]\nanchor = [1.0, 0.0]\n", "joint[2].bodies", "neither end can move"),
+    ];
+    for (extra, key, msg) in cases {
+        let e = scene_error(&with(extra));
+        assert!(e.contains(key) && e.contains(msg) && e.contains("s.toml:"), "{extra}\n→ {e}");
+    }
+    let e3 = scene_error(
+        "[simulation]\ndimension = 3\ndx = 0.05\nend_time = 1.0\ndt = 1e-3\n[[body]]\nname = \"a\"\nsphere = { center = [0.0, 0.0, 0.0], radius = 0.2 }\nmass = 1.0\n\
+         [[joint]]\ntype = \"hinge\"\nbodies = [\"a\"]\nanchor = [0.0, 0.0, 0.0]\n",
+    );
+    assert!(e3.contains("joint[0]") && e3.contains("3D joints are not supported"), "{e3}");
+    let nodt = scene_error(&base.replace("dt = 1.0e-3\n", ""));
+    assert!(nodt.contains("simulation.dt"), "{nodt}");
+}
+
+#[test]
+fn scenes_without_joints_kick_bodies_alone() {
+    let sim = case("floating_box_2d", &[]);
+    let p = sim.pipeline().join("\n");
+    assert!(p.contains("each kicked alone (no joints)"), "{p}");
+    assert!(sim.joints().0.is_empty() && sim.joints().1.is_empty());
+}
+
+/// Run `cases/swimmer_2d.toml` with gait amplitude `a` [rad] and phase ψ = `psi` on the back
+/// hinge to t = 2.25 s (a quarter-period ramp, then two gait periods). Returns the swimmer's
+/// centre-of-mass x displacement over the two full periods (t = 0.25 → 2.25 s), its y
+/// displacement, and the largest |fluid + body momentum| / Σ|m v| over the run.
+fn swim(a: f64, psi: f64) -> (f64, f64, f64) {
+    let amp = format!("{a}");
+    let o = [
+        format!("joint[0].gait.amplitude={amp}"),
+        format!("joint[1].gait.amplitude={amp}"),
+        format!("joint[1].gait.phase={psi}"),
+    ];
+    let o: Vec<&str> = o.iter().map(|s| s.as_str()).collect();
+    let mut sim = case("swimmer_2d", &o);
+    let com = |sim: &Simulation| {
+        let b = sim.bodies();
+        let m: f64 = b.iter().map(|b| b.mass).sum();
+        [0, 1].map(|k| b.iter().map(|b| b.mass * b.position[k]).sum::<f64>() / m)
+    };
+    let mut worst = 0.0f64;
+    let mut start = [0.0; 2];
+    let mut k = 0;
+    while sim.time() < 2.25 - 1e-9 {
+        let t_next = (sim.time() + 0.01).min(2.25);
+        advance(&mut sim, t_next);
+        k += 1;
+        if (sim.time() - 0.25).abs() < 1e-9 {
+            start = com(&sim);
+        }
+        if k % 5 == 0 {
+            // Total momentum: fluid (the diagnostics) plus bodies; scale Σ|m v| over everything.
+            let d = sim.diagnostics();
+            let f = sim.frame();
+            let (mut total, mut scale) = ([d.momentum[0], d.momentum[1]], 0.0);
+            for (i, m) in f.mass.iter().enumerate() {
+                if f.kind[i] == sph_core::Kind::Fluid as u8 {
+                    scale += m * (f.velocity[2 * i].powi(2) + f.velocity[2 * i + 1].powi(2)).sqrt();
+                }
+            }
+            for b in sim.bodies() {
+                total[0] += b.mass * b.velocity[0];
+                total[1] += b.mass * b.velocity[1];
+                scale += b.mass * (b.velocity[0].powi(2) + b.velocity[1].powi(2)).sqrt();
+            }
+            worst = worst.max(total[0].hypot(total[1]) / scale);
+        }
+    }
+    let end = com(&sim);
+    (end[0] - start[0], end[1] - start[1], worst)
+}
+
+#[test]
+fn swimmer_swims_conserves_momentum_and_reverses_with_the_phase() {
+    let half_pi = std::f64::consts::FRAC_PI_2;
+    let (dx_f, dy_f, mom_f) = swim(0.8, half_pi);
+    let (dx_r, dy_r, mom_r) = swim(0.8, -half_pi);
+    println!(
+        "swimmer (A = 0.8 rad, 1 Hz, 2 periods): Δx = {dx_f:.5} m, Δy = {dy_f:.5} m at ψ = +π/2; Δx = {dx_r:.5} m, Δy = {dy_r:.5} m at ψ = −π/2; \
+         max |P_fluid + P_bodies| / Σ|m v| = {mom_f:.2e}, {mom_r:.2e}"
+    );
+    // Swims: 2 periods move the centre of mass by more than 5% of the 0.6 m length, towards the
+    // tail for ψ = +π/2 (−x), and the opposite phase swims the other way.
+    assert!(dx_f < -0.03, "ψ = +π/2 moved {dx_f} m");
+    assert!(dx_r > 0.03, "ψ = −π/2 moved {dx_r} m");
+    assert!(((dx_f + dx_r) / (dx_f - dx_r)).abs() < 0.2, "not mirror images: {dx_f} against {dx_r}");
+    // Periodic box, no gravity, internal joints: momentum stays zero to round-off.
+    assert!(mom_f.max(mom_r) < 1e-10, "momentum {mom_f:e} {mom_r:e}");
+}
+
+/// Surface elevation at `x`: the mean of the three highest fluid particles within 1.5 dx, plus
+/// dx/2, minus the still depth (as tests/bodies.rs measures the piston's waves).
+fn elevation(sim: &Simulation, x: f64, dx: f64, depth: f64) -> f64 {
+    let f = sim.frame();
+    let mut ys: Vec<f64> = fluid_positions(&f).iter().filter(|p| (p[0] - x).abs() < 1.5 * dx).map(|p| p[1]).collect();
+    ys.sort_by(f64::total_cmp);
+    ys[ys.len() - 3..].iter().sum::<f64>() / 3.0 + 0.5 * dx - depth
+}
+
+/// A flap wave maker (`cases/flap_wave_maker_2d.toml`): a paddle hinged to the world at the floor,
+/// driven by a gait on the hinge, θ = A sin ωt. Its wet face moves by −y θ, a stroke
+/// S = 2 d |A| at the still-water level, and linear theory (Biesel 1951; Dean & Dalrymple §6.2)
+/// gives H/S = 4 (sinh kd / kd)(kd sinh kd − cosh kd + 1)/(sinh 2kd + 2kd), ω² = g k tanh kd.
+/// H is twice the first-harmonic amplitude of the elevation at x = 1 m over t = 2-4 s, as for the
+/// piston in tests/bodies.rs. The hinge holds the paddle on its gait to the projection tolerance.
+#[test]
+fn flap_wave_maker_follows_its_gait_and_makes_the_biesel_flap_height() {
+    let (d, period, amp, dx) = (0.25, 1.0, -0.08f64, 0.0125);
+    let stroke = 2.0 * d * amp.abs();
+    let mut sim = case("flap_wave_maker_2d", &[]);
+    let omega = std::f64::consts::TAU / period;
+    let (mut worst, mut first, mut n, mut k) = (0.0f64, (0.0, 0.0), 0, 0);
+    while sim.time() < 4.0 - 1e-9 {
+        k += 1;
+        let t = 0.02 * k as f64;
+        advance(&mut sim, t);
+        let j = &sim.joints().0[0];
+        worst = worst.max((j.angle - amp * (omega * t).sin()).abs()).max(j.residual_length);
+        if t > 2.0 + 1e-9 {
+            let eta = elevation(&sim, 1.0, dx, d);
+            first = (first.0 + eta * (omega * t).cos(), first.1 + eta * (omega * t).sin());
+            n += 1;
+        }
+    }
+    let h = 2.0 * 2.0 * (first.0 * first.0 + first.1 * first.1).sqrt() / n as f64;
+    let mut kw = omega * omega / 9.81;
+    for _ in 0..50 {
+        let f = 9.81 * kw * (kw * d).tanh() - omega * omega;
+        let df = 9.81 * ((kw * d).tanh() + kw * d / (kw * d).cosh().powi(2));
+        kw -= f / df;
+    }
+    let kd = kw * d;
+    let h_theory = stroke * 4.0 * (kd.sinh() / kd) * (kd * kd.sinh() - kd.cosh() + 1.0) / ((2.0 * kd).sinh() + 2.0 * kd);
+    println!("flap: gait/hinge error {worst:.2e}; kd = {kd:.3}; H = {h:.4} m vs Biesel flap {h_theory:.4} m ({:+.1}%) from {n} samples", 100.0 * (h / h_theory - 1.0));
+    assert!(worst < 1e-9, "the paddle left its gait or hinge by {worst:.3e}");
+    assert!((h / h_theory - 1.0).abs() < 0.10, "H = {h:.4} m vs {h_theory:.4} m");
+}
+
+/// Small-amplitude theory (Taylor 1952; the scaling Kajtar & Monaghan fit) makes the mean speed of
+/// an undulating swimmer grow as A². Over two periods at A = 0.4 and 0.6 rad the swimmer's
+/// displacement ratio is within 15% of (0.6/0.4)² = 2.25. (At A = 0.8 against 0.4 this set-up
+/// gave 4.76 against 4, +19%: the A² law is a small-amplitude law.)
+#[test]
+fn swimmer_speed_grows_as_the_amplitude_squared() {
+    let half_pi = std::f64::consts::FRAC_PI_2;
+    let (small, _, _) = swim(0.4, half_pi);
+    let (large, _, _) = swim(0.6, half_pi);
+    let ratio = large / small;
+    println!("swimmer: Δx over 2 periods {small:.5} m at A = 0.4, {large:.5} m at A = 0.6; ratio {ratio:.3} against 2.25 ({:+.1}%)", 100.0 * (ratio / 2.25 - 1.0));
+    assert!((ratio / 2.25 - 1.0).abs() < 0.15, "ratio {ratio}");
+}
+
+/// A scene of bodies in air with the given `[[body]]`/`[[joint]]`/`[[spring]]` tables.
+fn in_air(dt: f64, gravity: f64, tables: &str) -> Simulation {
+    scene(&format!("[simulation]\ndimension = 2\ndx = 0.02\nend_time = 10.0\ndt = {dt}\ngravity = [0.0, -{gravity}]\ndomain = {{ min = [-3.0, -3.0], max = [3.0, 3.0] }}\n{tables}"), &[])
+}
+
+#[test]
+fn slider_weld_and_spring_scenes_follow_their_mechanics() {
+    // A block on a frictionless slider to the world inclined 30° below +x: it slides with
+    // g sin 30° along the axis, s = ½ g sin(α) t², and does not turn.
+    let block = "[[body]]\nname = \"block\"\nbox = { min = [-0.1, -0.05], max = [0.1, 0.05] }\nmass = 2.0\n";
+    let (c, s) = (30f64.to_radians().cos(), 30f64.to_radians().sin());
+    let slider = format!("{block}[[joint]]\nname = \"rail\"\ntype = \"slider\"\nbodies = [\"block\"]\nanchor = [0.0, 0.0]\naxis = [{c}, {}]\n", -s);
+    let mut sim = in_air(1e-3, G, &slider);
+    advance(&mut sim, 0.5);
+    let b = &sim.bodies()[0];
+    let along = b.position[0] * c - b.position[1] * s;
+    let across = b.position[0] * s + b.position[1] * c;
+    let expect = 0.5 * G * s * 0.25;
+    println!("slider: {along:.9} m along the rail against {expect:.9} m; {across:.2e} m off it; angle {:.2e}", b.angle);
+    assert!((along / expect - 1.0).abs() < 1e-9 && across.abs() < 1e-12 && b.angle.abs() < 1e-12);
+    // Two bars welded into an L, one of them spun at the start, turn freely as one rigid body.
+    let weld = "[[body]]\nname = \"a\"\nbox = { min = [0.0, 0.0], max = [0.4, 0.04] }\nmass = 1.0\nangular_velocity = 2.0\n\
+                [[body]]\nname = \"b\"\nbox = { min = [0.0, 0.04], max = [0.04, 0.3] }\nmass = 0.5\n\
+                [[joint]]\nname = \"corner\"\ntype = \"weld\"\nbodies = [\"a\", \"b\"]\nanchor = [0.02, 0.04]\n";
+    let mut sim = in_air(1e-3, 0.0, weld);
+    advance(&mut sim, 1.0);
+    let j = &sim.joints().0[0];
+    let bodies = sim.bodies();
+    println!("weld: relative angle {:.2e} rad after the L turned {:.3} rad; residual {:.2e}", j.angle, bodies[0].angle, j.residual_length);
+    assert!(j.angle.abs() < 1e-10 && j.residual_length < 1e-10 && bodies[0].angle.abs() > 0.5);
+    // A 2 kg block on a spring (k = 50 N/m) to a world point, no gravity, started 0.1 m from rest
+    // length: it oscillates with T = 2π √(m/k).
+    let spring = format!("{block}velocity = [0.0, 0.0]\n[[spring]]\nname = \"s\"\nbodies = [\"block\"]\npoints = [[0.1, 0.0], [1.0, 0.0]]\nrest_length = 1.0\nstiffness = 50.0\n");
+    let mut sim = in_air(1e-3, 0.0, &spring);
+    let period = std::f64::consts::TAU * (2.0f64 / 50.0).sqrt();
+    let (mut last, mut crossings) = (sim.joints().1[0].extension, Vec::new());
+    while sim.time() < 3.5 * period {
+        let t = sim.time() + 1e-3;
+        sim.step_toward(t).unwrap();
+        let e = sim.joints().1[0].extension;
+        if last < 0.0 && e >= 0.0 {
+            crossings.push(sim.time() - 1e-3 * e / (e - last));
+        }
+        last = e;
+    }
+    let measured = (crossings[crossings.len() - 1] - crossings[0]) / (crossings.len() - 1) as f64;
+    println!("spring: period {measured:.6} s against 2π√(m/k) = {period:.6} s");
+    assert!((measured / period - 1.0).abs() < 1e-3, "{measured} {period}");
+}
