@@ -24,9 +24,11 @@ box = { min = [0.1, 0.4], max = [0.3, 0.6] }
 velocity = [3.0, -1.0]
 
 [[boundary]]
+model = "force_particles"
 polyline = [[0.0, 3.0], [0.0, 0.2], [1.0, 0.0], [1.0, 3.0]]
 
 [[boundary]]
+model = "force_particles"
 circle = { center = [0.55, 0.45], radius = 0.08 }
 "#;
 

@@ -31,6 +31,7 @@ fluid = "water"
 box = { min = [0.0, 0.0], max = [0.1, 0.2] }
 
 [[boundary]]
+model = "force_particles"
 box = { min = [0.0, 0.0], max = [0.4, 0.4] }
 open = ["top"]
 
@@ -67,7 +68,7 @@ def small_dam_scene() -> sph_rs.Scene:
     s = sph_rs.Scene(dimension=2, dx=0.02, end_time=0.1, output_interval=0.02, gravity=[0.0, -9.81])
     s.add_fluid("water", density=1000.0, sound_speed=20.0)
     s.add_fill(fluid="water", box=([0.0, 0.0], [0.1, 0.2]))
-    s.add_boundary(box=([0.0, 0.0], [0.4, 0.4]), open=["top"])
+    s.add_boundary(model="force_particles", box=([0.0, 0.0], [0.4, 0.4]), open=["top"])
     s.add_probe([0.05, 0.02], name="floor")
     return s
 
