@@ -33,15 +33,70 @@ pub struct Diagnostics {
     pub max_speed: f64,
     /// Largest |ρ/ρ₀ - 1|.
     pub max_density_error: f64,
+    /// The pressure solves of the last step (iterative schemes only: `dfsph`).
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    pub solver: Option<StepStats>,
 }
+
+/// Iterations and final errors of the two solves of one step.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
+pub struct StepStats {
+    /// Constant-density solve iterations.
+    pub density_iterations: usize,
+    /// Its final mean compression (fraction of ρ₀).
+    pub density_error: f64,
+    /// Divergence solve iterations.
+    pub divergence_iterations: usize,
+    /// Its final mean (Dρ̂/Dt)⁺ dt (fraction of ρ₀ per step).
+    pub divergence_error: f64,
+}
+
+/// Means and maxima of [`StepStats`] over the steps taken (`run.json`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
+pub struct RunStats {
+    /// Steps counted.
+    pub steps: u64,
+    /// Mean constant-density iterations.
+    pub density_iterations_mean: f64,
+    /// Largest constant-density iterations.
+    pub density_iterations_max: usize,
+    /// Mean final compression.
+    pub density_error_mean: f64,
+    /// Largest final compression.
+    pub density_error_max: f64,
+    /// Mean divergence iterations.
+    pub divergence_iterations_mean: f64,
+    /// Largest divergence iterations.
+    pub divergence_iterations_max: usize,
+    /// Mean final divergence error.
+    pub divergence_error_mean: f64,
+    /// Largest final divergence error.
+    pub divergence_error_max: f64,
+    /// Steps whose constant-density solve stopped at the iteration cap.
+    pub density_not_converged: u64,
+    /// Steps whose divergence solve stopped at the iteration cap.
+    pub divergence_not_converged: u64,
+}
+
+
 
 impl Diagnostics {
     /// CSV header matching [`Diagnostics::csv_row`].
     pub const CSV_HEADER: &'static str = "step,time,dt,n_fluid,kinetic,potential,internal,total,momentum_x,momentum_y,momentum_z,max_speed,max_density_error";
 
+    /// The CSV header of this row: [`Diagnostics::CSV_HEADER`], with the solver columns
+    /// `density_iterations,density_error,divergence_iterations,divergence_error` when the scheme
+    /// reports them.
+    pub fn csv_header(&self) -> String {
+        match self.solver {
+            Some(_) => format!("{},density_iterations,density_error,divergence_iterations,divergence_error", Self::CSV_HEADER),
+            None => Self::CSV_HEADER.to_string(),
+        }
+    }
+
     /// This row as CSV.
     pub fn csv_row(&self) -> String {
-        format!(
+        let mut row = format!(
             "{},{:.9e},{:.6e},{},{:.9e},{:.9e},{:.9e},{:.12e},{:.9e},{:.9e},{:.9e},{:.6e},{:.6e}",
             self.step,
             self.time,
@@ -56,7 +111,11 @@ impl Diagnostics {
             self.momentum[2],
             self.max_speed,
             self.max_density_error
-        )
+        );
+        if let Some(s) = self.solver {
+            row += &format!(",{},{:.6e},{},{:.6e}", s.density_iterations, s.density_error, s.divergence_iterations, s.divergence_error);
+        }
+        row
     }
 }
 
@@ -98,5 +157,6 @@ pub fn measure<D: Dim>(w: &World<D>) -> Diagnostics {
         momentum: [mx, my, mz],
         max_speed: vmax,
         max_density_error: derr,
+        solver: None,
     }
 }

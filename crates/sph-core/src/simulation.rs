@@ -99,6 +99,7 @@ impl Simulation {
     pub fn warnings(&self) -> Vec<String> {
         let p = self.peak_density;
         let mut w = self.build_warnings.clone();
+        w.extend(with_world!(&self.world, |m| m.scheme.warnings()));
         if let Some((t0, s0)) = p.first_above_warning {
             let c0 = with_world!(&self.world, |w| w.physics.c0_max());
             w.push(format!(
@@ -120,6 +121,12 @@ impl Simulation {
             ));
         }
         w
+    }
+
+    /// Iterations and errors of the pressure solves over the steps taken, means and maxima
+    /// (iterative schemes only: `dfsph`).
+    pub fn solver_stats(&self) -> Option<crate::diagnostics::RunStats> {
+        with_world!(&self.world, |w| w.scheme.solver_stats().map(|s| s.1))
     }
 
     /// Build from TOML text.
@@ -210,7 +217,11 @@ impl Simulation {
 
     /// Diagnostics of the current state.
     pub fn diagnostics(&self) -> Diagnostics {
-        with_world!(&self.world, |w| diagnostics::measure(&w.world))
+        with_world!(&self.world, |w| {
+            let mut d = diagnostics::measure(&w.world);
+            d.solver = w.scheme.solver_stats().map(|s| s.0);
+            d
+        })
     }
 
     /// Samples at the probes.
@@ -378,6 +389,7 @@ impl Simulation {
             version: env!("CARGO_PKG_VERSION").to_string(),
             max_density_error: self.peak_density.value,
             warnings: self.warnings(),
+            solver: self.solver_stats(),
         };
         if let Some(o) = out.as_deref_mut() {
             o.finish(&summary)?;

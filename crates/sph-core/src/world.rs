@@ -38,6 +38,9 @@ pub enum DtLimit {
     Force,
     /// Fixed by the scene.
     Fixed,
+    /// Particle-speed CFL condition of an incompressible scheme (dt ≤ cfl · dx/|v|max), or its
+    /// largest step.
+    Speed,
     /// Shortened to land on an output time or the end time.
     Output,
 }

@@ -66,7 +66,7 @@ impl Output {
         std::fs::create_dir_all(dir)?;
         let h5 = hdf5_io::FrameWriter::create(&dir.join("particles.h5"), sim.dimension(), sim.scene_text())?;
         let mut diagnostics = File::create(dir.join("diagnostics.csv"))?;
-        writeln!(diagnostics, "{}", crate::diagnostics::Diagnostics::CSV_HEADER)?;
+        writeln!(diagnostics, "{}", sim.diagnostics().csv_header())?;
         let probe_names = sim.probe_names();
         let probes = if probe_names.is_empty() {
             None

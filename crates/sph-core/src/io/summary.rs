@@ -36,5 +36,8 @@ pub struct RunSummary {
     /// Warnings about the run's accuracy (e.g. density error above [`DENSITY_WARNING`]); the CLI
     /// prints them to stderr, Python raises them as `RuntimeWarning`s.
     pub warnings: Vec<String>,
+    /// Iterations and errors of the pressure solves over the run, means and maxima (`dfsph` only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub solver: Option<crate::diagnostics::RunStats>,
 }
 

@@ -13,6 +13,7 @@ use crate::model::{AnyWorld, Model};
 use crate::particles::{ParticleSet, Particles, SetKind};
 use crate::physics::{ArtificialViscosity, BoundaryGroup, DensityDiffusion, Material, Physics, Viscosity};
 use crate::probe::Probe;
+use crate::scheme::dfsph::Dfsph;
 use crate::scheme::wcsph::Wcsph;
 use crate::world::{Settings, World};
 
@@ -500,8 +501,10 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>) -> R
     };
     let settings = Settings { cfl: s.cfl, fixed_dt: s.dt, max_density_error: s.max_density_error, periodic: per };
     let world = World::new(ps, sets, physics, settings, (lo, hi), bodies);
-    let scheme = match s.scheme {
+    super::dfsph::check_other_scheme(scene, cx)?;
+    let scheme: Box<dyn crate::scheme::Scheme<D>> = match s.scheme {
         SchemeKind::Wcsph => Box::new(Wcsph::new(&world)),
+        SchemeKind::Dfsph => Box::new(Dfsph::new(&world, super::dfsph::settings(scene, cx, warnings)?)),
     };
     Ok(Model::new(world, scheme))
 }

@@ -1,8 +1,10 @@
 //! Schemes own the time step. A scheme is built from the assembled physics and the particle sets
 //! ([`wcsph::Wcsph`], `simulation.scheme = "wcsph"`), lists its stages for `sph check`, and
 //! advances a [`World`] by one step; the world holds the state. A second scheme is a new file here
-//! and one arm in the scene assembly's scheme choice.
+//! and one arm in the scene assembly's scheme choice; [`dfsph::Dfsph`] (`"dfsph"`) is the
+//! divergence-free incompressible scheme.
 
+pub mod dfsph;
 pub mod pass;
 pub mod stages;
 pub mod wcsph;
@@ -37,6 +39,15 @@ pub trait Scheme<D: Dim>: Send + Sync + Debug {
     }
     /// Advance by `dt`: the time, step count and extremes are updated and the guard has run.
     fn step(&mut self, w: &mut World<D>, dt: f64) -> Result<(), StepError>;
+    /// Iterations and errors of an iterative scheme's pressure solves: the last step's and the
+    /// run's means and maxima (`None` for explicit schemes).
+    fn solver_stats(&self) -> Option<(dfsph::StepStats, dfsph::RunStats)> {
+        None
+    }
+    /// Warnings about the steps taken so far (e.g. a solve that did not converge).
+    fn warnings(&self) -> Vec<String> {
+        Vec::new()
+    }
     /// A boxed copy.
     fn boxed(&self) -> Box<dyn Scheme<D>>;
 }

@@ -1,0 +1,264 @@
+//! The per-step neighbourhood of DFSPH and its two pressure solves (Bender & Koschier 2017, IEEE
+//! TVCG 23(3), "Divergence-free SPH for incompressible and viscous fluids", Algorithms 2 and 3).
+//!
+//! Everything is written in the rest volume V_j = m_j/ρ₀ⱼ of each neighbour and the normalised
+//! density ρ̂ = ρ/ρ₀ (as SPlisHSPlasH does, so several fluids share one system):
+//! - summation density ρ̂_i = V_i W(0) + Σ_j V_j W_ij over fluid and wall particles (eq. 4 of BK17);
+//! - the stiffness κ_i [m²/s²] of a particle gives the pressure acceleration
+//!   a_i = −Σ_fluid V_j (κ_i + (ρ₀ⱼ/ρ₀ᵢ) κ_j) ∇W_ij − Σ_wall V_b κ_i ∇W_ib (the wall term of
+//!   Akinci et al. 2012 as SPlisHSPlasH's DFSPH uses it). Mirroring the pressure into the wall
+//!   (2 κ_i in the wall term, which makes a uniform κ exert no force on a full support) was tried
+//!   first: in the hydrostatic tank it drove an odd-even x-oscillation of the column next to a
+//!   side wall at 0.2 m/s (20 × the bulk), so it was dropped;
+//! - the DFSPH factor α_i = 1/(|Σ_all V_j ∇W_ij|² + Σ_fluid |V_j ∇W_ij|²) (eq. 11 of BK17; 0 when
+//!   the denominator vanishes);
+//! - the density rate Dρ̂_i/Dt = Σ_all V_j (v_i − v_j)·∇W_ij (wall particles with their velocity).
+//!
+//! Both solves are the relaxed Jacobi iteration κ_i ← max(κ_i − ½ (s_i − (Aκ)_i) α_i/Δ, 0) with
+//! (Aκ)_i = Δ [Σ_fluid V_j (a_i − a_j)·∇W_ij + Σ_wall V_b a_i·∇W_ib] the change the pressure
+//! accelerations make; Δ = dt for the divergence solve (source s_i = −(Dρ̂_i/Dt)⁺) and dt² for the
+//! constant-density solve (source s_i = 1 − ρ̂*_i, ρ̂*_i = ρ̂_i + dt Dρ̂_i/Dt with the predicted
+//! velocities, eq. 15 of BK17). The error is the mean of the positive part of the predicted
+//! compression −(s_i − (Aκ)_i).
+
+use crate::dim::Dim;
+use crate::kernel::Kernel;
+use crate::neighbours::Pairs;
+use crate::scheme::pass::{self, Source, BLOCK};
+use crate::terms::{Nothing, State};
+use crate::world::World;
+use rayon::prelude::*;
+
+/// One neighbour of a fluid particle.
+#[derive(Clone, Copy, Debug)]
+pub struct Nb<V> {
+    /// Storage index.
+    pub j: u32,
+    /// V_j ∇_i W_ij.
+    pub vgw: V,
+    /// ρ₀ⱼ/ρ₀ᵢ for a fluid neighbour, 0 for a wall particle.
+    pub ratio: f64,
+}
+
+/// The neighbourhood of every fluid particle for one step, with the sums the solves reuse.
+#[derive(Clone, Debug, Default)]
+pub struct Hood<V> {
+    /// Storage index of each fluid particle (fluid sets in order).
+    pub idx: Vec<usize>,
+    /// Neighbours of fluid particle k are `list[first[k]..first[k + 1]]`.
+    pub first: Vec<usize>,
+    /// The neighbours.
+    pub list: Vec<Nb<V>>,
+    /// ρ̂_i by summation.
+    pub rho_hat: Vec<f64>,
+    /// α_i.
+    pub alpha: Vec<f64>,
+    /// Number of neighbours (fluid and wall).
+    pub count: Vec<u32>,
+    /// −(1/d) Σ_all V_j r_ij·∇W_ij: the normalisation of the SPH gradient (1 in the continuum).
+    pub moment: Vec<f64>,
+    /// Σ_all V_j ∇W_ij: a_i = −κ_i · this − Σ_fluid ratio κ_j V_j ∇W_ij.
+    pub g_all: Vec<V>,
+}
+
+impl<V> Hood<V> {
+    /// Neighbours of fluid particle k.
+    #[inline]
+    pub fn of(&self, k: usize) -> &[Nb<V>] {
+        &self.list[self.first[k]..self.first[k + 1]]
+    }
+    /// Number of fluid particles.
+    pub fn len(&self) -> usize {
+        self.idx.len()
+    }
+}
+
+/// Build the neighbourhood of every fluid particle from the world's grids (sorted for the current
+/// positions): each fluid particle sees the fluid sets and the sets in `walls`. `vol[i]` is the rest
+/// volume of particle i, `rho0[i]` its rest density.
+pub fn build<D: Dim, K: Kernel, const PERIODIC: bool>(k: &K, w: &World<D>, walls: &[usize], vol: &[f64], rho0: &[f64]) -> Hood<D::Vector> {
+    let walk = w.walk();
+    let fluids: Vec<usize> = w.fluid_sets().collect();
+    let state = State::<D> { x: &w.particles.x, v: &[], rho: &[], m: &[], pr2: &[], vol: &[], v_wall: &[] };
+    let w0 = k.w(0.0);
+    type Block<V> = (Vec<u32>, Vec<Nb<V>>, Vec<[f64; 4]>, Vec<V>);
+    let mut hood = Hood::<D::Vector>::default();
+    hood.first.push(0);
+    for &f in &fluids {
+        let range = w.sets[f].range.clone();
+        let starts: Vec<usize> = range.clone().step_by(BLOCK).collect();
+        let blocks: Vec<Block<D::Vector>> = starts
+            .par_iter()
+            .map_init(Pairs::<D>::default, |pairs, &i0| {
+                let dst = i0..(i0 + BLOCK).min(range.end);
+                let n = dst.len();
+                let mut per: Vec<Vec<Nb<D::Vector>>> = vec![Vec::new(); n];
+                let mut rho = vec![0.0; n];
+                let mut mom = vec![0.0; n];
+                let mut unused = vec![0.0f64; n];
+                for &s in fluids.iter().chain(walls) {
+                    let src = Source { base: walk.sets[s].range.start, grid: &walk.grids[s] };
+                    pass::walk::<D, K, Nothing, f64, PERIODIC, true>(k, &walk, &state, dst.clone(), &src, &Nothing, true, pairs, &mut unused);
+                    let fluid_src = w.sets[s].is_fluid();
+                    for (kk, i) in dst.clone().enumerate() {
+                        for q in pairs.of(kk) {
+                            let j = q.j as usize;
+                            rho[kk] += vol[j] * q.w;
+                            mom[kk] -= vol[j] * q.fac * q.r * q.r / D::N as f64;
+                            let ratio = if fluid_src { rho0[j] / rho0[i] } else { 0.0 };
+                            per[kk].push(Nb { j: q.j, vgw: q.r_ij * (q.fac * vol[j]), ratio });
+                        }
+                    }
+                }
+                let mut counts = Vec::with_capacity(n);
+                let mut list = Vec::new();
+                let mut scal = Vec::with_capacity(n);
+                let mut vecs = Vec::with_capacity(n);
+                for (kk, i) in dst.clone().enumerate() {
+                    let (mut g_f, mut g_b, mut sq) = (D::Vector::default(), D::Vector::default(), 0.0);
+                    let moment = mom[kk];
+                    for nb in &per[kk] {
+                        if nb.ratio > 0.0 {
+                            g_f += nb.vgw;
+                            sq += D::norm2(nb.vgw);
+                        } else {
+                            g_b += nb.vgw;
+                        }
+                    }
+                    let g_all = g_f + g_b;
+                    let den = D::norm2(g_all) + sq;
+                    let alpha = if den > 1e-9 / (w.physics.h * w.physics.h) { 1.0 / den } else { 0.0 };
+                    counts.push(per[kk].len() as u32);
+                    scal.push([rho[kk] + vol[i] * w0, alpha, per[kk].len() as f64, moment]);
+                    vecs.push(g_all);
+                    list.append(&mut per[kk]);
+                }
+                (counts, list, scal, vecs)
+            })
+            .collect();
+        hood.idx.extend(range.clone());
+        for (counts, list, scal, vecs) in blocks {
+            for c in counts {
+                let last = *hood.first.last().unwrap_or(&0);
+                hood.first.push(last + c as usize);
+            }
+            hood.list.extend(list);
+            for [r, a, c, m] in scal {
+                hood.moment.push(m);
+                hood.rho_hat.push(r);
+                hood.alpha.push(a);
+                hood.count.push(c as u32);
+            }
+            hood.g_all.extend(vecs);
+        }
+    }
+    hood
+}
+
+/// Dρ̂_i/Dt = Σ_all V_j (v_i − v_j)·∇W_ij for every fluid particle.
+pub fn density_rate<D: Dim>(hood: &Hood<D::Vector>, v: &[D::Vector]) -> Vec<f64> {
+    (0..hood.len())
+        .into_par_iter()
+        .with_min_len(256)
+        .map(|k| {
+            let vi = v[hood.idx[k]];
+            hood.of(k).iter().map(|nb| D::dot(vi - v[nb.j as usize], nb.vgw)).sum()
+        })
+        .collect()
+}
+
+/// Pressure acceleration of every fluid particle (one per fluid particle) from κ (storage-wide).
+pub fn pressure_accel<D: Dim>(hood: &Hood<D::Vector>, kappa: &[f64]) -> Vec<D::Vector> {
+    (0..hood.len())
+        .into_par_iter()
+        .with_min_len(256)
+        .map(|k| {
+            let i = hood.idx[k];
+            let mut a = hood.g_all[k] * (-kappa[i]);
+            for nb in hood.of(k) {
+                if nb.ratio > 0.0 {
+                    a -= nb.vgw * (nb.ratio * kappa[nb.j as usize]);
+                }
+            }
+            a
+        })
+        .collect()
+}
+
+/// What one solve reached.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Solve {
+    /// Iterations taken.
+    pub iterations: usize,
+    /// Mean predicted compression at the last iteration (per step for the divergence solve:
+    /// mean (Dρ̂/Dt)⁺ · dt), a fraction of ρ₀.
+    pub error: f64,
+    /// It reached the tolerance within the iteration cap.
+    pub converged: bool,
+}
+
+/// The linear system of one solve.
+pub struct System<'a> {
+    /// Source s_i per fluid particle.
+    pub source: &'a [f64],
+    /// Δ: dt (divergence) or dt² (density).
+    pub delta: f64,
+    /// Tolerance on the mean error (in the units of the source).
+    pub tolerance: f64,
+    /// Fewest and most iterations.
+    pub iterations: (usize, usize),
+    /// Particles whose residual is left out (too few neighbours, divergence solve), if any.
+    pub skip: Option<&'a [bool]>,
+}
+
+/// Relaxed Jacobi iterations on κ (storage-wide; only fluid entries are read or written) until the
+/// mean error is within the tolerance; returns what was reached and leaves κ in `kappa`. `lin` is
+/// the local-to-storage map, `idx` of the hood.
+pub fn solve<D: Dim>(hood: &Hood<D::Vector>, sys: &System<'_>, kappa: &mut [f64]) -> Solve {
+    let n = hood.len();
+    let mut out = Solve::default();
+    if n == 0 {
+        out.converged = true;
+        return out;
+    }
+    let (min_it, max_it) = sys.iterations;
+    let mut acc = vec![D::Vector::default(); 0];
+    let mut a_store = vec![D::Vector::default(); kappa.len()];
+    while out.iterations < max_it {
+        pressure_accel::<D>(hood, kappa).into_par_iter().collect_into_vec(&mut acc);
+        for (k, a) in acc.iter().enumerate() {
+            a_store[hood.idx[k]] = *a;
+        }
+        let updates: Vec<(f64, f64)> = (0..n)
+            .into_par_iter()
+            .with_min_len(256)
+            .map(|k| {
+                let i = hood.idx[k];
+                let ai = a_store[i];
+                let mut ap = D::dot(ai, hood.g_all[k]);
+                for nb in hood.of(k) {
+                    if nb.ratio > 0.0 {
+                        ap -= D::dot(a_store[nb.j as usize], nb.vgw);
+                    }
+                }
+                ap *= sys.delta;
+                let r = sys.source[k] - ap;
+                let new = (kappa[i] - 0.5 * r * hood.alpha[k] / sys.delta).max(0.0);
+                let skipped = sys.skip.is_some_and(|s| s[k]);
+                (new, if skipped { 0.0 } else { (-r).max(0.0) })
+            })
+            .collect();
+        let mut err = 0.0;
+        for (k, (new, e)) in updates.into_iter().enumerate() {
+            kappa[hood.idx[k]] = new;
+            err += e;
+        }
+        out.iterations += 1;
+        out.error = err / n as f64;
+        if out.error <= sys.tolerance && out.iterations >= min_it {
+            out.converged = true;
+            break;
+        }
+    }
+    out
+}
