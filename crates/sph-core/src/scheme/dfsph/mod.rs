@@ -61,8 +61,12 @@ pub struct Settings {
     pub divergence_solver: bool,
 }
 
-/// Warm start: this fraction of the last step's κ (SPlisHSPlasH's 0.5; the full value made the
-/// hydrostatic tank's pressure jump from step to step, 75% low at the bottom at t = 1 s).
+/// Warm start: this fraction of the last step's κ, only where the prediction compresses
+/// (SPlisHSPlasH's 0.5). Measured on the hydrostatic tank (t ≤ 1 s): with the full value the
+/// pressure jumped from step to step (75% low at the bottom at t = 1 s); with the full value
+/// everywhere (κ kept as a pressure, not scaled by dt²) the density solve needed 33 iterations
+/// instead of 100 but the tank sloshed at a median 0.2 m/s. With 0.5 the deep tank's solve needs
+/// ~570 Jacobi iterations to reach 0.01%, so it stops at the cap of 100 at 0.08% (tests/dfsph.rs).
 const WARM: f64 = 0.5;
 
 /// Warnings kept about unconverged solves (the first few, then a count).
