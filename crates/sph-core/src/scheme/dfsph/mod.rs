@@ -23,7 +23,7 @@
 //! p = c ρ₀ (κ + κᵛ) (ρ/ρ₀)², the pressure whose gradient is the step's whole pressure impulse:
 //! for a linear κ, a = −Σ V_j (κ_i + κ_j) ∇W_ij = −c ∇κ with c = −(1/d) Σ_j V_j r_ij·∇W_ij, the
 //! normalisation of the SPH gradient, measured once on the initial lattice (1 in the continuum;
-//! 0.97 for Wendland C2 at h = 1.3 dx in 2D), so a = −∇p/ρ₀. Wall particles keep p = 0.
+//! 0.964 for Wendland C2 at h = 1.3 dx in 2D, square lattice), so a = −∇p/ρ₀. Wall particles keep p = 0.
 //!
 //! Rest volumes: V = dxᵈ/S with S = Σ_j dxᵈ W_ij of a particle with a full support on the
 //! initial lattice (the median over such particles), so resting fluid has ρ̂ = 1 exactly; masses
@@ -354,7 +354,7 @@ impl<D: Dim> Scheme<D> for Dfsph<D> {
         if !self.initialised {
             // Incompressible: every fluid particle starts at rest density. The rest volume is
             // calibrated so that a particle with a full support on the initial lattice has ρ̂ = 1
-            // exactly (a lattice sum Σ dxᵈ W is not 1: 1.6% off for Wendland C2 at h = 1.3 dx in
+            // exactly (a lattice sum Σ dxᵈ W is not 1: 1.05% off for Wendland C2 at h = 1.3 dx in
             // 2D), else the solve would see the resting fluid as compressed.
             let vol = w.physics.dx.powi(D::N as i32);
             for s in 0..w.sets.len() {
