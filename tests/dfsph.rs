@@ -17,10 +17,13 @@ fn case_without(name: &str, drop: &[&str], overrides: &[&str]) -> sph_core::Simu
 /// dfsph and without its damping: the water starts at rest on its lattice and is never relaxed.
 /// At t = 1, 1.5, 2 s the solver's pressure, fitted by least squares to p(y) in the interior and
 /// extrapolated to the bottom, must be within 2% of ρ g H (the issue's criterion), and the
-/// fitted slope within 2% of ρ g. Speeds: the issue asks every particle below 1% of √(gH); the
-/// test asserts the 99th percentile below 1% and the maximum below 2%, as `tests/hydrostatic.rs`
-/// does for WCSPH (single particles in lattice rearrangements exceed 1%; the printed numbers say
-/// by how much).
+/// fitted slope within 2% of ρ g. Speeds: every particle below 1% of √(gH) (the issue's
+/// criterion; WCSPH's `tests/hydrostatic.rs` only holds it for the 99th percentile).
+/// Measured (a/50 = 0.02 m, 2,500 particles): p(0)/ρgH = 0.9866, 0.9866, 0.9856; slope/ρg =
+/// 0.9978, 0.9975, 0.9956; max |v| = 0.951%, 0.796%, 0.959% of √(gH) (a 4% margin on the last).
+/// The constant-density solve stops at its 100-iteration cap in almost every step (mean
+/// compression 8·10⁻⁴ instead of 10⁻⁴: Jacobi needs ~570 iterations for this depth); the test
+/// asserts the physics, not convergence, and prints the iteration counts.
 #[test]
 fn hydrostatic_pressure_from_the_solver_is_rho_g_h() {
     let (rho, g, depth) = (1000.0, 9.81, 1.0);
@@ -61,7 +64,7 @@ fn hydrostatic_pressure_from_the_solver_is_rho_g_h() {
         assert!((p0 / (rho * g * depth) - 1.0).abs() < 0.02, "bottom pressure {p0} Pa vs {}", rho * g * depth);
         assert!((-slope / (rho * g) - 1.0).abs() < 0.02, "pressure gradient {} Pa/m vs {}", -slope, rho * g);
         assert!(p99 < 0.01 * scale, "99th percentile speed {p99} m/s");
-        assert!(max < 0.02 * scale, "max speed {max} m/s");
+        assert!(max < 0.01 * scale, "max speed {max} m/s");
     }
 }
 
@@ -77,7 +80,9 @@ fn front(f: &sph_core::Frame, dx: f64) -> f64 {
 /// the tank, where a particle centre up to dx/4 past the wall surface still counts as inside (the
 /// walls' first particle row is dx/2 behind the surface; with the pressure clamped ≥ 0 a few
 /// particles graze the floor: the deepest one is printed). The case's density diffusion is ignored (with a warning), its artificial viscosity
-/// (α = 0.02 with c₀ = 40 m/s) acts as a non-pressure force.
+/// (α = 0.02 with c₀ = 40 m/s) acts as a non-pressure force. Measured: worst 10.7% (ahead of
+/// both experiments by +6…+16%, as WCSPH is), deepest wall graze 0.05 dx, 506 steps, 22.5 density
+/// iterations a step on average (5 solves at the cap of 100), 1 divergence iteration.
 #[test]
 fn dam_break_front_follows_experiments() {
     let dx = A / 40.0;
@@ -141,4 +146,40 @@ fn force_particle_walls_and_bodies_are_refused() {
     assert!(msg.starts_with("body") || msg.starts_with("boundary"), "{msg}");
     let err = sph_core::Simulation::from_toml_file(&path, &["simulation.dfsph.max_iterations=10".into()]).unwrap_err();
     assert_eq!(err.key, "simulation.dfsph", "{err}");
+}
+
+/// `diagnostics.csv` carries the solver columns and `run.json` the run's solver statistics (means,
+/// maxima, solves at the cap) only for dfsph; a cap of 1 iteration makes the unconverged-solve
+/// warning appear with its step and error.
+#[test]
+fn solver_statistics_reach_diagnostics_and_run_json() {
+    let dir = std::env::temp_dir().join(format!("dfsph_out_{}", std::process::id()));
+    let over = ["simulation.dx=0.0146", "simulation.end_time=0.05", "simulation.output_interval=0.025", "simulation.scheme=dfsph", "boundary[0].model=adami2012"];
+    let mut sim = case("dam_break_2d", &over);
+    let mut out = sph_core::io::Output::create(&dir, &sim).unwrap();
+    let summary = sim.run(None, Some(&mut out), &mut |_| true).unwrap();
+    let csv = std::fs::read_to_string(dir.join("diagnostics.csv")).unwrap();
+    let header = csv.lines().next().unwrap();
+    assert!(header.ends_with(",density_iterations,density_error,divergence_iterations,divergence_error"), "{header}");
+    let last: Vec<&str> = csv.lines().last().unwrap().split(',').collect();
+    assert_eq!(last.len(), header.split(',').count());
+    assert!(last[13].parse::<usize>().unwrap() >= 2, "density iterations {}", last[13]);
+    let json = std::fs::read_to_string(dir.join("run.json")).unwrap();
+    for key in ["\"solver\"", "\"density_iterations_mean\"", "\"divergence_error_max\"", "\"density_not_converged\""] {
+        assert!(json.contains(key), "run.json lacks {key}: {json}");
+    }
+    let s = summary.solver.unwrap();
+    assert_eq!(s.steps, summary.steps);
+    assert!(s.density_iterations_mean >= 2.0 && s.density_iterations_max <= 100, "{s:?}");
+    let _ = std::fs::remove_dir_all(&dir);
+
+    let mut capped = case("dam_break_2d", &[&over[..], &["simulation.dfsph.max_iterations=1", "simulation.dfsph.min_iterations=1"]].concat());
+    advance(&mut capped, 0.02);
+    let w = capped.warnings();
+    assert!(w.iter().any(|m| m.contains("constant-density solve did not converge at step")), "{w:?}");
+    assert!(capped.solver_stats().unwrap().density_not_converged > 0);
+
+    let mut wc = case("dam_break_2d", &["simulation.dx=0.0146", "simulation.end_time=0.01"]);
+    assert!(wc.solver_stats().is_none() && wc.diagnostics().csv_header() == sph_core::diagnostics::Diagnostics::CSV_HEADER);
+    advance(&mut wc, 0.001);
 }
