@@ -212,8 +212,8 @@ pub struct System<'a> {
 }
 
 /// Relaxed Jacobi iterations on κ (storage-wide; only fluid entries are read or written) until the
-/// mean error is within the tolerance; returns what was reached and leaves κ in `kappa`. `lin` is
-/// the local-to-storage map, `idx` of the hood.
+/// mean error is within the tolerance (and the fewest iterations are done) or the cap is reached;
+/// returns what was reached and leaves κ in `kappa`.
 pub fn solve<D: Dim>(hood: &Hood<D::Vector>, sys: &System<'_>, kappa: &mut [f64]) -> Solve {
     let n = hood.len();
     let mut out = Solve::default();
@@ -222,7 +222,7 @@ pub fn solve<D: Dim>(hood: &Hood<D::Vector>, sys: &System<'_>, kappa: &mut [f64]
         return out;
     }
     let (min_it, max_it) = sys.iterations;
-    let mut acc = vec![D::Vector::default(); 0];
+    let mut acc: Vec<D::Vector> = Vec::new();
     let mut a_store = vec![D::Vector::default(); kappa.len()];
     while out.iterations < max_it {
         pressure_accel::<D>(hood, kappa).into_par_iter().collect_into_vec(&mut acc);
