@@ -227,6 +227,7 @@ impl<D: Dim> Dfsph<D> {
             tolerance: self.settings.max_divergence_error / dt,
             iterations: (1, self.settings.max_iterations),
             skip: Some(&skip),
+            omega: solvers::omega(D::N),
         };
         let mut out = solvers::solve::<D>(hood, &sys, &mut self.kappa_v);
         out.error *= dt;
@@ -253,6 +254,7 @@ impl<D: Dim> Dfsph<D> {
             tolerance: self.settings.max_density_error,
             iterations: (self.settings.min_iterations, self.settings.max_iterations),
             skip: None,
+            omega: solvers::omega(D::N),
         };
         let out = solvers::solve::<D>(hood, &sys, &mut self.kappa);
         let acc = solvers::pressure_accel::<D>(hood, &self.kappa);

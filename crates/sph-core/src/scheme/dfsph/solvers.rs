@@ -14,7 +14,8 @@
 //!   the denominator vanishes);
 //! - the density rate Dρ̂_i/Dt = Σ_all V_j (v_i − v_j)·∇W_ij (wall particles with their velocity).
 //!
-//! Both solves are the relaxed Jacobi iteration κ_i ← max(κ_i − ½ (s_i − (Aκ)_i) α_i/Δ, 0) with
+//! Both solves are the relaxed Jacobi iteration κ_i ← max(κ_i − ω (s_i − (Aκ)_i) α_i/Δ, 0)
+//! (ω = ½ in 2D as SPlisHSPlasH, 0.3 in 3D: see [`omega`]) with
 //! (Aκ)_i = Δ [Σ_fluid V_j (a_i − a_j)·∇W_ij + Σ_wall V_b a_i·∇W_ib] the change the pressure
 //! accelerations make; Δ = dt for the divergence solve (source s_i = −(Dρ̂_i/Dt)⁺) and dt² for the
 //! constant-density solve (source s_i = 1 − ρ̂*_i, ρ̂*_i = ρ̂_i + dt Dρ̂_i/Dt with the predicted
@@ -209,6 +210,22 @@ pub struct System<'a> {
     pub iterations: (usize, usize),
     /// Particles whose residual is left out (too few neighbours, divergence solve), if any.
     pub skip: Option<&'a [bool]>,
+    /// Jacobi relaxation weight ω.
+    pub omega: f64,
+}
+
+/// Jacobi relaxation weight ω per dimension: SPlisHSPlasH's 0.5 in 2D. In 3D (Wendland C2 at
+/// h = 1.3 dx: ~73 neighbours against SPlisHSPlasH's ~33 with its cubic kernel of support 2 dx)
+/// 0.5 diverged: the 3D dam break (`cases/dam_break_3d.toml`, dx = 0.0146 m, adami2012 walls)
+/// blew up at step 13 with ω = 0.5 and ran to t = 0.3 s with 1.3% peak compression and 15
+/// density iterations a step with ω = 0.3 (0.2: 23 iterations). In 2D, 0.3 needed 35 iterations
+/// a step on the peers' dam break against 22 with 0.5.
+pub fn omega(dimension: usize) -> f64 {
+    if dimension == 2 {
+        0.5
+    } else {
+        0.3
+    }
 }
 
 /// Relaxed Jacobi iterations on κ (storage-wide; only fluid entries are read or written) until the
@@ -243,7 +260,7 @@ pub fn solve<D: Dim>(hood: &Hood<D::Vector>, sys: &System<'_>, kappa: &mut [f64]
                 }
                 ap *= sys.delta;
                 let r = sys.source[k] - ap;
-                let new = (kappa[i] - 0.5 * r * hood.alpha[k] / sys.delta).max(0.0);
+                let new = (kappa[i] - sys.omega * r * hood.alpha[k] / sys.delta).max(0.0);
                 let skipped = sys.skip.is_some_and(|s| s[k]);
                 (new, if skipped { 0.0 } else { (-r).max(0.0) })
             })
