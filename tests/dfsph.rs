@@ -19,11 +19,11 @@ fn case_without(name: &str, drop: &[&str], overrides: &[&str]) -> sph_core::Simu
 /// extrapolated to the bottom, must be within 2% of ρ g H (the criterion), and the
 /// fitted slope within 2% of ρ g. Speeds: every particle below 1% of √(gH) (the issue's
 /// criterion; WCSPH's `tests/hydrostatic.rs` only holds it for the 99th percentile).
-/// Measured (a/50 = 0.02 m, 2,500 particles): p(0)/ρgH = 0.9866, 0.9866, 0.9856; slope/ρg =
+/// Measured (dx = H/50 = 0.02 m, 2,500 particles): p(0)/ρgH = 0.9866, 0.9866, 0.9856; slope/ρg =
 /// 0.9978, 0.9975, 0.9956; max |v| = 0.951%, 0.796%, 0.959% of √(gH) (a 4% margin on the last).
 /// The constant-density solve stops at its 100-iteration cap in almost every step (mean
-/// compression 8·10⁻⁴ instead of 10⁻⁴: Jacobi needs ~570 iterations for this depth); the test
-/// asserts the physics, not convergence, and prints the iteration counts.
+/// compression 8·10⁻⁴ instead of 10⁻⁴: Jacobi needs ~600 for this depth, measured with a cap
+/// of 1000); the test asserts the physics, not convergence, and prints the iteration counts.
 #[test]
 fn hydrostatic_pressure_from_the_solver_is_rho_g_h() {
     let (rho, g, depth) = (1000.0, 9.81, 1.0);

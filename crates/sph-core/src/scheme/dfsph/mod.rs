@@ -66,7 +66,8 @@ pub struct Settings {
 /// pressure jumped from step to step (75% low at the bottom at t = 1 s); with the full value
 /// everywhere (κ kept as a pressure, not scaled by dt²) the density solve needed 33 iterations
 /// instead of 100 but the tank sloshed at a median 0.2 m/s. With 0.5 the deep tank's solve needs
-/// ~570 Jacobi iterations to reach 0.01%, so it stops at the cap of 100 at 0.08% (tests/dfsph.rs).
+/// ~600 Jacobi iterations to reach 0.01% (mean 603 with a cap of 1000, t ≤ 0.5 s), so it stops
+/// at the cap of 100 at 0.08% (tests/dfsph.rs).
 const WARM: f64 = 0.5;
 
 /// Warnings kept about unconverged solves (the first few, then a count).
