@@ -3,9 +3,67 @@
 //! combinations refused with an error naming the key.
 
 use super::validate::{positive, Ctx};
+use serde::{Deserialize, Serialize};
 use super::{BoundaryModel, Scene, SchemeKind};
 use crate::error::SceneError;
 use crate::scheme::dfsph::Settings;
+
+fn d_df_density() -> f64 {
+    1e-4
+}
+fn d_df_divergence() -> f64 {
+    1e-3
+}
+fn d_df_max_iter() -> usize {
+    100
+}
+fn d_df_min_iter() -> usize {
+    2
+}
+fn d_df_max_dt() -> f64 {
+    5e-3
+}
+fn d_true() -> bool {
+    true
+}
+
+/// `[simulation.dfsph]`: tolerances of the two pressure solvers of DFSPH (Bender & Koschier 2017);
+/// the defaults are SPlisHSPlasH's (0.01% density, 0.1% divergence per step, 2..100 iterations).
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct DfsphCfg {
+    /// Constant-density solve: stop when the mean compression (ρ*/ρ₀ − 1)⁺ ≤ this (default 1e-4).
+    #[serde(default = "d_df_density")]
+    pub max_density_error: f64,
+    /// Divergence solve: stop when the mean (Dρ/Dt)⁺ dt/ρ₀ ≤ this (default 1e-3).
+    #[serde(default = "d_df_divergence")]
+    pub max_divergence_error: f64,
+    /// Iteration cap of each solve (default 100).
+    #[serde(default = "d_df_max_iter")]
+    pub max_iterations: usize,
+    /// Fewest iterations of the constant-density solve (default 2).
+    #[serde(default = "d_df_min_iter")]
+    pub min_iterations: usize,
+    /// Largest time step [s] (default 5e-3, SPlisHSPlasH's).
+    #[serde(default = "d_df_max_dt")]
+    pub max_dt: f64,
+    /// Run the divergence-free solve (default true).
+    #[serde(default = "d_true")]
+    pub divergence_solver: bool,
+}
+
+impl Default for DfsphCfg {
+    fn default() -> Self {
+        DfsphCfg {
+            max_density_error: d_df_density(),
+            max_divergence_error: d_df_divergence(),
+            max_iterations: d_df_max_iter(),
+            min_iterations: d_df_min_iter(),
+            max_dt: d_df_max_dt(),
+            divergence_solver: true,
+        }
+    }
+}
 
 /// Refuse `[simulation.dfsph]` under another scheme.
 pub(super) fn check_other_scheme(scene: &Scene, cx: &Ctx) -> Result<(), SceneError> {

@@ -11,6 +11,7 @@ mod validate;
 
 pub use assemble::{build, Built};
 pub use load::{blame_override, load_file, load_str, locate};
+pub use dfsph::DfsphCfg;
 pub use quality::{Preset, Quality};
 
 use crate::equations::density_diffusion::DiffusionModel;
@@ -112,63 +113,6 @@ pub struct SimulationCfg {
     pub damping: Option<DampingCfg>,
     /// Solver settings of the divergence-free scheme (only with `scheme = "dfsph"`).
     pub dfsph: Option<DfsphCfg>,
-}
-
-fn d_df_density() -> f64 {
-    1e-4
-}
-fn d_df_divergence() -> f64 {
-    1e-3
-}
-fn d_df_max_iter() -> usize {
-    100
-}
-fn d_df_min_iter() -> usize {
-    2
-}
-fn d_df_max_dt() -> f64 {
-    5e-3
-}
-fn d_true() -> bool {
-    true
-}
-
-/// `[simulation.dfsph]`: tolerances of the two pressure solvers of DFSPH (Bender & Koschier 2017);
-/// the defaults are SPlisHSPlasH's (0.01% density, 0.1% divergence per step, 2..100 iterations).
-#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct DfsphCfg {
-    /// Constant-density solve: stop when the mean compression (ρ*/ρ₀ − 1)⁺ ≤ this (default 1e-4).
-    #[serde(default = "d_df_density")]
-    pub max_density_error: f64,
-    /// Divergence solve: stop when the mean (Dρ/Dt)⁺ dt/ρ₀ ≤ this (default 1e-3).
-    #[serde(default = "d_df_divergence")]
-    pub max_divergence_error: f64,
-    /// Iteration cap of each solve (default 100).
-    #[serde(default = "d_df_max_iter")]
-    pub max_iterations: usize,
-    /// Fewest iterations of the constant-density solve (default 2).
-    #[serde(default = "d_df_min_iter")]
-    pub min_iterations: usize,
-    /// Largest time step [s] (default 5e-3, SPlisHSPlasH's).
-    #[serde(default = "d_df_max_dt")]
-    pub max_dt: f64,
-    /// Run the divergence-free solve (default true).
-    #[serde(default = "d_true")]
-    pub divergence_solver: bool,
-}
-
-impl Default for DfsphCfg {
-    fn default() -> Self {
-        DfsphCfg {
-            max_density_error: d_df_density(),
-            max_divergence_error: d_df_divergence(),
-            max_iterations: d_df_max_iter(),
-            min_iterations: d_df_min_iter(),
-            max_dt: d_df_max_dt(),
-            divergence_solver: true,
-        }
-    }
 }
 
 /// `simulation.scheme`: what advances the state each step.
