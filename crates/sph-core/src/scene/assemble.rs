@@ -14,6 +14,7 @@ use crate::particles::{ParticleSet, Particles, SetKind};
 use crate::physics::{ArtificialViscosity, BoundaryGroup, DensityDiffusion, Material, Physics, Viscosity};
 use crate::gauge::Gauge;
 use crate::probe::Probe;
+use crate::scheme::dfsph::Dfsph;
 use crate::scheme::wcsph::Wcsph;
 use crate::world::{Settings, World};
 
@@ -505,8 +506,10 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>, gaug
     if let Some(l) = linked {
         world.constraints = Box::new(l);
     }
-    let scheme = match s.scheme {
+    super::dfsph::check_other_scheme(scene, cx)?;
+    let scheme: Box<dyn crate::scheme::Scheme<D>> = match s.scheme {
         SchemeKind::Wcsph => Box::new(Wcsph::new(&world)),
+        SchemeKind::Dfsph => Box::new(Dfsph::new(&world, super::dfsph::settings(scene, cx, warnings)?)),
     };
     Ok(Model::new(world, scheme))
 }

@@ -4,6 +4,7 @@
 mod assemble;
 mod bodies;
 mod body_cfg;
+mod dfsph;
 mod gauges;
 mod geometry;
 mod joints;
@@ -15,6 +16,7 @@ mod value;
 pub use assemble::{build, Built};
 pub use load::{blame_override, load_file, load_str, locate};
 pub use body_cfg::{BodyCfg, Coupling, EllipseCfg, MotionCfg, Numbers};
+pub use dfsph::DfsphCfg;
 pub use joints::{GaitCfg, JointCfg, JointType, SpringCfg};
 pub use quality::{Preset, Quality};
 pub use value::Value;
@@ -125,6 +127,8 @@ pub struct SimulationCfg {
     pub shifting: Option<ShiftingCfg>,
     /// Initial relaxation: velocities decay as exp(-t/time_scale) until `until` (absent: off).
     pub damping: Option<DampingCfg>,
+    /// Solver settings of the divergence-free scheme (only with `scheme = "dfsph"`).
+    pub dfsph: Option<DfsphCfg>,
 }
 
 /// `simulation.scheme`: what advances the state each step.
@@ -135,6 +139,9 @@ pub enum SchemeKind {
     /// (Monaghan, "Applications of SPH to engineering fluid dynamics").
     #[default]
     Wcsph,
+    /// Divergence-free SPH (Bender & Koschier 2015, 2017): summation density, a divergence-free and a
+    /// constant-density pressure solve per step, time step from the particle speed.
+    Dfsph,
 }
 
 /// `simulation.damping`: an initial relaxation phase (e.g. to settle a tank before measuring).

@@ -1,0 +1,123 @@
+//! What a scene may name with `simulation.scheme = "dfsph"` (see `docs/scenes.md`): the solver
+//! settings of `[simulation.dfsph]`, the keys that do not apply (ignored with a warning), and the
+//! combinations refused with an error naming the key.
+
+use super::validate::{positive, Ctx};
+use serde::{Deserialize, Serialize};
+use super::{BoundaryModel, Scene, SchemeKind};
+use crate::error::SceneError;
+use crate::scheme::dfsph::Settings;
+
+fn d_df_density() -> f64 {
+    1e-4
+}
+fn d_df_divergence() -> f64 {
+    1e-3
+}
+fn d_df_max_iter() -> usize {
+    100
+}
+fn d_df_min_iter() -> usize {
+    2
+}
+fn d_df_max_dt() -> f64 {
+    5e-3
+}
+fn d_true() -> bool {
+    true
+}
+
+/// `[simulation.dfsph]`: tolerances of the two pressure solvers of DFSPH (Bender & Koschier 2017);
+/// the defaults are SPlisHSPlasH's (0.01% density, 0.1% divergence per step, 2..100 iterations).
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct DfsphCfg {
+    /// Constant-density solve: stop when the mean compression (ρ*/ρ₀ − 1)⁺ ≤ this (default 1e-4).
+    #[serde(default = "d_df_density")]
+    pub max_density_error: f64,
+    /// Divergence solve: stop when the mean (Dρ/Dt)⁺ dt/ρ₀ ≤ this (default 1e-3).
+    #[serde(default = "d_df_divergence")]
+    pub max_divergence_error: f64,
+    /// Iteration cap of each solve (default 100).
+    #[serde(default = "d_df_max_iter")]
+    pub max_iterations: usize,
+    /// Fewest iterations of the constant-density solve (default 2).
+    #[serde(default = "d_df_min_iter")]
+    pub min_iterations: usize,
+    /// Largest time step [s] (default 5e-3, SPlisHSPlasH's).
+    #[serde(default = "d_df_max_dt")]
+    pub max_dt: f64,
+    /// Run the divergence-free solve (default true).
+    #[serde(default = "d_true")]
+    pub divergence_solver: bool,
+}
+
+impl Default for DfsphCfg {
+    fn default() -> Self {
+        DfsphCfg {
+            max_density_error: d_df_density(),
+            max_divergence_error: d_df_divergence(),
+            max_iterations: d_df_max_iter(),
+            min_iterations: d_df_min_iter(),
+            max_dt: d_df_max_dt(),
+            divergence_solver: true,
+        }
+    }
+}
+
+/// Refuse `[simulation.dfsph]` under another scheme.
+pub(super) fn check_other_scheme(scene: &Scene, cx: &Ctx) -> Result<(), SceneError> {
+    if scene.simulation.dfsph.is_some() && scene.simulation.scheme != SchemeKind::Dfsph {
+        return Err(cx.err("simulation.dfsph", "applies only with simulation.scheme = \"dfsph\""));
+    }
+    Ok(())
+}
+
+/// The DFSPH settings of a scene, after refusing what the scheme does not support and warning
+/// about keys it ignores.
+pub(super) fn settings(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>) -> Result<Settings, SceneError> {
+    let s = &scene.simulation;
+    let c = s.dfsph.clone().unwrap_or_default();
+    positive(cx, "simulation.dfsph.max_density_error", c.max_density_error)?;
+    positive(cx, "simulation.dfsph.max_divergence_error", c.max_divergence_error)?;
+    positive(cx, "simulation.dfsph.max_dt", c.max_dt)?;
+    if c.max_iterations == 0 {
+        return Err(cx.err("simulation.dfsph.max_iterations", "must be at least 1"));
+    }
+    if c.min_iterations > c.max_iterations {
+        return Err(cx.err("simulation.dfsph.min_iterations", format!("must not exceed max_iterations ({})", c.max_iterations)));
+    }
+    for (i, b) in scene.boundary.iter().enumerate() {
+        if b.model() == BoundaryModel::ForceParticles {
+            return Err(cx.err(
+                &format!("boundary[{i}].model"),
+                "force_particles walls carry no pressure, so the DFSPH pressure solves cannot see them: \
+                 use model = \"adami2012\" or \"dynamic_particles\" with simulation.scheme = \"dfsph\"",
+            ));
+        }
+    }
+    if !scene.body.is_empty() {
+        return Err(cx.err("body", "rigid bodies are not coupled to the DFSPH pressure solves yet: use simulation.scheme = \"wcsph\""));
+    }
+    if s.shifting.is_some() {
+        return Err(cx.err("simulation.shifting", "particle shifting is not supported with simulation.scheme = \"dfsph\""));
+    }
+    if s.density_diffusion.is_some() {
+        warnings.push(
+            "simulation.density_diffusion is ignored with simulation.scheme = \"dfsph\": the density is summed, not integrated".into(),
+        );
+    }
+    for (i, f) in scene.fill.iter().enumerate() {
+        if f.pressure.is_some() {
+            warnings.push(format!("fill[{i}].pressure is ignored with simulation.scheme = \"dfsph\": the fluid starts at rest density"));
+        }
+    }
+    Ok(Settings {
+        max_density_error: c.max_density_error,
+        max_divergence_error: c.max_divergence_error,
+        max_iterations: c.max_iterations,
+        min_iterations: c.min_iterations,
+        max_dt: c.max_dt,
+        divergence_solver: c.divergence_solver,
+    })
+}
