@@ -68,7 +68,7 @@ fn run_writes_all_outputs_and_render_draws_them() {
     assert_eq!(&png[1..4], b"PNG");
     let (code, stdout, _) = sph(&["check", &scene]);
     assert_eq!(code, 0);
-    for needle in ["particles:", "first dt:", "continuity", "boundary_force", "gravity"] {
+    for needle in ["particles:", "first dt:", "scheme: wcsph", "continuity", "water ← boundary[0]: pressure", "gravity"] {
         assert!(stdout.contains(needle), "check output lacks {needle}:\n{stdout}");
     }
     assert!(!stdout.contains("viscosity:"), "a scene without viscosity lists no viscosity term:\n{stdout}");
