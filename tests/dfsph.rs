@@ -139,7 +139,7 @@ fn dam_break_front_follows_experiments() {
 #[test]
 fn force_particle_walls_and_bodies_are_refused() {
     let path = root().join("cases/dam_break_2d.toml");
-    let err = sph_core::Simulation::from_toml_file(&path, &["simulation.scheme=dfsph".into()]).unwrap_err();
+    let err = sph_core::Simulation::from_toml_file(&path, &["simulation.scheme=dfsph".into(), "boundary[0].model=\"force_particles\"".into()]).unwrap_err();
     assert_eq!(err.key, "boundary[0].model", "{err}");
     let err = sph_core::Simulation::from_toml_file(&root().join("cases/buoyant_cylinder_2d.toml"), &["simulation.scheme=dfsph".into(), "boundary[0].model=adami2012".into()]);
     let msg = err.map(|_| String::new()).unwrap_or_else(|e| format!("{} {}", e.key, e.message));
