@@ -23,7 +23,7 @@ if TYPE_CHECKING:
 __all__ = ["Scene"]
 
 # Top-level tables, in the order they are written.
-_ARRAYS = ("fluid", "fill", "boundary", "probe", "body", "joint", "spring")
+_ARRAYS = ("fluid", "fill", "boundary", "probe", "gauge", "body", "joint", "spring")
 
 
 def _plain(v: Any) -> Any:
@@ -80,6 +80,7 @@ class Scene:
         self.fill: list[dict[str, Any]] = []
         self.boundary: list[dict[str, Any]] = []
         self.probe: list[dict[str, Any]] = []
+        self.gauge: list[dict[str, Any]] = []
         self.body: list[dict[str, Any]] = []
         self.joint: list[dict[str, Any]] = []
         self.spring: list[dict[str, Any]] = []
@@ -195,6 +196,18 @@ class Scene:
         optional ``axis`` (sliders) and ``gait`` (hinges; a dict, e.g. ``{"type": "sinusoid",
         "amplitude": 0.5, "frequency": 1.0}``)."""
         self.joint.append({"name": name, "type": type, "bodies": list(bodies), "anchor": _plain(anchor), **_plain(keys)})
+        return self
+
+    def add_gauge(self, type: str, **keys: Any) -> Scene:
+        """Append a ``[[gauge]]``: ``type="force"`` with ``boundary`` (index) and optional ``region``
+        (``(min, max)``) and ``name``, or ``type="elevation"`` with ``position`` (x in 2D, [x, y] in 3D)."""
+        t = {"type": type, **_plain(keys)}
+        if isinstance(t.get("region"), (list, tuple)):
+            lo, hi = t["region"]
+            t["region"] = {"min": list(lo), "max": list(hi)}
+        if type == "elevation" and isinstance(t.get("position"), (int, float)):
+            t["position"] = [t["position"]]
+        self.gauge.append(t)
         return self
 
     def add_spring(self, name: str, bodies: Sequence[str], points: Sequence[Sequence[float]], stiffness: float, **keys: Any) -> Scene:

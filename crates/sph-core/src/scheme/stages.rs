@@ -119,7 +119,10 @@ pub fn solid_pressure<D: Dim, K: Kernel, const PERIODIC: bool>(k: &K, w: &mut Wo
                 let SetKind::Fluid { fluid } = w.sets[fluids[best.1]].kind else { unreachable!("fluid sets") };
                 let a_w = if moving { w.particles.a[i] } else { D::Vector::default() };
                 let pw = (total.sp + D::dot(g - a_w, total.sr)) / total.sw;
-                (pw, w.physics.materials[fluid].eos.density(pw))
+                // Under a suction below −B the EOS gives zero density; a floor of ρ₀/10 keeps the
+                // particle's mass (which follows its density) finite for the guard to report on.
+                let eos = w.physics.materials[fluid].eos;
+                (pw, eos.density(pw).max(0.1 * eos.rho0))
             };
             // The volume m/ρ of a solid particle is fixed (Adami 2012): its mass follows its density.
             let ps = &mut w.particles;
