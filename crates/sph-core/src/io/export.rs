@@ -7,7 +7,7 @@
 
 use super::OutputReader;
 use crate::error::Error;
-use crate::simulation::Frame;
+use super::Frame;
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
