@@ -32,23 +32,7 @@ fn hydrostatic_pressure_from_the_solver_is_rho_g_h() {
     for t in [1.0, 1.5, 2.0] {
         advance(&mut sim, t);
         let f = sim.frame();
-        let d = f.dimension;
-        let (mut ys, mut ps, mut speeds) = (Vec::new(), Vec::new(), Vec::new());
-        for i in (0..f.len()).filter(|&i| f.kind[i] == 0) {
-            let (x, y) = (f.position[i * d], f.position[i * d + 1]);
-            speeds.push((f.velocity[i * d].powi(2) + f.velocity[i * d + 1].powi(2)).sqrt());
-            if (x - 0.5).abs() < 0.3 && y > 0.1 && y < 0.8 {
-                ys.push(y);
-                ps.push(f.pressure[i]);
-            }
-        }
-        let n = ys.len() as f64;
-        let (my, mp) = (ys.iter().sum::<f64>() / n, ps.iter().sum::<f64>() / n);
-        let slope = sph_core::study::convergence::slope(&ys, &ps);
-        let p0 = mp - slope * my;
-        speeds.sort_by(f64::total_cmp);
-        let p99 = speeds[(0.99 * speeds.len() as f64) as usize];
-        let max = *speeds.last().unwrap();
+        let (p0, slope, p99, max) = hydrostatic_fit(&f, (0.2, 0.8), (0.1, 0.8));
         let stats = sim.solver_stats().unwrap();
         println!(
             "t = {t}: p(0)/ρgH = {:.4}, slope/ρg = {:.4}, |v| 99% {:.3}% max {:.3}% of √(gH); density iterations mean {:.1} max {}, error mean {:.2e}; divergence iterations mean {:.1}",

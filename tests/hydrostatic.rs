@@ -17,23 +17,7 @@ fn bottom_pressure_is_rho_g_h_and_water_stays_at_rest() {
     for t in [2.0, 2.5, 3.0] {
         advance(&mut sim, t);
         let f = sim.frame();
-        let d = f.dimension;
-        let (mut ys, mut ps, mut speeds) = (Vec::new(), Vec::new(), Vec::new());
-        for i in (0..f.len()).filter(|&i| f.kind[i] == 0) {
-            let (x, y) = (f.position[i * d], f.position[i * d + 1]);
-            speeds.push((f.velocity[i * d].powi(2) + f.velocity[i * d + 1].powi(2)).sqrt());
-            if (x - 0.5).abs() < 0.3 && y > 0.1 && y < 0.8 {
-                ys.push(y);
-                ps.push(f.pressure[i]);
-            }
-        }
-        let n = ys.len() as f64;
-        let (my, mp) = (ys.iter().sum::<f64>() / n, ps.iter().sum::<f64>() / n);
-        let slope = sph_core::study::convergence::slope(&ys, &ps);
-        let p0 = mp - slope * my;
-        speeds.sort_by(f64::total_cmp);
-        let p99 = speeds[(0.99 * speeds.len() as f64) as usize];
-        let max = *speeds.last().unwrap();
+        let (p0, slope, p99, max) = hydrostatic_fit(&f, (0.2, 0.8), (0.1, 0.8));
         println!(
             "t = {t}: p(0)/ρgH = {:.4}, slope/ρg = {:.4}, |v| 99% {:.3}% max {:.3}% of √(gH)",
             p0 / (rho * g * depth),

@@ -55,27 +55,11 @@ fn stays_at_rest(sim: &mut sph_core::Simulation, depth: f64, t_end: f64, every: 
     (worst_rms, worst_max)
 }
 
-/// Floor pressure from a least-squares fit of p(y) in the interior, extrapolated to y = 0.
-fn floor_pressure(f: &Frame, x_range: (f64, f64), y_range: (f64, f64)) -> f64 {
-    let d = f.dimension;
-    let (mut ys, mut ps) = (Vec::new(), Vec::new());
-    for i in (0..f.len()).filter(|&i| f.kind[i] == 0) {
-        let (x, y) = (f.position[i * d], f.position[i * d + d - 1]);
-        if x > x_range.0 && x < x_range.1 && y > y_range.0 && y < y_range.1 {
-            ys.push(y);
-            ps.push(f.pressure[i]);
-        }
-    }
-    let n = ys.len() as f64;
-    let (my, mp) = (ys.iter().sum::<f64>() / n, ps.iter().sum::<f64>() / n);
-    mp - sph_core::study::convergence::slope(&ys, &ps) * my
-}
-
 #[test]
 fn still_tank_with_wall_particles_stays_at_rest_and_the_floor_feels_rho_g_h() {
     let mut sim = case("still_tank_2d", &[]);
     stays_at_rest(&mut sim, 0.5, 5.0, 0.1, &CRITERIA, "still tank 2D");
-    let p0 = floor_pressure(&sim.frame(), (0.2, 0.8), (0.05, 0.4));
+    let p0 = hydrostatic_fit(&sim.frame(), (0.2, 0.8), (0.05, 0.4)).0;
     let rgh = 1000.0 * 9.81 * 0.5;
     println!("floor pressure {p0:.1} Pa = {:.4} ρgH", p0 / rgh);
     assert!((p0 / rgh - 1.0).abs() < 0.01, "floor pressure {p0} Pa vs ρgH = {rgh} Pa");

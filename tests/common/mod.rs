@@ -73,3 +73,24 @@ pub fn interp(xs: &[f64], ys: &[f64], x: f64) -> f64 {
     }
     *ys.last().unwrap()
 }
+
+/// A still tank's state in a frame: the pressure fitted linearly in height over the fluid particles
+/// inside `x_range` × `y_range` (height = last coordinate), as (p at height 0, dp/dy), and the 99th
+/// percentile and maximum of the fluid speed.
+pub fn hydrostatic_fit(f: &Frame, x_range: (f64, f64), y_range: (f64, f64)) -> (f64, f64, f64, f64) {
+    let d = f.dimension;
+    let (mut ys, mut ps, mut speeds) = (Vec::new(), Vec::new(), Vec::new());
+    for i in (0..f.len()).filter(|&i| f.kind[i] == 0) {
+        let (x, y) = (f.position[i * d], f.position[i * d + d - 1]);
+        speeds.push((0..d).map(|a| f.velocity[i * d + a].powi(2)).sum::<f64>().sqrt());
+        if x > x_range.0 && x < x_range.1 && y > y_range.0 && y < y_range.1 {
+            ys.push(y);
+            ps.push(f.pressure[i]);
+        }
+    }
+    let n = ys.len() as f64;
+    let (my, mp) = (ys.iter().sum::<f64>() / n, ps.iter().sum::<f64>() / n);
+    let slope = sph_core::study::convergence::slope(&ys, &ps);
+    speeds.sort_by(f64::total_cmp);
+    (mp - slope * my, slope, speeds[(0.99 * speeds.len() as f64) as usize], *speeds.last().unwrap())
+}
