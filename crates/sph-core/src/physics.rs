@@ -51,6 +51,14 @@ pub struct Shifting {
     pub coefficient: f64,
 }
 
+/// Several fluids (Monaghan & Rafiee 2013): set when the scene's particles belong to more than one
+/// `[[fluid]]`; the pressure and continuity terms then take the multi-fluid forms.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MultiFluid {
+    /// ε of the interface repulsion (0: off).
+    pub repulsion: f64,
+}
+
 /// A group of boundary force particles sharing one strength.
 #[derive(Clone, Debug, PartialEq)]
 pub struct BoundaryGroup {
@@ -90,6 +98,8 @@ pub struct Physics<D: Dim> {
     pub density_diffusion: Option<DensityDiffusion>,
     /// Particle shifting; `None` unless the scene names it.
     pub shifting: Option<Shifting>,
+    /// The multi-fluid formulation; `None` with one fluid.
+    pub multi_fluid: Option<MultiFluid>,
     /// Initial relaxation (end time, e-folding time) [s]; `None` unless the scene names it.
     pub damping: Option<(f64, f64)>,
     /// Initial particle spacing [m].

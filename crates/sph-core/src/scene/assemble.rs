@@ -256,6 +256,7 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>, gaug
         if hs.is_empty() { 0.0 } else { hs.iter().cloned().fold(f64::MIN, f64::max) - hs.iter().cloned().fold(f64::MAX, f64::min) + dx }
     };
 
+    let used: Vec<bool> = (0..scene.fluid.len()).map(|f| seeds.iter().any(|sd| sd.fluid == f)).collect();
     let mut materials = Vec::new();
     for (i, f) in scene.fluid.iter().enumerate() {
         let c0 = match (f.sound_speed, f.reference_speed) {
@@ -281,6 +282,8 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>, gaug
             nu: f.viscosity,
         });
     }
+
+    let multi_fluid = super::multi_fluid::assemble(scene, cx, &used, &mut materials)?;
 
     // Boundaries.
     // Without fluid the body particles' nominal density (their mass plays no part then).
@@ -355,12 +358,21 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>, gaug
     for sd in &seeds {
         tops[sd.fill] = tops[sd.fill].max(height(&sd.x) + 0.5 * dx);
     }
+    let top_all = tops.iter().cloned().fold(f64::MIN, f64::max);
+    let rho0_of_fill = |f: &super::FillCfg| match &f.fluid {
+        None => scene.fluid[0].density,
+        Some(n) => scene.fluid.iter().find(|m| &m.name == n).map_or(0.0, |m| m.density),
+    };
     for (f, mat) in materials.iter().enumerate() {
         let start = ps.len();
         for (id, sd) in seeds.iter().enumerate().filter(|(_, sd)| sd.fluid == f) {
             let eos = mat.eos;
             let rho = if let Some(p) = sd.p {
                 eos.density(p)
+            } else if fill_hydro[sd.fill] && multi_fluid.is_some() {
+                // Stacked fluids: the weight of every fluid above (layers, a bubble).
+                let fills: Vec<(&super::geometry::Region, f64)> = regions.iter().zip(scene.fill.iter()).map(|(r, f)| (r, rho0_of_fill(f))).collect();
+                eos.density(eos.background + super::multi_fluid::column_pressure(&sd.x[..D::N], &up, g_mag, top_all, dx, &fills))
             } else if fill_hydro[sd.fill] {
                 eos.density(eos.background + eos.rho0 * g_mag * (tops[sd.fill] - height(&sd.x)))
             } else {
@@ -500,6 +512,7 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>, gaug
         dx,
         materials,
         boundary_groups: groups,
+        multi_fluid,
     };
     let settings = Settings { cfl: s.cfl, fixed_dt: s.dt, max_density_error: s.max_density_error, periodic: per };
     let mut world = World::new(ps, sets, physics, settings, (lo, hi), bodies);

@@ -9,6 +9,7 @@ mod gauges;
 mod geometry;
 mod joints;
 mod load;
+mod multi_fluid;
 mod quality;
 mod validate;
 mod value;
@@ -129,6 +130,9 @@ pub struct SimulationCfg {
     pub damping: Option<DampingCfg>,
     /// Solver settings of the divergence-free scheme (only with `scheme = "dfsph"`).
     pub dfsph: Option<DfsphCfg>,
+    /// ε of the repulsion between particles of different fluids (Monaghan & Rafiee 2013; default
+    /// 0.08 when the fills use several fluids; 0 turns it off).
+    pub interface_repulsion: Option<f64>,
 }
 
 /// `simulation.scheme`: what advances the state each step.

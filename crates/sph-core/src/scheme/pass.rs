@@ -99,12 +99,14 @@ impl<D: Dim> CoreTerm<D, D::Vector> for ForceCore {
     fn describe(&self) -> String {
         match self {
             ForceCore::Pressure(t) => FusedTerm::<D, D::Vector>::describe(t),
+            ForceCore::MultiFluidPressure(t) => FusedTerm::<D, D::Vector>::describe(t),
             ForceCore::BoundaryForce(t) => FusedTerm::<D, D::Vector>::describe(t),
         }
     }
     fn walk<K: Kernel, const PERIODIC: bool, const BUF: bool>(&self, k: &K, w: &Walk<'_, D>, s: &State<'_, D>, dst: Range<usize>, src: &Source<'_>, with_w: bool, pairs: &mut Pairs<D>, out: &mut [D::Vector]) {
         match self {
             ForceCore::Pressure(t) => walk::<D, K, _, _, PERIODIC, BUF>(k, w, s, dst, src, t, with_w, pairs, out),
+            ForceCore::MultiFluidPressure(t) => walk::<D, K, _, _, PERIODIC, BUF>(k, w, s, dst, src, t, with_w, pairs, out),
             ForceCore::BoundaryForce(t) => walk::<D, K, _, _, PERIODIC, BUF>(k, w, s, dst, src, t, with_w, pairs, out),
         }
     }
@@ -114,11 +116,13 @@ impl<D: Dim> CoreTerm<D, f64> for RateCore {
     fn describe(&self) -> String {
         match self {
             RateCore::Continuity(t) => FusedTerm::<D, f64>::describe(t),
+            RateCore::VolumeContinuity(t) => FusedTerm::<D, f64>::describe(t),
         }
     }
     fn walk<K: Kernel, const PERIODIC: bool, const BUF: bool>(&self, k: &K, w: &Walk<'_, D>, s: &State<'_, D>, dst: Range<usize>, src: &Source<'_>, with_w: bool, pairs: &mut Pairs<D>, out: &mut [f64]) {
         match self {
             RateCore::Continuity(t) => walk::<D, K, _, _, PERIODIC, BUF>(k, w, s, dst, src, t, with_w, pairs, out),
+            RateCore::VolumeContinuity(t) => walk::<D, K, _, _, PERIODIC, BUF>(k, w, s, dst, src, t, with_w, pairs, out),
         }
     }
 }

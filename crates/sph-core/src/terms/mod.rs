@@ -18,15 +18,20 @@ pub mod artificial_viscosity;
 pub mod boundary_force;
 pub mod continuity;
 pub mod density_diffusion;
+pub mod interface_repulsion;
 pub mod laminar_viscosity;
+pub mod multi_fluid_pressure;
 pub mod pressure;
 pub mod registry;
+pub mod volume_continuity;
 
 use crate::dim::Dim;
 use crate::neighbours::Pairs;
 pub use boundary_force::BoundaryForce;
 pub use continuity::Continuity;
+pub use multi_fluid_pressure::MultiFluidPressure;
 pub use pressure::Pressure;
+pub use volume_continuity::VolumeContinuity;
 use std::fmt::Debug;
 use std::ops::Range;
 
@@ -64,6 +69,8 @@ pub trait FusedTerm<D: Dim, O>: Copy + Send + Sync + Debug {
 pub enum ForceCore {
     /// Momentum pressure term.
     Pressure(Pressure),
+    /// Momentum pressure term for several fluids.
+    MultiFluidPressure(MultiFluidPressure),
     /// Boundary force particles (fluid, reaction or contact).
     BoundaryForce(BoundaryForce),
 }
@@ -73,6 +80,8 @@ pub enum ForceCore {
 pub enum RateCore {
     /// Continuity.
     Continuity(Continuity),
+    /// Continuity in the volume form, for several fluids.
+    VolumeContinuity(VolumeContinuity),
 }
 
 /// The empty fused term: a walk that only stores pairs for the optional terms.

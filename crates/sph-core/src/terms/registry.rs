@@ -4,7 +4,7 @@
 //!
 //! | destination ← source | forces | density rate |
 //! |---|---|---|
-//! | fluid ← fluid | pressure, viscosity, artificial viscosity | continuity, density diffusion |
+//! | fluid ← fluid | pressure, viscosity, artificial viscosity, interface repulsion (unlike fluids) | continuity, density diffusion (same fluid) |
 //! | fluid ← wall | pressure, viscosity (no-slip), artificial viscosity | continuity, density diffusion |
 //! | fluid ← solid (pressure-coupled body, `adami2012` wall) | pressure, viscosity (no-slip), artificial viscosity | continuity |
 //! | fluid ← boundary force particles (fixed or on a body) | boundary force | — |
@@ -15,13 +15,19 @@
 //! | free body ← wall, boundary, other bodies (not those joined to it) | contact (boundary force) | — |
 //! | wall ← fluid, wall | — | continuity, density diffusion |
 //! | wall ← solid | — | continuity |
+//!
+//! With several fluids the pressure term is Monaghan & Rafiee's (P_i + P_j)/(ρ_i ρ_j) form and the
+//! continuity equation their volume form, in every binding (`docs/architecture.md`).
 
 use super::artificial_viscosity::ArtificialViscosity;
 use super::boundary_force::{BoundaryForce, Role};
 use super::continuity::Continuity;
 use super::density_diffusion::DensityDiffusion;
 use super::laminar_viscosity::LaminarViscosity;
+use super::interface_repulsion::InterfaceRepulsion;
+use super::multi_fluid_pressure::MultiFluidPressure;
 use super::pressure::Pressure;
+use super::volume_continuity::VolumeContinuity;
 use super::{ForceCore, Mirror, PairTerm, RateCore};
 use crate::dim::Dim;
 use crate::equations::density_diffusion::DiffusionModel;
@@ -46,6 +52,17 @@ fn viscous<D: Dim>(phys: &Physics<D>, nu: (f64, f64), c_mean: f64, mirror: Mirro
     }
 }
 
+/// The pressure term of every pressure binding: Monaghan & Rafiee's (P_i + P_j)/(ρ_i ρ_j) form
+/// when the scene has several fluids, else P_i/ρ_i² + P_j/ρ_j². One form for all bindings, so a
+/// body's or a gauge's reaction is exact.
+fn pressure<D: Dim>(phys: &Physics<D>) -> ForceCore {
+    if phys.multi_fluid.is_some() {
+        ForceCore::MultiFluidPressure(MultiFluidPressure)
+    } else {
+        ForceCore::Pressure(Pressure)
+    }
+}
+
 /// The terms of one binding: the core term fused into the walk, and the optional terms.
 pub type Terms<D, O, C> = (Option<C>, Vec<Box<dyn PairTerm<D, O>>>);
 
@@ -60,12 +77,18 @@ pub fn force_terms<D: Dim>(phys: &Physics<D>, sets: &[ParticleSet], dst: usize, 
     match (d.kind, s.kind) {
         (SetKind::Fluid { fluid: a }, _) => match s.kind {
             SetKind::Fluid { fluid: b } | SetKind::Wall { fluid: b } => {
-                core = Some(ForceCore::Pressure(Pressure));
+                core = Some(pressure(phys));
                 let (nu_j, mirror) = if s.is_fluid() { (mats[b].nu, Mirror::None) } else { (mats[a].nu, Mirror::Source) };
                 viscous(phys, (mats[a].nu, nu_j), 0.5 * (mats[a].eos.c0 + mats[b].eos.c0), mirror, &mut t);
+                let (r0a, r0b) = (mats[a].eos.rho0, mats[b].eos.rho0);
+                if let (Some(mf), true) = (phys.multi_fluid, s.is_fluid() && r0a != r0b) {
+                    if mf.repulsion > 0.0 {
+                        t.push(Box::new(InterfaceRepulsion { epsilon: mf.repulsion, strength: mf.repulsion * (r0a - r0b).abs() / (r0a + r0b) }));
+                    }
+                }
             }
             SetKind::Body { solid: true, .. } | SetKind::SolidWall { .. } => {
-                core = Some(ForceCore::Pressure(Pressure));
+                core = Some(pressure(phys));
                 viscous(phys, (mats[a].nu, mats[a].nu), mats[a].eos.c0, Mirror::Source, &mut t);
             }
             SetKind::BoundaryForce { group } | SetKind::Body { solid: false, group, .. } => {
@@ -75,7 +98,7 @@ pub fn force_terms<D: Dim>(phys: &Physics<D>, sets: &[ParticleSet], dst: usize, 
         (SetKind::Body { solid, group, body }, _) => {
             match s.kind {
                 SetKind::Fluid { fluid: a } if solid => {
-                    core = Some(ForceCore::Pressure(Pressure));
+                    core = Some(pressure(phys));
                     viscous(phys, (mats[a].nu, mats[a].nu), mats[a].eos.c0, Mirror::Destination, &mut t);
                 }
                 SetKind::Fluid { .. } => core = Some(ForceCore::BoundaryForce(BoundaryForce { strength: strength(group), inv_h, role: Role::Reaction })),
@@ -94,7 +117,7 @@ pub fn force_terms<D: Dim>(phys: &Physics<D>, sets: &[ParticleSet], dst: usize, 
         }
         // A measured wall (a force gauge names it) feels the reaction of the fluid's pair terms.
         (SetKind::Wall { fluid: b } | SetKind::SolidWall { fluid: b }, SetKind::Fluid { fluid: a }) if d.measured => {
-            core = Some(ForceCore::Pressure(Pressure));
+            core = Some(pressure(phys));
             // The same Π as the fluid ← wall binding, so the reaction is exact.
             let c_mean = if matches!(d.kind, SetKind::SolidWall { .. }) { mats[a].eos.c0 } else { 0.5 * (mats[a].eos.c0 + mats[b].eos.c0) };
             viscous(phys, (mats[a].nu, mats[a].nu), c_mean, Mirror::Destination, &mut t);
@@ -116,11 +139,13 @@ pub fn rate_terms<D: Dim>(phys: &Physics<D>, sets: &[ParticleSet], dst: usize, s
     if fluid_of(s).is_none() && !solid_source {
         return (None, t);
     }
-    let core = Some(RateCore::Continuity(Continuity));
+    let core = Some(if phys.multi_fluid.is_some() { RateCore::VolumeContinuity(VolumeContinuity) } else { RateCore::Continuity(Continuity) });
     // Solid particles take no part in the diffusion: their density is the extrapolated one, and
     // diffusing the fluid towards it damped a piston's waves from +3.4% to -13.6% of Biesel's
-    // height (tests/bodies.rs).
-    if let (Some(dd), false) = (phys.density_diffusion, solid_source) {
+    // height (tests/bodies.rs). Nor does another fluid: diffusing density across an interface
+    // would smear it (a 1000:1 jump is no density error).
+    let other_fluid = matches!((d.kind, s.kind), (SetKind::Fluid { fluid: a }, SetKind::Fluid { fluid: b }) if a != b);
+    if let (Some(dd), false, false) = (phys.density_diffusion, solid_source, other_fluid) {
         let eos = phys.materials[a].eos;
         let hydrostatic = match (dd.model, phys.gravity) {
             (DiffusionModel::Fourtakas2019, Some(g)) => Some(g * (eos.rho0 / (eos.c0 * eos.c0))),
