@@ -37,6 +37,8 @@ pub enum SetKind {
     SolidWall {
         /// Index of the fluid whose equation of state gives the wall's density.
         fluid: usize,
+        /// Free slip: no viscous term between the fluid and this wall (pressure only).
+        slip: bool,
     },
     /// Fixed Monaghan-Kajtar boundary force particles of one boundary group.
     BoundaryForce {
@@ -84,7 +86,7 @@ impl ParticleSet {
     /// Output `material` column: the fluid index (fluid and wall sets) or the boundary group.
     pub fn material(&self) -> u16 {
         match self.kind {
-            SetKind::Fluid { fluid } | SetKind::Wall { fluid } | SetKind::SolidWall { fluid } => fluid as u16,
+            SetKind::Fluid { fluid } | SetKind::Wall { fluid } | SetKind::SolidWall { fluid, .. } => fluid as u16,
             SetKind::BoundaryForce { group } | SetKind::Body { group, .. } => group as u16,
         }
     }

@@ -268,6 +268,8 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>, gaug
                 positive(cx, &format!("fluid[{i}].reference_speed"), v)?;
                 10.0 * v
             }
+            // A lighter fluid beside a denser one: derived from the densest (multi_fluid::assemble).
+            (None, None) if super::multi_fluid::derives_sound_speed(scene, &used, i) => f64::NAN,
             (None, None) if g_mag > 0.0 && fluid_depth > 0.0 => 10.0 * (2.0 * g_mag * fluid_depth).sqrt(),
             (None, None) => {
                 return Err(cx.err(
@@ -311,6 +313,9 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>, gaug
                 bounds_hi[a] = bounds_hi[a].max(p[a]);
             }
         }
+        if b.slip && b.model() != BoundaryModel::Adami2012 {
+            return Err(cx.err(&format!("{key}.slip"), "free slip needs model = \"adami2012\" (wall particles with extrapolated pressure)"));
+        }
         match b.model() {
             BoundaryModel::ForceParticles => {
                 let gi = groups.len() as u16;
@@ -318,7 +323,7 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>, gaug
                 boundary_sets.push((key.clone(), pts, SetKind::BoundaryForce { group: gi as usize }));
             }
             BoundaryModel::DynamicParticles => boundary_sets.push((key.clone(), pts, SetKind::Wall { fluid: 0 })),
-            BoundaryModel::Adami2012 => boundary_sets.push((key.clone(), pts, SetKind::SolidWall { fluid: 0 })),
+            BoundaryModel::Adami2012 => boundary_sets.push((key.clone(), pts, SetKind::SolidWall { fluid: 0, slip: b.slip })),
         }
     }
 

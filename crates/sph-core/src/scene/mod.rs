@@ -343,6 +343,10 @@ pub struct BoundaryCfg {
     /// fills the box up to its wall. Default: the computed equilibrium stand-off minus dx/2 (boxes and
     /// circles); 0 for polylines and meshes.
     pub offset: Option<f64>,
+    /// Free slip (`adami2012` walls only; default false, no-slip): the fluid feels the wall's
+    /// pressure but no viscous term, so it slides along it.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub slip: bool,
     /// Layers of wall particles (dynamic particles; default: as many as the kernel support reaches,
     /// ⌈support/dx⌉, so fluid by the wall has its full neighbourhood: 3 at h = 1.3 dx for
     /// Wendland C2, 4 at h = 2 dx).

@@ -40,11 +40,10 @@ pub(super) fn assemble(scene: &Scene, cx: &Ctx, used: &[bool], materials: &mut [
             "the fills use several fluids, which the divergence-free scheme does not model yet: use scheme = \"wcsph\" (the default)",
         ));
     }
-    let dense = (0..materials.len()).filter(|&f| used[f]).max_by(|&a, &b| materials[a].eos.rho0.total_cmp(&materials[b].eos.rho0)).expect("two used fluids");
+    let dense = densest(scene, used).expect("two used fluids");
     let (rho_d, c_d) = (materials[dense].eos.rho0, materials[dense].eos.c0);
     for (f, m) in materials.iter_mut().enumerate() {
-        let cfg = &scene.fluid[f];
-        if f != dense && cfg.sound_speed.is_none() && cfg.reference_speed.is_none() {
+        if derives_sound_speed(scene, used, f) {
             m.eos.c0 = c_d * (rho_d / m.eos.rho0).sqrt();
         }
     }
@@ -53,6 +52,21 @@ pub(super) fn assemble(scene: &Scene, cx: &Ctx, used: &[bool], materials: &mut [
         m.eos.background = background;
     }
     Ok(Some(MultiFluid { repulsion: s.interface_repulsion.unwrap_or(DEFAULT_REPULSION) }))
+}
+
+/// The densest fluid the fills use, when they use more than one.
+fn densest(scene: &Scene, used: &[bool]) -> Option<usize> {
+    if used.iter().filter(|&&u| u).count() < 2 {
+        return None;
+    }
+    (0..scene.fluid.len()).filter(|&f| used[f]).max_by(|&a, &b| scene.fluid[a].density.total_cmp(&scene.fluid[b].density))
+}
+
+/// True when fluid `f` takes its sound speed from the densest fluid ([`assemble`]): several fluids
+/// are used, `f` is not the densest, and it gives neither `sound_speed` nor `reference_speed`.
+pub(super) fn derives_sound_speed(scene: &Scene, used: &[bool], f: usize) -> bool {
+    let cfg = &scene.fluid[f];
+    densest(scene, used).is_some_and(|d| d != f) && cfg.sound_speed.is_none() && cfg.reference_speed.is_none()
 }
 
 /// Hydrostatic gauge pressure at `x` under stacked fluids: g ∫ ρ₀(s) ds along `up` from x to

@@ -87,6 +87,7 @@ pub fn force_terms<D: Dim>(phys: &Physics<D>, sets: &[ParticleSet], dst: usize, 
                     }
                 }
             }
+            SetKind::SolidWall { slip: true, .. } => core = Some(pressure(phys)),
             SetKind::Body { solid: true, .. } | SetKind::SolidWall { .. } => {
                 core = Some(pressure(phys));
                 viscous(phys, (mats[a].nu, mats[a].nu), mats[a].eos.c0, Mirror::Source, &mut t);
@@ -116,11 +117,13 @@ pub fn force_terms<D: Dim>(phys: &Physics<D>, sets: &[ParticleSet], dst: usize, 
             }
         }
         // A measured wall (a force gauge names it) feels the reaction of the fluid's pair terms.
-        (SetKind::Wall { fluid: b } | SetKind::SolidWall { fluid: b }, SetKind::Fluid { fluid: a }) if d.measured => {
+        (SetKind::Wall { fluid: b } | SetKind::SolidWall { fluid: b, .. }, SetKind::Fluid { fluid: a }) if d.measured => {
             core = Some(pressure(phys));
             // The same Π as the fluid ← wall binding, so the reaction is exact.
             let c_mean = if matches!(d.kind, SetKind::SolidWall { .. }) { mats[a].eos.c0 } else { 0.5 * (mats[a].eos.c0 + mats[b].eos.c0) };
-            viscous(phys, (mats[a].nu, mats[a].nu), c_mean, Mirror::Destination, &mut t);
+            if !matches!(d.kind, SetKind::SolidWall { slip: true, .. }) {
+                viscous(phys, (mats[a].nu, mats[a].nu), c_mean, Mirror::Destination, &mut t);
+            }
         }
         (SetKind::BoundaryForce { group }, SetKind::Fluid { .. }) if d.measured => {
             core = Some(ForceCore::BoundaryForce(BoundaryForce { strength: strength(group), inv_h, role: Role::Reaction }));

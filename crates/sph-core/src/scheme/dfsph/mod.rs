@@ -153,7 +153,7 @@ impl<D: Dim> Dfsph<D> {
         if self.rho0.len() != n {
             self.rho0 = vec![w.physics.materials[0].eos.rho0; n];
             for s in &w.sets {
-                if let SetKind::Fluid { fluid } | SetKind::Wall { fluid } | SetKind::SolidWall { fluid } = s.kind {
+                if let SetKind::Fluid { fluid } | SetKind::Wall { fluid } | SetKind::SolidWall { fluid, .. } = s.kind {
                     self.rho0[s.range.clone()].fill(w.physics.materials[fluid].eos.rho0);
                 }
             }
@@ -363,7 +363,7 @@ impl<D: Dim> Scheme<D> for Dfsph<D> {
             for s in 0..w.sets.len() {
                 let r = w.sets[s].range.clone();
                 let rho0 = match w.sets[s].kind {
-                    SetKind::Fluid { fluid } | SetKind::Wall { fluid } | SetKind::SolidWall { fluid } => w.physics.materials[fluid].eos.rho0,
+                    SetKind::Fluid { fluid } | SetKind::Wall { fluid } | SetKind::SolidWall { fluid, .. } => w.physics.materials[fluid].eos.rho0,
                     _ => continue,
                 };
                 for i in r {
