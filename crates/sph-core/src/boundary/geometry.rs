@@ -26,6 +26,34 @@ pub fn lattice(lo: &[f64], hi: &[f64], dx: f64) -> Vec<[f64; 3]> {
     out
 }
 
+/// The points of the square lattice of spacing `dx` with a cell corner at `anchor` (points at
+/// anchor + (k + ½) dx) that lie in the box [lo, hi]: a later fill on the lattice of the first,
+/// so that it meets the fluid around it without gaps or overlaps whatever its bounding box.
+pub fn anchored_lattice(lo: &[f64], hi: &[f64], dx: f64, anchor: &[f64]) -> Vec<[f64; 3]> {
+    let d = lo.len();
+    let first: Vec<i64> = (0..d).map(|i| ((lo[i] - anchor[i]) / dx - 0.5).ceil() as i64).collect();
+    let last: Vec<i64> = (0..d).map(|i| ((hi[i] - anchor[i]) / dx - 0.5).floor() as i64).collect();
+    let n: Vec<usize> = (0..d).map(|i| (last[i] - first[i] + 1).max(0) as usize).collect();
+    let total: usize = n.iter().product();
+    let mut out = Vec::with_capacity(total);
+    let mut idx = vec![0usize; d];
+    for _ in 0..total {
+        let mut p = [0.0; 3];
+        for i in 0..d {
+            p[i] = anchor[i] + ((first[i] + idx[i] as i64) as f64 + 0.5) * dx;
+        }
+        out.push(p);
+        for i in 0..d {
+            idx[i] += 1;
+            if idx[i] < n[i] {
+                break;
+            }
+            idx[i] = 0;
+        }
+    }
+    out
+}
+
 /// A hexagonal lattice filling the 2D box [lo, hi) with the same area per point as a square
 /// lattice of spacing `dx`: spacing s = dx·√(2/√3) along rows, rows s√3/2 apart, odd rows offset by s/2.
 pub fn hexagonal_lattice(lo: &[f64], hi: &[f64], dx: f64) -> Vec<[f64; 3]> {

@@ -2,7 +2,7 @@
 //! boundaries laid out in particle sets (each fluid, each boundary, each body), materials, the
 //! assembled [`Physics`], and the scheme. Every rejection names its TOML key and line.
 
-use super::geometry::{boundary_points, region};
+use super::geometry::{boundary_points, region, Region};
 use super::validate::{memory_budget_particles, positive, vector, Ctx};
 use super::{BoundaryModel, Scene, SchemeKind};
 use crate::boundary::geometry;
@@ -214,6 +214,11 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>, gaug
         seeds.retain(|sd| !(reg.inside)(&sd.x[..D::N]));
         let before = seeds.len();
         let points = match f.lattice {
+            // A later fill continues the first fill's lattice (a bubble or a layer in a tank).
+            super::Lattice::Square if !regions.is_empty() && scene.fill[0].lattice == super::Lattice::Square => {
+                let anchor: &Region = &regions[0];
+                geometry::anchored_lattice(&reg.lo, &reg.hi, dx, &anchor.lo)
+            }
             super::Lattice::Square => geometry::lattice(&reg.lo, &reg.hi, dx),
             super::Lattice::Hexagonal if D::N == 2 => geometry::hexagonal_lattice(&reg.lo, &reg.hi, dx),
             super::Lattice::Hexagonal => return Err(cx.err(&format!("{key}.lattice"), "a hexagonal lattice needs dimension 2")),

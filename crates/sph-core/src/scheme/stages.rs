@@ -159,8 +159,9 @@ pub fn mirrored_velocity<D: Dim, K: Kernel, const PERIODIC: bool>(k: &K, w: &Wor
 
 /// Particle shifting (Lind et al. 2012, JCP 231, 1499; Skillen et al. 2013): the displacement
 /// δr = −A h |v| dt ∇C of every fluid particle for a step `dt` (zero at free surfaces), with
-/// ∇C = Σ_j V_j [1 + R (W_ij/W(dx))ⁿ] ∇W over fluid, wall and solid neighbours. One entry per
-/// storage index (zero for other sets).
+/// ∇C = Σ_j V_j [1 + R (W_ij/W(dx))ⁿ] ∇W over fluid, wall and solid neighbours; next to another
+/// fluid only the shift along the interface is kept. One entry per storage index (zero for other
+/// sets).
 pub fn shifting<D: Dim, K: Kernel, const PERIODIC: bool>(k: &K, w: &World<D>, coefficient: f64, dt: f64) -> Vec<D::Vector> {
     let w_dx = k.w(w.physics.dx);
     let threshold = surface_threshold(D::N);
@@ -174,10 +175,28 @@ pub fn shifting<D: Dim, K: Kernel, const PERIODIC: bool>(k: &K, w: &World<D>, co
             acc.0 += r_ij * (fac * vol * tensile_factor(wv, w_dx));
             acc.1 -= vol * D::dot(r_ij, r_ij * fac);
         });
+        // Several fluids: the shift of a particle near another fluid keeps only its component along
+        // the interface (normal n = Σ_{j ∈ other fluids} V_j ∇W), so shifting never moves particles
+        // across an interface (the sum above counts every fluid, so the interface is no surface).
+        let others: Vec<usize> = w.fluid_sets().filter(|&o| o != f).collect();
+        let normals = if w.physics.multi_fluid.is_some() && !others.is_empty() {
+            neighbour_sums::<D, K, D::Vector, PERIODIC>(k, &w.walk(), &w.particles.x, f, &others, |acc, _i, j, _wv, fac, r_ij| {
+                *acc += r_ij * (fac * m[j] / rho[j]);
+            })
+        } else {
+            Vec::new()
+        };
         for (kk, i) in w.sets[f].range.clone().enumerate() {
             let (grad_c, div_r) = sums[kk];
             if div_r >= threshold {
-                out[i] = grad_c * (-coefficient * h * D::norm2(v[i]).sqrt() * dt);
+                let mut dr = grad_c * (-coefficient * h * D::norm2(v[i]).sqrt() * dt);
+                if let Some(&n) = normals.get(kk) {
+                    let n2 = D::norm2(n);
+                    if n2 > 0.0 {
+                        dr -= n * (D::dot(dr, n) / n2);
+                    }
+                }
+                out[i] = dr;
             }
         }
     }
