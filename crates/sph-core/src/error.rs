@@ -18,7 +18,7 @@ pub struct SceneError {
 
 /// A run that went unstable: the guard stopped it.
 #[derive(Debug, Error, Clone, PartialEq)]
-#[error("unstable at step {step} (t = {time:.6e} s): particle {particle}: {quantity} = {value}{}", hint(.quantity))]
+#[error("unstable at step {step} (t = {time:.6e} s): particle {particle} ({set}): {quantity} = {value}{}", hint(.quantity))]
 pub struct StepError {
     /// Step number at which the check failed.
     pub step: u64,
@@ -26,6 +26,8 @@ pub struct StepError {
     pub time: f64,
     /// Stable id of the offending particle.
     pub particle: u64,
+    /// The particle set it belongs to: its fluid, boundary or body (e.g. `air`, `boundary[0]`).
+    pub set: String,
     /// Which quantity failed: `position`, `velocity`, `density`, `density_error`, `outside_domain`.
     pub quantity: String,
     /// Its value, as text.

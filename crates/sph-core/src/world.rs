@@ -331,6 +331,7 @@ impl<D: Dim> World<D> {
 
     /// The error for particle `i` (storage index) and a failed quantity.
     pub fn fail(&self, i: usize, quantity: &str, value: String) -> StepError {
-        StepError { step: self.steps, time: self.time, particle: self.particles.id[i], quantity: quantity.to_string(), value }
+        let set = self.sets.iter().find(|s| s.range.contains(&i)).map_or_else(String::new, |s| s.name.clone());
+        StepError { step: self.steps, time: self.time, particle: self.particles.id[i], set, quantity: quantity.to_string(), value }
     }
 }

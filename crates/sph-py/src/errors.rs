@@ -52,6 +52,7 @@ pub fn instability_error(py: Python<'_>, e: &sph_core::StepError) -> PyErr {
     let _ = v.setattr("step", e.step);
     let _ = v.setattr("time", e.time);
     let _ = v.setattr("particle", e.particle);
+    let _ = v.setattr("set", &e.set);
     let _ = v.setattr("quantity", &e.quantity);
     let _ = v.setattr("value", &e.value);
     err
