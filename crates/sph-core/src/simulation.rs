@@ -70,6 +70,25 @@ pub struct Simulation {
     peak_density: PeakDensityError,
 }
 
+/// One fluid as assembled ([`Simulation::fluids`]).
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct FluidInfo {
+    /// Scene name.
+    pub name: String,
+    /// Rest density ρ₀ [kg/m³].
+    pub density: f64,
+    /// Sound speed c₀ [m/s] (given or derived).
+    pub sound_speed: f64,
+    /// Tait exponent γ.
+    pub gamma: f64,
+    /// Background pressure [Pa] (shared by every fluid).
+    pub background_pressure: f64,
+    /// Kinematic viscosity ν [m²/s].
+    pub viscosity: f64,
+    /// Fluid particles of this fluid.
+    pub particles: usize,
+}
+
 impl Simulation {
     /// Wrap a built world.
     pub fn new(world: AnyWorld, scene: Scene, scene_text: String, output_interval: f64, probes: Vec<Probe>) -> Self {
@@ -198,6 +217,26 @@ impl Simulation {
     /// The state of every rigid body, in scene order.
     pub fn bodies(&self) -> Vec<BodyState> {
         with_world!(&self.world, |w| w.bodies.iter().map(BodyState::from).collect())
+    }
+
+    /// Each `[[fluid]]` as assembled, in scene order: the derived sound speed and the shared
+    /// background pressure included (several fluids: `docs/scenes.md`).
+    pub fn fluids(&self) -> Vec<FluidInfo> {
+        with_world!(&self.world, |w| w
+            .physics
+            .materials
+            .iter()
+            .enumerate()
+            .map(|(f, m)| FluidInfo {
+                name: m.name.clone(),
+                density: m.eos.rho0,
+                sound_speed: m.eos.c0,
+                gamma: m.eos.gamma,
+                background_pressure: m.eos.background,
+                viscosity: m.nu,
+                particles: w.sets.iter().filter(|s| s.kind == crate::particles::SetKind::Fluid { fluid: f }).map(|s| s.len()).sum(),
+            })
+            .collect())
     }
 
     /// What every `[[joint]]` does now and what every `[[spring]]` did at the last kick (empty

@@ -450,6 +450,19 @@ impl PySimulation {
         Ok(out)
     }
 
+    /// The fluids as assembled, in scene order: a list of dicts ("name", "density" [kg/m³],
+    /// "sound_speed" [m/s, given or derived], "gamma", "background_pressure" [Pa, shared],
+    /// "viscosity" [m²/s], "particles"); `materials[i]` indexes it.
+    #[getter]
+    fn fluids<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
+        let out = PyList::empty(py);
+        for f in self.sim.fluids() {
+            let v = serde_json::to_value(&f).map_err(|e| OutputError::new_err(e.to_string()))?;
+            out.append(json_to_py(py, &v, false)?)?;
+        }
+        Ok(out)
+    }
+
     /// Samples at the scene's gauges: a dict gauge name → list of values (force gauges: the fluid's
     /// force on the wall [N, per metre in 2D], one value per axis; elevation gauges: [elevation m]).
     fn sample_gauges<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
