@@ -1,8 +1,9 @@
 //! `sph`: run, check and render SPH scenes.
 //!
 //! Exit codes: 0 success, 2 bad scene or arguments, 3 the run went unstable (frames so far are
-//! kept), 130 interrupted by SIGINT/SIGTERM (the current state is written as a last frame), 1 any
-//! other failure (e.g. output not writable).
+//! kept), 130 interrupted by SIGINT/SIGTERM (the current state is written as a last frame and
+//! checkpointed), 1 any other failure (e.g. output not writable). `sph run SCENE --resume DIR`
+//! continues from DIR/checkpoint.h5 (a checkpoint of another scene or format: exit 2).
 
 use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -43,6 +44,11 @@ enum Command {
         /// No progress output.
         #[arg(long)]
         quiet: bool,
+        /// Continue the run in DIR (its output directory) from DIR/checkpoint.h5: frames and CSV
+        /// rows are appended after the checkpoint's; SCENE (with --set) must be the scene that wrote
+        /// it, except simulation.end_time, max_steps and checkpoint_interval.
+        #[arg(long, value_name = "DIR")]
+        resume: Option<PathBuf>,
     },
     /// Build a scene and print particle counts, h, c0, the first dt and the enabled physics; do not run.
     Check {
@@ -127,7 +133,7 @@ enum Command {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
-        Command::Run { scene, out, set, threads, quiet } => run(&scene, out, &set, threads, quiet),
+        Command::Run { scene, out, set, threads, quiet, resume } => run(&scene, out, &set, threads, quiet, resume),
         Command::Check { scene, set } => check(&scene, &set),
         Command::Render { outdir, frame, all, field, width } => render_cmd(&outdir, frame, all, &field, width),
         Command::Export { outdir, format, frame, all, dest } => export_cmd(&outdir, &format, frame, all, dest),
@@ -188,7 +194,7 @@ fn check(scene: &Path, set: &[String]) -> ExitCode {
     ExitCode::SUCCESS
 }
 
-fn run(scene: &Path, out: Option<PathBuf>, set: &[String], threads: Option<usize>, quiet: bool) -> ExitCode {
+fn run(scene: &Path, out: Option<PathBuf>, set: &[String], threads: Option<usize>, quiet: bool, resume: Option<PathBuf>) -> ExitCode {
     if let Some(t) = threads {
         if t == 0 || rayon::ThreadPoolBuilder::new().num_threads(t).build_global().is_err() {
             eprintln!("error: --threads must be a positive number");
@@ -207,14 +213,36 @@ fn run(scene: &Path, out: Option<PathBuf>, set: &[String], threads: Option<usize
         Err(c) => return c,
     };
     let stem = scene.file_stem().map(|s| s.to_string_lossy().to_string()).unwrap_or_else(|| "run".into());
-    let dir = out.unwrap_or_else(|| PathBuf::from("out").join(stem));
-    let mut output = match Output::create(&dir, &sim) {
-        Ok(o) => o,
-        Err(e) => {
-            eprintln!("error: cannot create output in {}: {e}", dir.display());
-            return ExitCode::from(1);
+    if let (Some(r), Some(o)) = (&resume, &out) {
+        if r != o {
+            eprintln!("error: --out {} and --resume {}: a resumed run writes into the directory it resumes", o.display(), r.display());
+            return ExitCode::from(2);
         }
+    }
+    let dir = resume.clone().or(out).unwrap_or_else(|| PathBuf::from("out").join(stem));
+    let opened = match &resume {
+        Some(d) => sim.resume(d).map_err(|e| match e {
+            Error::Scene(e) => {
+                eprintln!("error: cannot resume: {e}");
+                ExitCode::from(2)
+            }
+            e => {
+                eprintln!("error: cannot resume from {}: {e}", d.display());
+                ExitCode::from(1)
+            }
+        }),
+        None => Output::create(&dir, &sim).map_err(|e| {
+            eprintln!("error: cannot create output in {}: {e}", dir.display());
+            ExitCode::from(1)
+        }),
     };
+    let mut output = match opened {
+        Ok(o) => o,
+        Err(c) => return c,
+    };
+    if resume.is_some() && !quiet {
+        eprintln!("resuming at t = {} s (step {}, {} frames kept) from {}", sim.time(), sim.steps(), output.frames(), dir.join("checkpoint.h5").display());
+    }
     let n = sim.n_particles();
     let end = sim.end_time();
     if !quiet {
@@ -267,7 +295,7 @@ fn run(scene: &Path, out: Option<PathBuf>, set: &[String], threads: Option<usize
             }
             ExitCode::SUCCESS
         }
-        Err(Error::Interrupted) => match finish_interrupted(&sim, &mut output) {
+        Err(Error::Interrupted) => match sim.write_checkpoint(&output, "interrupted").and_then(|_| finish_interrupted(&sim, &mut output)) {
             Ok(()) => {
                 eprintln!(
                     "interrupted at t = {:.6} s (step {}): the state is written as frame {}; {} frames and run.json (status \"interrupted\") in {}",

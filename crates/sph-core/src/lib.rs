@@ -19,6 +19,7 @@
 
 pub mod body;
 pub mod boundary;
+pub mod checkpoint;
 pub mod diagnostics;
 pub mod dim;
 pub mod equations;
@@ -36,6 +37,7 @@ pub mod render;
 pub mod scene;
 pub mod scheme;
 pub mod simulation;
+pub mod snapshot;
 pub mod study;
 pub mod terms;
 pub mod world;

@@ -17,6 +17,8 @@ use crate::probe::{self, Sample};
 use crate::scene::Scene;
 use crate::with_world;
 
+mod resume;
+
 /// Progress of a run, passed to the callback after every step.
 #[derive(Clone, Copy, Debug)]
 pub struct Progress {
@@ -67,13 +69,15 @@ pub struct Simulation {
     /// Gauges (`gauges.csv`).
     pub gauges: Vec<crate::gauge::Gauge>,
     next_output: f64,
+    /// Time of the next periodic checkpoint [s] (`simulation.checkpoint_interval`).
+    next_checkpoint: f64,
     peak_density: PeakDensityError,
 }
 
 impl Simulation {
     /// Wrap a built world.
     pub fn new(world: AnyWorld, scene: Scene, scene_text: String, output_interval: f64, probes: Vec<Probe>) -> Self {
-        let mut s = Self { world, scene, scene_text, output_interval, probes, build_warnings: Vec::new(), gauges: Vec::new(), next_output: 0.0, peak_density: Default::default() };
+        let mut s = Self { world, scene, scene_text, output_interval, probes, build_warnings: Vec::new(), gauges: Vec::new(), next_output: 0.0, next_checkpoint: 0.0, peak_density: Default::default() };
         s.track_density_error();
         s
     }
@@ -352,6 +356,12 @@ impl Simulation {
         while self.next_output <= self.time() + 1e-12 * self.output_interval.max(1.0) {
             self.next_output += self.output_interval;
         }
+        let checkpoint_interval = self.scene.simulation.checkpoint_interval;
+        if let Some(iv) = checkpoint_interval {
+            while self.next_checkpoint <= self.time() + 1e-12 * iv.max(1.0) {
+                self.next_checkpoint += iv;
+            }
+        }
         let mut outcome: Result<(), Error> = Ok(());
         while self.time() < end * (1.0 - 1e-12) {
             if max_steps.is_some_and(|m| self.steps() >= m) {
@@ -367,6 +377,12 @@ impl Simulation {
                     o.write_frame(self)?;
                 }
                 self.next_output += self.output_interval;
+            }
+            if let (Some(iv), Some(o)) = (checkpoint_interval, out.as_deref_mut()) {
+                if self.time() >= self.next_checkpoint * (1.0 - 1e-12) {
+                    self.next_checkpoint += iv;
+                    self.write_checkpoint(o, "periodic")?;
+                }
             }
             let p = Progress {
                 time: self.time(),
@@ -406,6 +422,19 @@ impl Simulation {
             solver: self.solver_stats(),
         };
         if let Some(o) = out.as_deref_mut() {
+            // A stop at the end or by the guard is final for every caller: checkpoint it. (An
+            // interrupt may be a pause between chunks: the caller checkpoints a real one.)
+            match &outcome {
+                Ok(()) => {
+                    self.write_checkpoint(o, "completed")?;
+                }
+                Err(Error::Unstable(_)) => {
+                    // The guard's error is the one to report; a checkpoint that fails to write
+                    // leaves the previous one.
+                    let _ = self.write_checkpoint(o, "unstable");
+                }
+                Err(_) => {}
+            }
             o.finish(&summary)?;
         }
         outcome.map(|_| summary)

@@ -25,6 +25,12 @@ pub trait Constraints: Send + Sync + Debug {
     fn spring_reports(&self) -> Vec<super::joints::SpringReport> {
         Vec::new()
     }
+    /// Put the hook's own state (beyond the bodies') into a checkpoint (nothing by default).
+    fn save(&self, _s: &mut crate::snapshot::Snapshot) {}
+    /// Restore what [`Constraints::save`] wrote.
+    fn load(&mut self, _s: &crate::snapshot::Snapshot) -> Result<(), String> {
+        Ok(())
+    }
     /// A boxed copy.
     fn boxed(&self) -> Box<dyn Constraints>;
 }

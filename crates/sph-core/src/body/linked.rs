@@ -67,6 +67,25 @@ impl Constraints for Linked {
         self.springs.clone()
     }
 
+    fn save(&self, s: &mut crate::snapshot::Snapshot) {
+        self.inner.save(s);
+        let r = &self.springs;
+        s.put_text("constraints/spring_names", r.iter().map(|x| x.name.clone()).collect());
+        s.put_f64("constraints/spring_reports", 5, r.iter().flat_map(|x| [x.length, x.extension, x.rate, x.tension, x.dissipated]).collect());
+    }
+
+    fn load(&mut self, s: &crate::snapshot::Snapshot) -> Result<(), String> {
+        self.inner.load(s)?;
+        let names = s.text("constraints/spring_names")?;
+        let v = s.f64_n("constraints/spring_reports", 5 * names.len())?;
+        self.springs = names
+            .iter()
+            .zip(v.chunks_exact(5))
+            .map(|(n, x)| SpringReport { name: n.clone(), length: x[0], extension: x[1], rate: x[2], tension: x[3], dissipated: x[4] })
+            .collect();
+        Ok(())
+    }
+
     fn boxed(&self) -> Box<dyn Constraints> {
         Box::new(self.clone())
     }

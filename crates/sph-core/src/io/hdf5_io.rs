@@ -40,6 +40,30 @@ impl FrameWriter {
         Ok(Self { file, frames })
     }
 
+    /// Open an existing file to append to it, keeping its first `keep` frames (later ones are
+    /// removed). Returns the writer and the kept frames' (name, time, step, particles).
+    pub fn reopen(path: &Path, keep: usize) -> Result<(Self, Vec<(String, f64, u64, usize)>), Error> {
+        let file = hdf5::File::open_rw(path)?;
+        let frames = file.group("frames")?;
+        let mut names = frames.member_names()?;
+        names.sort();
+        if names.len() < keep {
+            return Err(Error::Output(format!("{} holds {} frames, the checkpoint expects {keep}", path.display(), names.len())));
+        }
+        let mut kept = Vec::new();
+        for (i, name) in names.iter().enumerate() {
+            if i >= keep {
+                frames.unlink(name)?;
+                continue;
+            }
+            let g = frames.group(name)?;
+            let n = g.dataset("id")?.shape().first().copied().unwrap_or(0);
+            kept.push((name.clone(), g.attr("time")?.read_scalar()?, g.attr("step")?.read_scalar()?, n));
+        }
+        file.flush()?;
+        Ok((Self { file, frames }, kept))
+    }
+
     /// Write one frame as group `name` column by column (`columns` is called once per dataset
     /// name and returns it), then the attributes, and flush. Only one column is in memory at a time.
     pub fn write_columns(&mut self, name: &str, time: f64, step: u64, mut columns: impl FnMut(&str) -> Column) -> Result<(), Error> {

@@ -1,10 +1,12 @@
 //! Output of a run: `particles.h5` (+ `particles.xdmf` for ParaView), `diagnostics.csv`,
 //! `probes.csv`, `bodies.csv`, `joints.csv`, `springs.csv`, `run.json`. Layout in `docs/output.md`.
 
+pub mod checkpoint;
 pub mod export;
 mod frame;
 pub mod hdf5_io;
 pub mod mesh;
+mod resume;
 mod summary;
 mod xdmf;
 

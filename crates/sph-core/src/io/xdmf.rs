@@ -29,6 +29,12 @@ impl XdmfWriter {
         Ok(Self { file, h5: h5.to_string(), dim })
     }
 
+    /// Open an existing index `path` (ending in the footer) to append to it.
+    pub(crate) fn reopen(path: &Path, h5: &str, dim: usize) -> std::io::Result<Self> {
+        let file = std::fs::OpenOptions::new().read(true).write(true).open(path)?;
+        Ok(Self { file, h5: h5.to_string(), dim })
+    }
+
     /// Append the grid of frame `name` (time [s], `n` particles) before the footer.
     pub(crate) fn append(&mut self, name: &str, time: f64, n: usize) -> std::io::Result<()> {
         let grid = grid(&self.h5, self.dim, name, time, n);

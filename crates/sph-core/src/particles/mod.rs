@@ -9,6 +9,7 @@
 //! set, not through an id map).
 
 mod set;
+pub mod snapshot;
 
 pub use set::{Kind, ParticleSet, SetKind};
 

@@ -120,6 +120,9 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>, gaug
     if let Some(o) = s.output_interval {
         positive(cx, "simulation.output_interval", o)?;
     }
+    if let Some(c) = s.checkpoint_interval {
+        positive(cx, "simulation.checkpoint_interval", c)?;
+    }
     if !(0.8..=3.0).contains(&s.h_over_dx) {
         return Err(cx.err("simulation.h_over_dx", format!("must lie in [0.8, 3.0], got {}", s.h_over_dx)));
     }

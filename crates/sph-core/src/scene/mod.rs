@@ -107,6 +107,8 @@ pub struct SimulationCfg {
     pub dt: Option<f64>,
     /// Stop after this many steps.
     pub max_steps: Option<u64>,
+    /// Time between checkpoints [s] (absent: a checkpoint only when the run stops).
+    pub checkpoint_interval: Option<f64>,
     /// Body force per unit mass [m/s²] (default zero).
     pub gravity: Option<Vec<f64>>,
     /// Periodic axes, one flag per dimension (default none). Needs `domain`.

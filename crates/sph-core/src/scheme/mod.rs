@@ -48,6 +48,15 @@ pub trait Scheme<D: Dim>: Send + Sync + Debug {
     fn warnings(&self) -> Vec<String> {
         Vec::new()
     }
+    /// Put the scheme's state between steps (warm starts, statistics) into a checkpoint as
+    /// `scheme/<name>`. Nothing by default: an explicit scheme keeps only scratch arrays, which
+    /// every step rewrites before it reads them.
+    fn save_state(&self, _s: &mut crate::snapshot::Snapshot) {}
+    /// Restore what [`Scheme::save_state`] wrote into a world whose particle state was just
+    /// restored, rebuilding anything derived from it.
+    fn restore_state(&mut self, _w: &mut World<D>, _s: &crate::snapshot::Snapshot) -> Result<(), String> {
+        Ok(())
+    }
     /// A boxed copy.
     fn boxed(&self) -> Box<dyn Scheme<D>>;
 }

@@ -77,6 +77,7 @@
 
 mod dense;
 mod rows;
+mod snapshot;
 mod solve;
 mod spring;
 #[cfg(test)]

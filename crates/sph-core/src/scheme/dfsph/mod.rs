@@ -29,6 +29,7 @@
 //! initial lattice (the median over such particles), so resting fluid has ρ̂ = 1 exactly; masses
 //! m = ρ₀ V (the fill's hydrostatic initial density is discarded: the fluid is incompressible).
 
+mod snapshot;
 mod solvers;
 
 use super::pass::{self, Pass};
@@ -452,6 +453,14 @@ impl<D: Dim> Scheme<D> for Dfsph<D> {
             out.push(format!("dfsph: {} solves in all stopped at simulation.dfsph.max_iterations without converging", self.unconverged));
         }
         out
+    }
+
+    fn save_state(&self, s: &mut crate::snapshot::Snapshot) {
+        self.save(s);
+    }
+
+    fn restore_state(&mut self, w: &mut World<D>, s: &crate::snapshot::Snapshot) -> Result<(), String> {
+        self.restore(w, s)
     }
 
     fn boxed(&self) -> Box<dyn Scheme<D>> {
