@@ -4,7 +4,7 @@
 //! for byte (rows appended after the checkpoint's, none twice). Three scenes cover what a
 //! checkpoint carries: the swimmer (three bodies on two driven hinges, periodic, density
 //! diffusion, viscosity), the dam break with the divergence-free scheme (its warm starts and
-//! solver statistics, a probe), and the still tank (force and elevation gauges). Each resumes
+//! solver statistics, a probe), and the still tank (force and elevation gauges), and a 3D dam break hitting a free sphere. Each resumes
 //! once from a periodic checkpoint after a simulated crash (frames and rows written after that
 //! checkpoint are dropped) and once from the checkpoint of an interrupt (whose extra frame, as
 //! `sph run` writes it, is dropped too). Refusals: another scene, another format version.
@@ -21,9 +21,44 @@ fn tmp(name: &str) -> PathBuf {
     d
 }
 
+/// A case of `cases/` by name, or a scene given as TOML text (the test's own scenes).
 fn build(case_name: &str, overrides: &[&str]) -> Simulation {
-    case(case_name, overrides)
+    match case_name {
+        "body_3d" => scene(BODY_3D, overrides),
+        _ => case(case_name, overrides),
+    }
 }
+
+/// A 3D dam break with a free sphere in its path (a 3D body: quaternion, angular momentum).
+const BODY_3D: &str = r#"
+[simulation]
+dimension = 3
+dx = 0.02
+h_over_dx = 2.0
+end_time = 0.1
+output_interval = 0.02
+checkpoint_interval = 0.03
+gravity = [0.0, 0.0, -9.81]
+artificial_viscosity = 0.02
+
+[[fluid]]
+name = "water"
+density = 1000.0
+reference_speed = 3.0
+
+[[fill]]
+box = { min = [0.0, 0.0, 0.0], max = [0.12, 0.12, 0.2] }
+
+[[boundary]]
+model = "adami2012"
+box = { min = [0.0, 0.0, 0.0], max = [0.32, 0.12, 0.3] }
+open = ["z+"]
+
+[[body]]
+name = "ball"
+sphere = { center = [0.22, 0.06, 0.07], radius = 0.05 }
+density = 700.0
+"#;
 
 /// Run to the end into `dir`; or stop after `stop` steps (an interrupt), then either checkpoint
 /// and write the extra frame as `sph run` does (`interrupt`), or leave the files as a crash would.
@@ -147,6 +182,11 @@ fn dfsph_dam_break_resumes_bit_for_bit() {
         &["simulation.dx=0.0073", "simulation.scheme=dfsph", "boundary[0].model=adami2012", "simulation.end_time=0.15", "simulation.checkpoint_interval=0.04"],
         0.6,
     );
+}
+
+#[test]
+fn body_3d_resumes_bit_for_bit() {
+    resumes_bit_for_bit("body_3d", &[], 0.6);
 }
 
 #[test]

@@ -140,6 +140,10 @@ class Simulation:
     @staticmethod
     def from_scene(scene: _HasToml, overrides: _Overrides = None, file: str = "<scene>") -> Simulation:
         """Build from a ``sph_rs.Scene`` (or any object with ``to_toml()``)."""
+    @staticmethod
+    def resume(out: _Path, scene: _Path | None = None, overrides: _Overrides = None) -> Simulation:
+        """Continue the run in output directory ``out`` from ``out/checkpoint.h5`` (its own scene, or
+        ``scene``); ``out`` is open for appending. SceneError for another scene or format."""
     def step(self, n: int = 1) -> None:
         """Take ``n`` time steps with the GIL released."""
     def run(

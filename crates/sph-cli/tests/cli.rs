@@ -300,3 +300,46 @@ fn joints_are_checked_and_bad_joints_exit_2() {
     assert!(stderr.contains(&format!("bad.toml:{line}")) && stderr.contains("joint[2].bodies") && stderr.contains("`ghost`"), "{stderr}");
     assert!(!out.exists(), "nothing is written for a bad scene");
 }
+
+/// `sph run SCENE --resume DIR` (issue 18): a run interrupted by SIGINT and resumed to a later end
+/// time writes the same diagnostics.csv, probes.csv and particles.xdmf, byte for byte, as a run
+/// that went there at once (the interrupt's extra frame is dropped, no row is written twice); a
+/// resume with another scene exits 2 naming the checkpoint and changes nothing.
+#[test]
+fn resume_after_sigint_equals_an_uninterrupted_run_and_other_scenes_exit_2() {
+    let dir = tmp("resume");
+    let scene = write(&dir, "long.toml", &GOOD.replace("end_time = 0.05", "end_time = 1000.0"));
+    let out = dir.join("out");
+    let child = Command::new(env!("CARGO_BIN_EXE_sph"))
+        .args(["run", &scene, "--out", out.to_str().unwrap(), "--threads", "1", "--quiet", "--set", "simulation.checkpoint_interval=0.005"])
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("spawn sph");
+    let t0 = std::time::Instant::now();
+    while std::fs::read_to_string(out.join("diagnostics.csv")).map(|d| d.lines().count()).unwrap_or(0) < 3 {
+        assert!(t0.elapsed().as_secs() < 60, "no frame after 60 s");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    assert!(Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap().success());
+    let res = child.wait_with_output().unwrap();
+    assert_eq!(res.status.code(), Some(130), "{}", String::from_utf8_lossy(&res.stderr));
+    assert!(out.join("checkpoint.h5").exists(), "no checkpoint at the interrupt");
+    let run: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("run.json")).unwrap()).unwrap();
+    let end = format!("simulation.end_time={}", run["time"].as_f64().unwrap() + 0.02);
+    let before = std::fs::read(out.join("diagnostics.csv")).unwrap();
+    let (code, _, err) = sph(&["run", &scene, "--resume", out.to_str().unwrap(), "--set", &end, "--set", "fluid[0].density=1001", "--quiet"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("checkpoint.h5") && err.contains("another scene"), "{err}");
+    assert!(std::fs::read(out.join("diagnostics.csv")).unwrap() == before, "a refused resume changed diagnostics.csv");
+    let (code, _, err) = sph(&["run", &scene, "--resume", out.to_str().unwrap(), "--set", &end, "--set", "simulation.checkpoint_interval=0.005", "--threads", "2", "--quiet"]);
+    assert_eq!(code, 0, "{err}");
+    let full = dir.join("full");
+    let (code, _, err) = sph(&["run", &scene, "--out", full.to_str().unwrap(), "--set", &end, "--quiet"]);
+    assert_eq!(code, 0, "{err}");
+    for f in ["diagnostics.csv", "probes.csv", "particles.xdmf"] {
+        assert!(std::fs::read(out.join(f)).unwrap() == std::fs::read(full.join(f)).unwrap(), "{f}: resumed and uninterrupted runs differ");
+    }
+    let (code, _, err) = sph(&["run", &scene, "--resume", dir.join("nothing").to_str().unwrap(), "--quiet"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("no checkpoint"), "{err}");
+}

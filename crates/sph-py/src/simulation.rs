@@ -222,6 +222,40 @@ impl PySimulation {
         Self::from_toml_str(py, &text, overrides, file)
     }
 
+    /// Continue the run written to the output directory `out` from its checkpoint
+    /// (`out/checkpoint.h5`, written when a run with `out=` stops, and every
+    /// `simulation.checkpoint_interval`), as `sph run SCENE --resume DIR` does. The scene is the
+    /// checkpoint's own (the TOML it ran), or the file `scene`; `overrides` as for `from_toml`,
+    /// e.g. `{"simulation.end_time": 2.0}` to go on further (only `end_time`, `max_steps` and
+    /// `checkpoint_interval` may differ). `out` is open for appending: `run(out=out)` continues
+    /// its frames and CSV rows after the checkpoint's. Raises `SceneError` naming the file for a
+    /// checkpoint of another scene or format version.
+    #[staticmethod]
+    #[pyo3(signature = (out, scene=None, overrides=None))]
+    fn resume(
+        py: Python<'_>,
+        out: PathBuf,
+        scene: Option<PathBuf>,
+        overrides: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
+        let set = convert::overrides(overrides)?;
+        let key = absolute(&out)?;
+        let r = py.detach(|| -> Result<(Simulation, Output), Error> {
+            match &scene {
+                Some(path) => {
+                    let mut sim = Simulation::from_toml_file(path, &set)?;
+                    let o = sim.resume(&key)?;
+                    Ok((sim, o))
+                }
+                None => Simulation::resume_dir(&key, &set),
+            }
+        });
+        let (sim, o) = r.map_err(|e| core_error(py, &e))?;
+        let mut s = Self::new(sim);
+        s.outputs.insert(key, o);
+        Ok(s)
+    }
+
     /// Take `n` time steps (adaptive dt, not clipped to output times), with the GIL released.
     /// Raises `InstabilityError` if a step goes unstable (the simulation stays at that step), and
     /// `KeyboardInterrupt` on Ctrl-C, between two steps, leaving the simulation usable.
@@ -318,6 +352,10 @@ impl PySimulation {
                         }
                     }
                     if let Err(e) = py.check_signals() {
+                        // A real interrupt (not a pause between chunks): checkpoint it.
+                        if let Some(o) = key.as_ref().and_then(|k| self.outputs.get(k)) {
+                            let _ = self.sim.write_checkpoint(o, "interrupted");
+                        }
                         break Err(e);
                     }
                 }
