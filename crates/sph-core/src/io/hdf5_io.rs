@@ -22,6 +22,9 @@ pub enum Column {
     Materials(Vec<u16>),
 }
 
+/// A frame written: group name, time [s], step, particles.
+pub type FrameEntry = (String, f64, u64, usize);
+
 /// Appends frames to a new `particles.h5`.
 pub struct FrameWriter {
     file: hdf5::File,
@@ -41,8 +44,8 @@ impl FrameWriter {
     }
 
     /// Open an existing file to append to it, keeping its first `keep` frames (later ones are
-    /// removed). Returns the writer and the kept frames' (name, time, step, particles).
-    pub fn reopen(path: &Path, keep: usize) -> Result<(Self, Vec<(String, f64, u64, usize)>), Error> {
+    /// removed). Returns the writer and the kept frames.
+    pub fn reopen(path: &Path, keep: usize) -> Result<(Self, Vec<FrameEntry>), Error> {
         let file = hdf5::File::open_rw(path)?;
         let frames = file.group("frames")?;
         let mut names = frames.member_names()?;
