@@ -240,8 +240,15 @@ fn run(scene: &Path, out: Option<PathBuf>, set: &[String], threads: Option<usize
         Ok(o) => o,
         Err(c) => return c,
     };
-    if resume.is_some() && !quiet {
-        eprintln!("resuming at t = {} s (step {}, {} frames kept) from {}", sim.time(), sim.steps(), output.frames(), dir.join("checkpoint.h5").display());
+    if resume.is_some() {
+        let path = dir.join(sph_core::io::checkpoint::FILE);
+        let status = sph_core::io::checkpoint::read_header(&path).map(|h| h.status).unwrap_or_default();
+        if status == "unstable" {
+            eprintln!("WARNING: {} was written when the guard stopped the run: the same scene will go unstable again", path.display());
+        }
+        if !quiet {
+            eprintln!("resuming at t = {} s (step {}, {} frames kept) from {} ({status})", sim.time(), sim.steps(), output.frames(), path.display());
+        }
     }
     let n = sim.n_particles();
     let end = sim.end_time();

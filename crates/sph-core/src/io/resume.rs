@@ -35,15 +35,19 @@ impl Output {
 
     /// Re-open `dir` for `sim` as a checkpoint left it: `frames` frames in `particles.h5`, and
     /// each file of `marks` cut back to its recorded length.
+    /// Nothing is changed unless every file is there and at least as long as at the checkpoint.
     pub fn resume(dir: &Path, sim: &dyn FrameSource, frames: usize, marks: &[(String, u64)]) -> Result<Self, Error> {
-        let (h5, kept) = hdf5_io::FrameWriter::reopen(&dir.join("particles.h5"), frames)?;
-        let open = |name: &str| -> Result<Option<File>, Error> {
-            let Some((_, len)) = marks.iter().find(|(n, _)| n == name) else { return Ok(None) };
+        for (name, len) in marks {
             let path = dir.join(name);
             let have = std::fs::metadata(&path).map_err(|e| Error::Output(format!("{}: {e}", path.display())))?.len();
             if have < *len {
                 return Err(Error::Output(format!("{} is shorter ({have} bytes) than at the checkpoint ({len} bytes)", path.display())));
             }
+        }
+        let (h5, kept) = hdf5_io::FrameWriter::reopen(&dir.join("particles.h5"), frames)?;
+        let open = |name: &str| -> Result<Option<File>, Error> {
+            let Some((_, len)) = marks.iter().find(|(n, _)| n == name) else { return Ok(None) };
+            let path = dir.join(name);
             let f = OpenOptions::new().write(true).open(&path)?;
             f.set_len(*len)?;
             drop(f);
