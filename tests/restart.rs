@@ -269,3 +269,29 @@ fn checkpoint_write_replaces_a_stale_temporary_file() {
     assert_eq!(checkpoint::read_header(&dir.join(checkpoint::FILE)).unwrap().status, "periodic");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Cost of a checkpoint (not in CI: `cargo test --release --test restart checkpoint_cost --
+/// --ignored --nocapture`): write and resume times and size for `cases/dam_break_3d.toml`.
+#[test]
+#[ignore]
+fn checkpoint_cost() {
+    let dir = tmp("cost");
+    let mut a = build("dam_break_3d", &["simulation.max_steps=2"]);
+    run_into(&mut a, &dir, None, false);
+    let out = build("dam_break_3d", &["simulation.max_steps=2"]).resume(&dir).unwrap();
+    let t = std::time::Instant::now();
+    a.write_checkpoint(&out, "periodic").unwrap();
+    let write = t.elapsed().as_secs_f64();
+    drop(out);
+    let mut b = build("dam_break_3d", &["simulation.max_steps=2"]);
+    let t = std::time::Instant::now();
+    b.resume(&dir).unwrap();
+    let read = t.elapsed().as_secs_f64();
+    let size = std::fs::metadata(dir.join(checkpoint::FILE)).unwrap().len();
+    println!(
+        "dam_break_3d: {} particles, checkpoint {size} B ({:.1} B/particle), write {write:.3} s, read + restore {read:.3} s",
+        a.n_particles(),
+        size as f64 / a.n_particles() as f64
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
