@@ -24,6 +24,27 @@ const LIMITS: [DtLimit; 6] = [DtLimit::Acoustic, DtLimit::Viscous, DtLimit::Forc
 pub fn capture<D: Dim>(m: &Model<D>) -> Snapshot {
     let mut s = Snapshot::default();
     let w = &m.world;
+    // Every field named, no `..`: a new field of the world does not compile until it is put in
+    // the checkpoint here or marked as built from the scene (`_`) below.
+    let World {
+        particles: _,
+        sets: _,
+        grids: _,
+        lattice: _,
+        physics: _,
+        settings: _,
+        domain: _,
+        periodic: _,
+        time: _,
+        steps: _,
+        dt: _,
+        dt_limit: _,
+        extremes: _,
+        particle_steps: _,
+        bodies: _,
+        constraints: _,
+        reduce: _,
+    } = w;
     w.particles.save(&mut s);
     s.put_text("sets/name", w.sets.iter().map(|x| x.name.clone()).collect());
     s.put_u64("sets/start", w.sets.iter().map(|x| x.range.start as u64).collect());
@@ -95,6 +116,29 @@ fn v3(v: &[f64], k: usize) -> DVec3 {
 
 /// The evolving state of the bodies, one row each (`bodies/<quantity>`).
 fn save_bodies(bodies: &[Body], s: &mut Snapshot) {
+    // Every field named: the evolving ones are saved below; the others come from the scene.
+    for b in bodies {
+        let Body {
+            name: _,
+            dynamics: _,
+            group: _,
+            members: _,
+            particles: _,
+            local: _,
+            center0: _,
+            position: _,
+            velocity: _,
+            orientation: _,
+            angular_momentum: _,
+            omega: _,
+            acceleration: _,
+            angular_acceleration: _,
+            force: _,
+            torque: _,
+            radius: _,
+            planar: _,
+        } = b;
+    }
     s.put_text("bodies/name", bodies.iter().map(|b| b.name.clone()).collect());
     let rows = |f: &dyn Fn(&Body) -> DVec3| -> Vec<f64> { bodies.iter().flat_map(|b| f(b).to_array()).collect() };
     s.put_f64("bodies/position", 3, rows(&|b| b.position));

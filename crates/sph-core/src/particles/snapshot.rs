@@ -22,6 +22,9 @@ pub const ARRAYS: [&str; 9] = ["id", "position", "velocity", "density", "pressur
 impl<D: Dim> Particles<D> {
     /// Put every array into `s` as `particles/<name>`.
     pub fn save(&self, s: &mut Snapshot) {
+        // Every field named, no `..`: a new array does not compile until it is saved here (and
+        // loaded below) or marked as scratch.
+        let Particles { x: _, v: _, rho: _, p: _, m: _, id: _, a: _, drho: _, v_start: _, scratch_vec: _, scratch_f64: _, scratch_u64: _ } = self;
         s.put_u64("particles/id", self.id.clone());
         s.put_f64("particles/position", D::N, vectors::<D>(&self.x));
         s.put_f64("particles/velocity", D::N, vectors::<D>(&self.v));

@@ -299,6 +299,13 @@ impl<D: Dim> Scheme<D> for Wcsph<D> {
         w.guard()
     }
 
+    fn save_state(&self, _s: &mut crate::snapshot::Snapshot) {
+        // Nothing to save: the passes come from the scene and the rest is scratch that every
+        // step rewrites before reading. Every field named, no `..`, so that a new field does not
+        // compile until it is saved here or marked as such.
+        let Wcsph { forces: _, rates: _, wall_velocity: _, volumes: _, solids: _, pr2: _, vol: _, v_wall: _ } = self;
+    }
+
     fn boxed(&self) -> Box<dyn Scheme<D>> {
         Box::new(self.clone())
     }

@@ -34,6 +34,20 @@ impl Simulation {
     /// Write the current state as `checkpoint.h5` in `out`'s directory (atomically), with
     /// `status` (`periodic`, `completed`, `interrupted`, `unstable`). Returns its path.
     pub fn write_checkpoint(&self, out: &Output, status: &str) -> Result<PathBuf, Error> {
+        // Every field named, no `..`: a new field does not compile until it is saved below or
+        // marked as built from the scene (`_`).
+        let Simulation {
+            world: _,
+            scene: _,
+            scene_text: _,
+            output_interval: _,
+            probes: _,
+            build_warnings: _,
+            gauges: _,
+            next_output: _,
+            next_checkpoint: _,
+            peak_density: _,
+        } = self;
         let mut s = with_world!(&self.world, |m| crate::checkpoint::capture(m));
         let p = self.peak_density;
         let (first_t, first_s) = p.first_above_warning.unwrap_or((f64::NAN, 0));

@@ -10,6 +10,12 @@ use crate::snapshot::Snapshot;
 impl Constraints {
     /// Put the state into `s` under `constraints/`.
     pub fn save(&self, s: &mut Snapshot) {
+        // Every field named, no `..`: a new field does not compile until it is saved here or
+        // marked as built from the scene (`_`).
+        let Constraints { joints: _, springs: _, rule: _, dt: _ } = self;
+        for j in &self.joints {
+            let super::Joint { name: _, kind: _, a: _, b: _, gait: _, s_a: _, s_b: _, axis_a: _, theta_ref: _, size: _, lambda: _, power: _, projection_work: _, impulse: _, angle: _ } = j;
+        }
         let flat = |f: &dyn Fn(&super::Joint) -> &Vec<f64>| -> (Vec<u64>, Vec<f64>) {
             (self.joints.iter().map(|j| f(j).len() as u64).collect(), self.joints.iter().flat_map(|j| f(j).iter().copied()).collect())
         };

@@ -13,6 +13,28 @@ use crate::world::World;
 impl<D: Dim> Dfsph<D> {
     /// Put the state into `s`.
     pub(super) fn save(&self, s: &mut Snapshot) {
+        // Every field named, no `..`: a new field does not compile until it is saved here or
+        // marked as assembled from the scene / rebuilt each step (`_`).
+        let Dfsph {
+            settings: _,
+            forces: _,
+            wall_velocity: _,
+            walls: _,
+            vol: _,
+            rho0: _,
+            hood: _,
+            kappa: _,
+            kappa_v: _,
+            v_wall: _,
+            initialised: _,
+            lattice_sum: _,
+            gradient_norm: _,
+            last: _,
+            totals: _,
+            sums: _,
+            warnings: _,
+            unconverged: _,
+        } = self;
         s.put_f64("scheme/kappa", 1, self.kappa.clone());
         s.put_f64("scheme/kappa_v", 1, self.kappa_v.clone());
         s.put_f64("scheme/calibration", 1, vec![self.lattice_sum, self.gradient_norm]);
