@@ -22,6 +22,9 @@ pub enum Column {
     Materials(Vec<u16>),
 }
 
+/// A frame written: group name, time [s], step, particles.
+pub type FrameEntry = (String, f64, u64, usize);
+
 /// Appends frames to a new `particles.h5`.
 pub struct FrameWriter {
     file: hdf5::File,
@@ -38,6 +41,30 @@ impl FrameWriter {
         let frames = file.create_group("frames")?;
         file.flush()?;
         Ok(Self { file, frames })
+    }
+
+    /// Open an existing file to append to it, keeping its first `keep` frames (later ones are
+    /// removed). Returns the writer and the kept frames.
+    pub fn reopen(path: &Path, keep: usize) -> Result<(Self, Vec<FrameEntry>), Error> {
+        let file = hdf5::File::open_rw(path)?;
+        let frames = file.group("frames")?;
+        let mut names = frames.member_names()?;
+        names.sort();
+        if names.len() < keep {
+            return Err(Error::Output(format!("{} holds {} frames, the checkpoint expects {keep}", path.display(), names.len())));
+        }
+        let mut kept = Vec::new();
+        for (i, name) in names.iter().enumerate() {
+            if i >= keep {
+                frames.unlink(name)?;
+                continue;
+            }
+            let g = frames.group(name)?;
+            let n = g.dataset("id")?.shape().first().copied().unwrap_or(0);
+            kept.push((name.clone(), g.attr("time")?.read_scalar()?, g.attr("step")?.read_scalar()?, n));
+        }
+        file.flush()?;
+        Ok((Self { file, frames }, kept))
     }
 
     /// Write one frame as group `name` column by column (`columns` is called once per dataset
