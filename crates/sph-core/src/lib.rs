@@ -28,6 +28,7 @@ pub mod io;
 pub mod kernel;
 pub mod model;
 pub mod neighbours;
+pub mod open_boundary;
 pub mod particles;
 pub mod physics;
 pub mod probe;

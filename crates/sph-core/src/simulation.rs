@@ -175,6 +175,11 @@ impl Simulation {
     pub fn n_particles(&self) -> usize {
         with_world!(&self.world, |w| w.len())
     }
+    /// Per open boundary (scene key `inlet[i]`, `outlet[i]`): particles and mass created and
+    /// removed there since the start; empty for a closed scene.
+    pub fn open_boundary_totals(&self) -> Vec<(String, crate::open_boundary::Totals)> {
+        with_world!(&self.world, |w| w.open.as_ref().map_or(Vec::new(), |ob| ob.zones.iter().map(|z| z.name.clone()).zip(ob.totals.iter().copied()).collect()))
+    }
     /// Count of one kind.
     pub fn count(&self, kind: Kind) -> usize {
         with_world!(&self.world, |w| w.count(kind))

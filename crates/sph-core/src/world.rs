@@ -6,6 +6,7 @@ use crate::body::{self, Body, Constraints, Unconstrained};
 use crate::dim::Dim;
 use crate::error::StepError;
 use crate::neighbours::{Lattice, Periodic, SetGrid, Walk};
+use crate::open_boundary::OpenBoundaries;
 use crate::particles::{Kind, ParticleSet, Particles, SetKind};
 use crate::physics::Physics;
 use crate::reduce::Reduce;
@@ -93,6 +94,9 @@ pub struct World<D: Dim> {
     pub constraints: Box<dyn Constraints>,
     /// Reductions over particles.
     pub reduce: Reduce,
+    /// Inlets and outlets ([`crate::open_boundary`]); `None` in a closed scene, which then runs
+    /// none of their code.
+    pub open: Option<OpenBoundaries<D>>,
 }
 
 impl<D: Dim> World<D> {
@@ -125,6 +129,7 @@ impl<D: Dim> World<D> {
             bodies,
             constraints: Box::new(Unconstrained),
             reduce: Reduce::default(),
+            open: None,
         };
         for k in 0..w.sets.len() {
             if let SetKind::Body { body, .. } = w.sets[k].kind {
@@ -195,6 +200,38 @@ impl<D: Dim> World<D> {
                 _ => {}
             }
         }
+    }
+
+    /// Open boundaries, after a force evaluation: buffer particles take no acceleration.
+    pub fn hold_open_buffers(&mut self) {
+        if let Some(ob) = &self.open {
+            let r = self.sets[ob.set].range.clone();
+            ob.hold(&mut self.particles, r);
+        }
+    }
+
+    /// Open boundaries, at the end of a step: buffer state imposed or extrapolated, inlet
+    /// particles created, particles past an outlet removed; the set ranges after the fluid set
+    /// shift and the fluid set is re-sorted when its count changed.
+    pub fn update_open_boundaries(&mut self) {
+        let Some(mut ob) = self.open.take() else { return };
+        let k = ob.set;
+        let range = self.sets[k].range.clone();
+        let (kind, h) = (self.physics.kernel, self.physics.h);
+        let changed = crate::with_kernel!(kind, h, D::N, |kern| ob.update(&kern, &mut self.particles, range.clone(), &self.grids[k], &self.lattice, &self.periodic));
+        let delta = changed.created as isize - changed.removed as isize;
+        if changed.created + changed.removed > 0 {
+            let shift = |i: usize| (i as isize + delta) as usize;
+            self.sets[k].range = range.start..shift(range.end);
+            for s in &mut self.sets[k + 1..] {
+                s.range = shift(s.range.start)..shift(s.range.end);
+            }
+            for b in &mut self.bodies {
+                b.particles = shift(b.particles.start)..shift(b.particles.end);
+            }
+            self.sort_set(k);
+        }
+        self.open = Some(ob);
     }
 
     /// What a pass walks over.

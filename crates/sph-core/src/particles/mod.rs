@@ -121,6 +121,46 @@ impl<D: Dim> Particles<D> {
         gather(&mut self.id[r], &mut self.scratch_u64, order);
     }
 
+    /// Keep the particles of `range` whose `keep` flag (one per particle of the range) is set, in
+    /// their order; the particles after the range move down. Ids are untouched (open boundaries).
+    pub fn retain_in(&mut self, range: Range<usize>, keep: &[bool]) {
+        debug_assert_eq!(keep.len(), range.len());
+        fn retain<T: Copy>(a: &mut Vec<T>, range: &Range<usize>, keep: &[bool]) {
+            let mut w = range.start;
+            for r in range.clone() {
+                if keep[r - range.start] {
+                    a[w] = a[r];
+                    w += 1;
+                }
+            }
+            a.drain(w..range.end);
+        }
+        retain(&mut self.x, &range, keep);
+        retain(&mut self.v, &range, keep);
+        retain(&mut self.rho, &range, keep);
+        retain(&mut self.p, &range, keep);
+        retain(&mut self.m, &range, keep);
+        retain(&mut self.id, &range, keep);
+        retain(&mut self.a, &range, keep);
+        retain(&mut self.drho, &range, keep);
+        retain(&mut self.v_start, &range, keep);
+    }
+
+    /// Insert particles `(id, x, v, ρ, m)` at storage index `at` (zero pressure, acceleration and
+    /// density rate); the particles from `at` on move up.
+    pub fn insert_at(&mut self, at: usize, new: &[(u64, D::Vector, D::Vector, f64, f64)]) {
+        let zero = D::Vector::default();
+        self.id.splice(at..at, new.iter().map(|n| n.0));
+        self.x.splice(at..at, new.iter().map(|n| n.1));
+        self.v.splice(at..at, new.iter().map(|n| n.2));
+        self.v_start.splice(at..at, new.iter().map(|n| n.2));
+        self.rho.splice(at..at, new.iter().map(|n| n.3));
+        self.m.splice(at..at, new.iter().map(|n| n.4));
+        self.p.splice(at..at, new.iter().map(|_| 0.0));
+        self.a.splice(at..at, new.iter().map(|_| zero));
+        self.drho.splice(at..at, new.iter().map(|_| 0.0));
+    }
+
     /// Indices of the particles in ascending id order (the row order of output frames).
     pub fn id_order(&self) -> Vec<usize> {
         let mut order: Vec<usize> = (0..self.len()).collect();

@@ -344,6 +344,26 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>, gaug
     if seeds.is_empty() && !no_fluid {
         return Err(cx.err("fill", "every fill particle lies inside a wall"));
     }
+    // Open boundaries: the inlet buffers are seeded on their own lattice (fill particles there
+    // and past any buffer are left out); a buffer reaching into a wall is refused.
+    let open = super::open::build::<D>(scene, &cx, dx, support, materials.first().map(|m| m.eos))?;
+    if let Some(open) = &open {
+        seeds.retain(|sd| open.zones.iter().all(|z| z.place(D::from_slice(&sd.x)) == crate::open_boundary::Place::Fluid || (!z.is_inlet() && z.place(D::from_slice(&sd.x)) == crate::open_boundary::Place::Buffer)));
+        for (key, inlet) in &open.inlets {
+            for (name, pts, kind) in &boundary_sets {
+                if matches!(kind, SetKind::BoundaryForce { .. }) {
+                    continue;
+                }
+                let near = super::geometry::near_points(pts, 0.5 * dx * (1.0 - 1e-9), D::N);
+                if let Some(x) = inlet.x.iter().find(|x| near(&x[..D::N])) {
+                    return Err(cx.err(key, format!("its buffer overlaps the wall particles of {name} (at {:?}): end the inlet at the wall surface", &x[..D::N])));
+                }
+            }
+            for (x, v) in inlet.x.iter().zip(&inlet.v) {
+                seeds.push(Seed { x: *x, v: *v, p: None, fluid: 0, fill: 0 });
+            }
+        }
+    }
 
     // Particles in sets: each fluid (ids in fill order, 0..n_fluid), then each boundary, then
     // each body, in arrays reserved to their exact size (grown by doubling they could hold twice
@@ -502,7 +522,15 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>, gaug
         boundary_groups: groups,
     };
     let settings = Settings { cfl: s.cfl, fixed_dt: s.dt, max_density_error: s.max_density_error, periodic: per };
+    if let Some(open) = &open {
+        super::open::check_domain::<D>(&cx, open, dx, lo, hi)?;
+    }
     let mut world = World::new(ps, sets, physics, settings, (lo, hi), bodies);
+    if let Some(open) = open {
+        let f = world.fluid_sets().next().ok_or_else(|| cx.err("fill", "open boundaries need fluid"))?;
+        let r = world.sets[f].range.clone();
+        world.open = Some(crate::open_boundary::OpenBoundaries::new(open.zones, f, dx, &world.particles, r));
+    }
     if let Some(l) = linked {
         world.constraints = Box::new(l);
     }

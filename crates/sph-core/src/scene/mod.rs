@@ -9,6 +9,7 @@ mod gauges;
 mod geometry;
 mod joints;
 mod load;
+mod open;
 mod quality;
 mod validate;
 mod value;
@@ -20,6 +21,7 @@ pub use dfsph::DfsphCfg;
 pub use joints::{GaitCfg, JointCfg, JointType, SpringCfg};
 pub use quality::{Preset, Quality};
 pub use value::Value;
+pub use open::{InletCfg, OutletCfg, PressureCfg, VelocityCfg};
 
 use crate::equations::density_diffusion::DiffusionModel;
 use crate::equations::viscosity::LaminarForm;
@@ -56,6 +58,12 @@ pub struct Scene {
     /// Springs and dampers between body points or a body point and a world point (2D).
     #[serde(default)]
     pub spring: Vec<SpringCfg>,
+    /// Open boundaries where fluid enters ([`crate::open_boundary`]).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub inlet: Vec<InletCfg>,
+    /// Open boundaries where fluid leaves.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub outlet: Vec<OutletCfg>,
 }
 
 fn d_h_over_dx() -> f64 {

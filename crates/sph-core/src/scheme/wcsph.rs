@@ -99,6 +99,7 @@ impl<D: Dim> Wcsph<D> {
             }
         }
         w.particles.a = a;
+        w.hold_open_buffers();
     }
 
     /// dρ/dt of fluid and wall particles at the current state (writes `drho`).
@@ -292,6 +293,7 @@ impl<D: Dim> Scheme<D> for Wcsph<D> {
             w.particles.x.par_iter_mut().zip(shift.par_iter()).for_each(|(x, s)| *x += *s);
             w.wrap_periodic();
         }
+        w.update_open_boundaries();
         w.time += dt;
         w.steps += 1;
         w.dt = dt;

@@ -1,0 +1,177 @@
+//! The geometry of one open boundary: a plane patch (a segment in 2D, a rectangle in 3D) with its
+//! outward normal, and the buffer of `layers` particle layers behind it.
+
+use crate::dim::Dim;
+
+/// Inflow or outflow, with what each imposes (Tafuni et al. 2018, §3: each buffer quantity is
+/// either prescribed or extrapolated from the fluid).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ZoneKind {
+    /// Inlet: its buffer particles take the prescribed velocity of their lattice column; their
+    /// density is prescribed (`Some(ρ)`) or extrapolated from the fluid (`None`).
+    Inlet {
+        /// Prescribed density [kg/m³], from the inlet's `pressure`; `None`: extrapolated.
+        density: Option<f64>,
+    },
+    /// Outlet: its buffer particles' velocity is prescribed (`Some`) or extrapolated (`None`);
+    /// their density prescribed (`Some(ρ)`, from the outlet's `pressure`) or extrapolated.
+    Outlet {
+        /// Prescribed density [kg/m³]; `None`: extrapolated.
+        density: Option<f64>,
+        /// Prescribed velocity [m/s] as D components; `None`: extrapolated.
+        velocity: Option<[f64; 3]>,
+    },
+}
+
+/// One open boundary. Positions are classified by their signed distance s = (x − o)·n along the
+/// outward normal n (pointing from the fluid into the buffer) and their tangential coordinates:
+/// the buffer is 0 ≤ s < depth over the patch; s ≥ depth is outside (particles there are removed).
+#[derive(Clone, Debug)]
+pub struct Zone<D: Dim> {
+    /// Scene key (`inlet[0]`, `outlet[1]`), used in messages and reports.
+    pub name: String,
+    /// Inlet or outlet.
+    pub kind: ZoneKind,
+    /// A corner of the patch [m].
+    pub origin: D::Vector,
+    /// Outward unit normal (from the fluid into the buffer).
+    pub normal: D::Vector,
+    /// Unit tangents along the patch edges (D − 1 of them) with the edge lengths [m].
+    pub tangents: Vec<(D::Vector, f64)>,
+    /// Buffer depth along the normal: layers · dx [m].
+    pub depth: f64,
+    /// Tangential tolerance [m]: a particle up to this far beside the patch still belongs to it
+    /// (fluid may sit a fraction of dx inside a wall layer).
+    pub margin: f64,
+    /// Inlets: the prescribed velocity of each lattice column of the patch (tangential cells of
+    /// one spacing, first tangent fastest; see [`Zone::column`]); empty for outlets.
+    pub inflow: Vec<D::Vector>,
+}
+
+/// Where a position lies relative to a zone.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Place {
+    /// On the fluid side of the plane, or beside the patch.
+    Fluid,
+    /// In the buffer.
+    Buffer,
+    /// Past the buffer's far side (removed).
+    Beyond,
+}
+
+impl<D: Dim> Zone<D> {
+    /// Signed distance along the outward normal [m].
+    #[inline]
+    pub fn s(&self, x: D::Vector) -> f64 {
+        D::dot(x - self.origin, self.normal)
+    }
+
+    /// True when `x` projects onto the patch (within the margin).
+    #[inline]
+    pub fn over_patch(&self, x: D::Vector) -> bool {
+        let r = x - self.origin;
+        self.tangents.iter().all(|&(t, len)| {
+            let c = D::dot(r, t);
+            c >= -self.margin && c <= len + self.margin
+        })
+    }
+
+    /// Where `x` lies.
+    #[inline]
+    pub fn place(&self, x: D::Vector) -> Place {
+        let s = self.s(x);
+        if s < 0.0 || !self.over_patch(x) {
+            Place::Fluid
+        } else if s < self.depth {
+            Place::Buffer
+        } else {
+            Place::Beyond
+        }
+    }
+
+    /// Lattice columns along each tangent at spacing `dx`.
+    pub fn counts(&self, dx: f64) -> Vec<usize> {
+        self.tangents.iter().map(|&(_, len)| ((len / dx).round() as usize).max(1)).collect()
+    }
+
+    /// The lattice column (index into [`Zone::inflow`]) over which `x` lies, clamped to the patch.
+    pub fn column(&self, x: D::Vector, counts: &[usize]) -> usize {
+        let r = x - self.origin;
+        let (mut col, mut stride) = (0, 1);
+        for (a, &(t, len)) in self.tangents.iter().enumerate() {
+            let c = (D::dot(r, t) / len * counts[a] as f64).floor().clamp(0.0, (counts[a] - 1) as f64) as usize;
+            col += c * stride;
+            stride *= counts[a];
+        }
+        col
+    }
+
+    /// True for inlets.
+    pub fn is_inlet(&self) -> bool {
+        matches!(self.kind, ZoneKind::Inlet { .. })
+    }
+
+    /// The buffer lattice at spacing `dx`: layer k at s = (k + ½)dx, k < layers, tangential
+    /// coordinates (i + ½)dx along each edge (the fill lattice of a patch whose corners lie on
+    /// lattice lines).
+    pub fn lattice(&self, dx: f64) -> Vec<D::Vector> {
+        let layers = (self.depth / dx).round() as usize;
+        let counts = self.counts(dx);
+        let mut out = Vec::new();
+        let total: usize = counts.iter().product();
+        for k in 0..layers {
+            for flat in 0..total {
+                let mut x = self.origin + self.normal * ((k as f64 + 0.5) * dx);
+                let mut rest = flat;
+                for (a, &(t, len)) in self.tangents.iter().enumerate() {
+                    let i = rest % counts[a];
+                    rest /= counts[a];
+                    let step = len / counts[a] as f64;
+                    x += t * ((i as f64 + 0.5) * step);
+                }
+                out.push(x);
+            }
+        }
+        out
+    }
+
+    /// The ghost node of a buffer position: its mirror image across the plane, inside the fluid
+    /// (Tafuni et al. 2018, §3.1, Fig. 2).
+    #[inline]
+    pub fn ghost(&self, x: D::Vector) -> D::Vector {
+        x - self.normal * (2.0 * self.s(x))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dim::D2;
+    use glam::DVec2;
+
+    #[test]
+    fn classifies_and_mirrors() {
+        let z = Zone::<D2> {
+            name: "outlet[0]".into(),
+            kind: ZoneKind::Outlet { density: Some(1000.0), velocity: None },
+            origin: DVec2::new(1.0, 0.0),
+            normal: DVec2::new(1.0, 0.0),
+            tangents: vec![(DVec2::new(0.0, 1.0), 0.5)],
+            depth: 0.3,
+            margin: 0.01,
+            inflow: Vec::new(),
+        };
+        assert_eq!(z.place(DVec2::new(0.9, 0.2)), Place::Fluid);
+        assert_eq!(z.place(DVec2::new(1.1, 0.2)), Place::Buffer);
+        assert_eq!(z.place(DVec2::new(1.1, 0.6)), Place::Fluid);
+        assert_eq!(z.place(DVec2::new(1.35, 0.2)), Place::Beyond);
+        assert!((z.ghost(DVec2::new(1.1, 0.2)) - DVec2::new(0.9, 0.2)).length() < 1e-12);
+        let l = z.lattice(0.1);
+        assert_eq!(l.len(), 15);
+        assert!((l[0] - DVec2::new(1.05, 0.05)).length() < 1e-12);
+        assert!(l.iter().all(|&x| z.place(x) == Place::Buffer));
+        let counts = z.counts(0.1);
+        assert_eq!(counts, vec![5]);
+        assert_eq!((0..5).map(|k| z.column(l[k + 5], &counts)).collect::<Vec<_>>(), vec![0, 1, 2, 3, 4]);
+    }
+}

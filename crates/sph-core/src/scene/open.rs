@@ -1,0 +1,268 @@
+//! `[[inlet]]` and `[[outlet]]` tables → validated [`Zone`]s and the inlet buffers' particles
+//! (open boundaries, [`crate::open_boundary`]; Tafuni et al. 2018, CMAME 342, 604). Every
+//! rejection names its key.
+
+use super::validate::{vector, Ctx};
+use super::{Scene, SchemeKind, Value};
+use crate::dim::Dim;
+use crate::equations::eos::Tait;
+use crate::error::SceneError;
+use crate::open_boundary::{Place, Zone, ZoneKind};
+use serde::{Deserialize, Serialize};
+
+/// A velocity: a speed along the boundary's flow direction (number or expression of position), or
+/// a vector of numbers or expressions.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(untagged)]
+pub enum VelocityCfg {
+    /// One component per axis.
+    Vector(Vec<Value>),
+    /// Speed along `normal` [m/s].
+    Speed(Value),
+}
+
+/// A quantity prescribed as a number or `"extrapolated"` from the fluid.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(untagged)]
+pub enum PressureCfg {
+    /// Prescribed [Pa].
+    Number(f64),
+    /// `"extrapolated"`.
+    Mode(String),
+}
+
+/// `[[inlet]]`: a plane patch where fluid enters at a prescribed velocity.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct InletCfg {
+    /// 2D: the two end points of the inlet segment [m].
+    pub segment: Option<Vec<Vec<f64>>>,
+    /// 3D: three corners p0, p1, p2 of the inlet rectangle (edges p1 − p0 ⟂ p2 − p0) [m].
+    pub rectangle: Option<Vec<Vec<f64>>>,
+    /// Flow direction through the plane: into the fluid (normalised; ⟂ to the patch).
+    pub normal: Vec<f64>,
+    /// Inflow velocity [m/s]: a speed along `normal` (number or expression in x, y, z) or a vector.
+    pub velocity: VelocityCfg,
+    /// Buffer pressure [Pa] (number) or `"extrapolated"` (default).
+    pub pressure: Option<PressureCfg>,
+    /// Buffer layers (default ⌈support/dx⌉; fewer would leave the fluid's kernel incomplete).
+    pub layers: Option<usize>,
+}
+
+/// `[[outlet]]`: a plane patch where fluid leaves.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct OutletCfg {
+    /// 2D: the two end points of the outlet segment [m].
+    pub segment: Option<Vec<Vec<f64>>>,
+    /// 3D: three corners p0, p1, p2 of the outlet rectangle [m].
+    pub rectangle: Option<Vec<Vec<f64>>>,
+    /// Flow direction through the plane: out of the fluid.
+    pub normal: Vec<f64>,
+    /// Buffer velocity: absent or `"extrapolated"` (default), or prescribed as a speed along
+    /// `normal` or a vector of numbers [m/s].
+    pub velocity: Option<VelocityCfg>,
+    /// Buffer pressure [Pa] (default 0) or `"extrapolated"`.
+    pub pressure: Option<PressureCfg>,
+    /// Buffer layers (default ⌈support/dx⌉).
+    pub layers: Option<usize>,
+}
+
+/// An inlet's buffer particles: positions and velocities, to seed as fluid.
+pub(super) struct InletSeeds {
+    pub(super) x: Vec<[f64; 3]>,
+    pub(super) v: Vec<[f64; 3]>,
+}
+
+/// Validated zones and, per inlet, its initial buffer particles.
+pub(super) struct Open<D: Dim> {
+    pub(super) zones: Vec<Zone<D>>,
+    pub(super) inlets: Vec<(String, InletSeeds)>,
+}
+
+/// The scene's open boundaries; `None` for a closed scene.
+pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, dx: f64, support: f64, eos: Option<Tait>) -> Result<Option<Open<D>>, SceneError> {
+    if scene.inlet.is_empty() && scene.outlet.is_empty() {
+        return Ok(None);
+    }
+    let first = if scene.inlet.is_empty() { "outlet[0]".to_string() } else { "inlet[0]".to_string() };
+    let why = "open boundaries (inlet/outlet) work";
+    if scene.simulation.scheme != SchemeKind::Wcsph {
+        return Err(cx.err("simulation.scheme", format!("{why} with scheme = \"wcsph\" only so far ({first})")));
+    }
+    if !scene.body.is_empty() {
+        return Err(cx.err("body", format!("{why} without [[body]] so far ({first})")));
+    }
+    if scene.fluid.len() > 1 {
+        return Err(cx.err("fluid", format!("{why} with one [[fluid]] only so far ({first})")));
+    }
+    if scene.simulation.damping.is_some() {
+        return Err(cx.err("simulation.damping", format!("damping would slow the inlet buffers: {why} without it ({first})")));
+    }
+    if scene.simulation.shifting.is_some() {
+        return Err(cx.err("simulation.shifting", format!("{why} without particle shifting so far ({first})")));
+    }
+    let Some(eos) = eos else { return Err(cx.err("fluid", format!("{why} with a [[fluid]] ({first})"))) };
+    let default_layers = (support / dx - 1e-9).ceil() as usize;
+    let periodic = scene.simulation.periodic.clone().unwrap_or_default();
+    let mut zones = Vec::new();
+    let mut inlets = Vec::new();
+    let patch = |key: &str, segment: &Option<Vec<Vec<f64>>>, rectangle: &Option<Vec<Vec<f64>>>, normal: &[f64], layers: Option<usize>, inflow: bool| -> Result<Zone<D>, SceneError> {
+        let (pts, name) = match (D::N, segment, rectangle) {
+            (2, Some(s), None) => (s, "segment"),
+            (3, None, Some(r)) => (r, "rectangle"),
+            (2, _, _) => return Err(cx.err(key, "needs `segment = [[x0, y0], [x1, y1]]` (and no rectangle) in 2D")),
+            _ => return Err(cx.err(key, "needs `rectangle = [p0, p1, p2]` (three corners, and no segment) in 3D")),
+        };
+        let pkey = format!("{key}.{name}");
+        if pts.len() != D::N {
+            return Err(cx.err(&pkey, format!("needs {} points, got {}", D::N, pts.len())));
+        }
+        let corners: Vec<D::Vector> = pts.iter().enumerate().map(|(i, p)| vector::<D>(cx, &format!("{pkey}[{i}]"), p)).collect::<Result<_, _>>()?;
+        let nkey = format!("{key}.normal");
+        let n = vector::<D>(cx, &nkey, normal)?;
+        let nn = D::norm2(n).sqrt();
+        if !(nn > 0.0) {
+            return Err(cx.err(&nkey, "must be a non-zero vector"));
+        }
+        let n = n * (1.0 / nn);
+        let mut tangents = Vec::new();
+        for c in &corners[1..] {
+            let e = *c - corners[0];
+            let len = D::norm2(e).sqrt();
+            if !(len > 0.0) {
+                return Err(cx.err(&pkey, "has coincident corners"));
+            }
+            let t = e * (1.0 / len);
+            if D::dot(t, n).abs() > 1e-6 {
+                return Err(cx.err(&nkey, format!("must be perpendicular to the {name} (cosine {:.3e})", D::dot(t, n))));
+            }
+            if tangents.iter().any(|&(u, _): &(D::Vector, f64)| D::dot(u, t).abs() > 1e-6) {
+                return Err(cx.err(&pkey, "edges p1 − p0 and p2 − p0 must be perpendicular"));
+            }
+            tangents.push((t, len));
+        }
+        for (a, &p) in periodic.iter().enumerate().take(D::N) {
+            if p && D::get(n, a).abs() > 1e-12 {
+                return Err(cx.err(&nkey, format!("points along periodic axis {a}: an open boundary needs a non-periodic axis")));
+            }
+        }
+        let layers = layers.unwrap_or(default_layers);
+        if layers < default_layers {
+            return Err(cx.err(&format!("{key}.layers"), format!("must be at least ⌈support/dx⌉ = {default_layers}, got {layers}: a thinner buffer leaves the fluid's kernel incomplete")));
+        }
+        // Internally the normal points from the fluid into the buffer.
+        let normal = if inflow { n * -1.0 } else { n };
+        Ok(Zone { name: key.to_string(), kind: ZoneKind::Inlet { density: None }, origin: corners[0], normal, tangents, depth: layers as f64 * dx, margin: 0.5 * dx, inflow: Vec::new() })
+    };
+    let pressure = |key: &str, p: &Option<PressureCfg>, default: Option<f64>| -> Result<Option<f64>, SceneError> {
+        match p {
+            None => Ok(default.map(|p| eos.density(p))),
+            Some(PressureCfg::Number(p)) if p.is_finite() => Ok(Some(eos.density(*p))),
+            Some(PressureCfg::Mode(m)) if m == "extrapolated" => Ok(None),
+            Some(other) => Err(cx.err(key, format!("must be a number [Pa] or \"extrapolated\", got {other:?}"))),
+        }
+    };
+    for (i, c) in scene.inlet.iter().enumerate() {
+        let key = format!("inlet[{i}]");
+        let mut z = patch(&key, &c.segment, &c.rectangle, &c.normal, c.layers, true)?;
+        z.kind = ZoneKind::Inlet { density: pressure(&format!("{key}.pressure"), &c.pressure, None)? };
+        let vkey = format!("{key}.velocity");
+        let inflow = z.normal * -1.0;
+        let comps: Vec<Box<dyn Fn(&[f64]) -> f64>> = match &c.velocity {
+            VelocityCfg::Vector(v) if v.len() != D::N => return Err(cx.err(&vkey, format!("needs {} components, got {}", D::N, v.len()))),
+            VelocityCfg::Vector(v) => v.iter().enumerate().map(|(k, c)| c.compile().map_err(|e| cx.err(&format!("{vkey}[{k}]"), e))).collect::<Result<_, _>>()?,
+            VelocityCfg::Speed(s) => {
+                let f = s.compile().map_err(|e| cx.err(&vkey, e))?;
+                let f: std::rc::Rc<dyn Fn(&[f64]) -> f64> = std::rc::Rc::from(f);
+                (0..D::N)
+                    .map(|a| {
+                        let (f, na) = (f.clone(), D::get(inflow, a));
+                        Box::new(move |p: &[f64]| f(p) * na) as Box<dyn Fn(&[f64]) -> f64>
+                    })
+                    .collect()
+            }
+        };
+        let mut seeds = InletSeeds { x: Vec::new(), v: Vec::new() };
+        let mut vmax: f64 = 0.0;
+        for x in z.lattice(dx) {
+            let p = D::to_vec(x);
+            let v: Vec<f64> = comps.iter().map(|f| f(&p)).collect();
+            if v.iter().any(|c| !c.is_finite()) {
+                return Err(cx.err(&vkey, format!("is not finite at {p:?}")));
+            }
+            let vv = D::from_slice(&v);
+            if D::dot(vv, inflow) <= 0.0 {
+                return Err(cx.err(&vkey, format!("must flow in (along {key}.normal) at every buffer particle; at {p:?} it is {v:?}")));
+            }
+            vmax = vmax.max(D::norm2(vv).sqrt());
+            let mut a = [0.0; 3];
+            a[..D::N].copy_from_slice(&p);
+            let mut b = [0.0; 3];
+            b[..D::N].copy_from_slice(&v);
+            seeds.x.push(a);
+            seeds.v.push(b);
+        }
+        if vmax > eos.c0 / 3.0 {
+            return Err(cx.err(
+                &vkey,
+                format!("reaches {vmax} m/s, more than a third of the sound speed c₀ = {} m/s (weak compressibility needs c₀ ≳ 10 |v|): raise fluid.sound_speed or reference_speed", eos.c0),
+            ));
+        }
+        // The first layer's velocities are the columns' (the lattice runs columns fastest).
+        let counts = z.counts(dx);
+        z.inflow = seeds.v[..counts.iter().product::<usize>()].iter().map(|v| D::from_slice(&v[..D::N])).collect();
+        inlets.push((key, seeds));
+        zones.push(z);
+    }
+    for (i, c) in scene.outlet.iter().enumerate() {
+        let key = format!("outlet[{i}]");
+        let mut z = patch(&key, &c.segment, &c.rectangle, &c.normal, c.layers, false)?;
+        let vkey = format!("{key}.velocity");
+        let velocity = match &c.velocity {
+            None => None,
+            Some(VelocityCfg::Speed(Value::Expr(m))) if m == "extrapolated" => None,
+            Some(VelocityCfg::Speed(Value::Number(s))) => Some(D::to_vec(z.normal * *s)),
+            Some(VelocityCfg::Vector(v)) if v.len() == D::N && v.iter().all(|c| matches!(c, Value::Number(_))) => {
+                Some(v.iter().map(|c| if let Value::Number(x) = c { *x } else { 0.0 }).collect())
+            }
+            Some(_) => return Err(cx.err(&vkey, format!("takes a number (speed along {key}.normal), {} numbers, or \"extrapolated\"", D::N))),
+        };
+        let velocity = match velocity {
+            Some(v) => {
+                if !(D::dot(D::from_slice(&v), z.normal) > 0.0) || v.iter().any(|c| !c.is_finite()) {
+                    return Err(cx.err(&vkey, format!("must flow out (along {key}.normal), got {v:?}: an outlet does not suck fluid back")));
+                }
+                let mut a = [0.0; 3];
+                a[..D::N].copy_from_slice(&v);
+                Some(a)
+            }
+            None => None,
+        };
+        z.kind = ZoneKind::Outlet { density: pressure(&format!("{key}.pressure"), &c.pressure, Some(0.0))?, velocity };
+        zones.push(z);
+    }
+    // Buffers must not overlap: a particle belongs to one.
+    for (a, za) in zones.iter().enumerate() {
+        for zb in &zones[a + 1..] {
+            if za.lattice(dx).iter().any(|&x| zb.place(x) != Place::Fluid) {
+                return Err(cx.err(&zb.name, format!("its buffer overlaps the buffer of {}", za.name)));
+            }
+        }
+    }
+    Ok(Some(Open { zones, inlets }))
+}
+
+/// Check that every buffer lies inside the domain `[lo, hi]`.
+pub(super) fn check_domain<D: Dim>(cx: &Ctx, open: &Open<D>, dx: f64, lo: D::Vector, hi: D::Vector) -> Result<(), SceneError> {
+    for z in &open.zones {
+        for x in z.lattice(dx) {
+            for far in [x - z.normal * (0.5 * dx), x + z.normal * (0.5 * dx)] {
+                if (0..D::N).any(|a| D::get(far, a) < D::get(lo, a) - 1e-12 || D::get(far, a) > D::get(hi, a) + 1e-12) {
+                    return Err(cx.err(&z.name, format!("its buffer ({} m deep) reaches outside simulation.domain at {:?}", z.depth, D::to_vec(far))));
+                }
+            }
+        }
+    }
+    Ok(())
+}
