@@ -23,7 +23,7 @@ if TYPE_CHECKING:
 __all__ = ["Scene"]
 
 # Top-level tables, in the order they are written.
-_ARRAYS = ("fluid", "fill", "boundary", "probe", "gauge", "body", "joint", "spring")
+_ARRAYS = ("fluid", "fill", "boundary", "probe", "gauge", "body", "joint", "spring", "inlet", "outlet")
 
 
 def _plain(v: Any) -> Any:
@@ -84,6 +84,8 @@ class Scene:
         self.body: list[dict[str, Any]] = []
         self.joint: list[dict[str, Any]] = []
         self.spring: list[dict[str, Any]] = []
+        self.inlet: list[dict[str, Any]] = []
+        self.outlet: list[dict[str, Any]] = []
 
     def set(self, **simulation: Any) -> Scene:
         """Set or replace keys of ``[simulation]`` (a value of None removes the key)."""
@@ -215,6 +217,21 @@ class Scene:
         end points [m] at t = 0; a world end's fixed point), ``stiffness`` [N/m], and optional
         ``damping`` [N s/m], ``rest_length`` [m], ``tension_only``."""
         self.spring.append({"name": name, "bodies": list(bodies), "points": _plain(points), "stiffness": stiffness, **_plain(keys)})
+        return self
+
+    def add_inlet(self, normal: Sequence[float], velocity: Any, **keys: Any) -> Scene:
+        """Append an ``[[inlet]]`` (open boundary, docs/scenes.md): ``segment`` (2D, two points) or
+        ``rectangle`` (3D, three corners), ``normal`` (the flow direction, into the fluid),
+        ``velocity`` (a speed along the normal, an expression, or a vector [m/s]) and optional
+        ``pressure`` [Pa] or ``"extrapolated"``, ``layers``."""
+        self.inlet.append({"normal": _plain(normal), "velocity": _plain(velocity), **_plain(keys)})
+        return self
+
+    def add_outlet(self, normal: Sequence[float], **keys: Any) -> Scene:
+        """Append an ``[[outlet]]``: ``segment``/``rectangle``, ``normal`` (the flow direction, out of
+        the fluid) and optional ``velocity`` (default ``"extrapolated"``), ``pressure`` [Pa] (default 0),
+        ``layers``."""
+        self.outlet.append({"normal": _plain(normal), **_plain(keys)})
         return self
 
     def to_dict(self) -> dict[str, Any]:

@@ -348,6 +348,14 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>, gaug
     // and past any buffer are left out); a buffer reaching into a wall is refused.
     let open = super::open::build::<D>(scene, &cx, dx, support, materials.first().map(|m| m.eos))?;
     if let Some(open) = &open {
+        for z in open.zones.iter().filter(|z| z.is_inlet()) {
+            if !seeds.iter().any(|sd| {
+                let x = D::from_slice(&sd.x);
+                z.s(x) < 0.0 && z.s(x) >= -dx && z.over_patch(x)
+            }) {
+                return Err(cx.err(&format!("{}.normal", z.name), "no fill particle lies within dx downstream of the inlet (on the side `normal` points to): the normal must point into the fluid"));
+            }
+        }
         seeds.retain(|sd| open.zones.iter().all(|z| z.place(D::from_slice(&sd.x)) == crate::open_boundary::Place::Fluid || (!z.is_inlet() && z.place(D::from_slice(&sd.x)) == crate::open_boundary::Place::Buffer)));
         for (key, inlet) in &open.inlets {
             for (name, pts, kind) in &boundary_sets {
