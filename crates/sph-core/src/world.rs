@@ -229,7 +229,12 @@ impl<D: Dim> World<D> {
             for b in &mut self.bodies {
                 b.particles = shift(b.particles.start)..shift(b.particles.end);
             }
-            self.sort_set(k);
+            // Re-sort the fluid set into cells for probes, gauges and the next step, carrying
+            // p, a and dρ/dt (the next first drift reads them).
+            let range = self.sets[k].range.clone();
+            let (grid, order) = SetGrid::build::<D>(&self.lattice, &self.particles.x[range.clone()]);
+            self.particles.permute_all(range, &order);
+            self.grids[k] = grid;
         }
         self.open = Some(ob);
     }

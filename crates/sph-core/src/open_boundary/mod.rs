@@ -93,6 +93,27 @@ impl<D: Dim> OpenBoundaries<D> {
         ob
     }
 
+    /// What `sph check` prints: one line per boundary.
+    pub fn describe(&self) -> Vec<String> {
+        let v = |d: Option<f64>| d.map_or("extrapolated".to_string(), |r| format!("{r} kg/m³"));
+        self.zones
+            .iter()
+            .map(|z| match z.kind {
+                ZoneKind::Inlet { density } => format!(
+                    "{}: buffer {} m deep, velocity prescribed per column, density {}; particles created at the plane (Tafuni et al. 2018)",
+                    z.name, z.depth, v(density)
+                ),
+                ZoneKind::Outlet { density, velocity } => format!(
+                    "{}: buffer {} m deep, velocity {}, density {}; particles removed past the buffer",
+                    z.name,
+                    z.depth,
+                    velocity.map_or("extrapolated".to_string(), |u| format!("{:?} m/s", &u[..D::N])),
+                    v(density)
+                ),
+            })
+            .collect()
+    }
+
     /// Where each particle of `range` lies: the first zone whose buffer (or beyond) holds it.
     fn classify(&mut self, ps: &Particles<D>, range: Range<usize>) {
         let zones = &self.zones;

@@ -121,6 +121,22 @@ impl<D: Dim> Particles<D> {
         gather(&mut self.id[r], &mut self.scratch_u64, order);
     }
 
+    /// [`Particles::permute`] that also carries pressure, acceleration and density rate: for a
+    /// re-sort between steps (open boundaries), after which the next step's first drift still
+    /// reads them.
+    pub fn permute_all(&mut self, range: Range<usize>, order: &[u32]) {
+        self.permute(range.clone(), order);
+        let gather = |src: &mut [f64], order: &[u32]| {
+            let tmp: Vec<f64> = order.iter().map(|&k| src[k as usize]).collect();
+            src.copy_from_slice(&tmp);
+        };
+        gather(&mut self.p[range.clone()], order);
+        gather(&mut self.drho[range.clone()], order);
+        let a = &mut self.a[range];
+        let tmp: Vec<D::Vector> = order.iter().map(|&k| a[k as usize]).collect();
+        a.copy_from_slice(&tmp);
+    }
+
     /// Keep the particles of `range` whose `keep` flag (one per particle of the range) is set, in
     /// their order; the particles after the range move down. Ids are untouched (open boundaries).
     pub fn retain_in(&mut self, range: Range<usize>, keep: &[bool]) {

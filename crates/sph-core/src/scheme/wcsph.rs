@@ -190,6 +190,9 @@ impl<D: Dim> Scheme<D> for Wcsph<D> {
         if let Some(sh) = w.physics.shifting {
             out.push(st("shifting", vec![format!("fluid: Lind 2012 / Skillen 2013, A = {}", sh.coefficient)]));
         }
+        if let Some(ob) = &w.open {
+            out.push(st("open boundaries", ob.describe()));
+        }
         out.push(st("guard", vec![format!("non-finite state, particles leaving the domain, density error > {}", w.settings.max_density_error)]));
         out
     }

@@ -1,0 +1,31 @@
+"""Open boundaries in Python (issue 17): ``Scene.add_inlet``/``add_outlet`` build a channel whose
+particle count changes as fluid enters and leaves; the arrays follow the count, ids stay unique."""
+
+from __future__ import annotations
+
+import numpy as np
+
+import sph_rs
+
+
+def channel() -> sph_rs.Scene:
+    s = sph_rs.Scene(dimension=2, dx=0.1, end_time=0.5, output_interval=0.1, h_over_dx=2.0)
+    s.add_fluid("water", density=1000.0, viscosity=0.1, reference_speed=1.5)
+    s.add_fill(box=([0.0, 0.0], [2.4, 1.0]), velocity=[1.0, 0.0], hydrostatic=False)
+    s.add_boundary(box=([-0.8, 0.0], [2.8, 1.0]), open=("left", "right"))
+    s.add_inlet(normal=[1.0, 0.0], velocity=1.0, segment=[[0.0, 0.0], [0.0, 1.0]])
+    s.add_outlet(normal=[1.0, 0.0], segment=[[2.0, 0.0], [2.0, 1.0]])
+    return s
+
+
+def test_channel_round_trips_and_counts_change() -> None:
+    s = channel()
+    assert sph_rs.Scene.from_toml(s.to_toml()) == s
+    sim = s.build()
+    n0, ids0 = sim.n_particles, sim.ids.copy()
+    sim.step(300)
+    ids = sim.ids
+    assert len(ids) == sim.n_particles == sim.positions.shape[0] == sim.velocities.shape[0]
+    assert np.all(np.diff(ids) > 0)
+    assert ids.max() > ids0.max()  # particles created at the inlet took fresh ids
+    assert sim.n_particles != n0 or not np.array_equal(ids, ids0)
