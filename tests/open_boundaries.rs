@@ -4,8 +4,8 @@
 //! the profile must be the parabola u = 6 U y (H − y)/H² within 2% of its centreline speed 1.5 U:
 //! each particle's u − u_parabola(y), averaged over t ∈ [3, 5] s in bins of dx across the channel
 //! (binning u itself would mix the layers of particles near the walls into the error); and in the
-//! steady state the mass flux out (removed at the outlet, and through the cross-section x = 2H)
-//! must equal the flux in (created at the inlet) within 1%. Also: ids stay unique and old ids
+//! steady state the mass flux out (removed at the outlet, and the net mass crossing the section
+//! x = 2H) must equal the flux in (created at the inlet) within 1%. Also: ids stay unique and old ids
 //! untouched, the run is identical on 1 and 2 threads, and bad input is refused naming the key.
 
 mod common;
@@ -38,12 +38,26 @@ fn channel_profile_develops_to_the_parabola_and_mass_flux_balances() {
     let mut section_flux = Vec::new();
     let mut frames = 0;
     let mut t = t0;
+    // Net mass crossing the plane x = xs between frames (ids present in both; a particle moves
+    // at most 0.15 m in 0.1 s).
+    let mut crossed = 0.0;
+    let mut prev = first.clone();
     while t < t1 - 1e-9 {
         t += 0.1;
         advance(&mut sim, t);
         let f = sim.frame();
         frames += 1;
         let d = f.dimension;
+        for i in (0..f.len()).filter(|&i| f.kind[i] == 0) {
+            if let Ok(j) = prev.id.binary_search(&f.id[i]) {
+                let (a, b) = (prev.position[j * d], f.position[i * d]);
+                if a < xs && b >= xs {
+                    crossed += f.mass[i];
+                } else if a >= xs && b < xs {
+                    crossed -= f.mass[i];
+                }
+            }
+        }
         // Ids ascending and unique (output order), original ids of fluid that stayed unchanged.
         assert!(f.id.windows(2).all(|w| w[0] < w[1]), "ids not unique and ascending");
         let (mut mu, width) = (0.0, 0.5);
@@ -57,13 +71,17 @@ fn channel_profile_develops_to_the_parabola_and_mass_flux_balances() {
             }
         }
         section_flux.push(mu / width);
+        prev = f;
     }
     let (in1, out1) = totals(&sim);
     let flux_in = (in1 - in0) / (t1 - t0);
     let flux_out = (out1 - out0) / (t1 - t0);
-    let flux_section = section_flux.iter().sum::<f64>() / section_flux.len() as f64;
+    let flux_slab = section_flux.iter().sum::<f64>() / section_flux.len() as f64;
+    let flux_section = crossed / (t1 - t0);
     let nominal = RHO * U * H;
-    println!("flux in {flux_in:.2} (nominal {nominal}), out at the outlet {flux_out:.2}, through x = 2H {flux_section:.2} kg/s/m ({frames} frames)");
+    println!(
+        "flux in {flux_in:.2} (nominal {nominal}), out at the outlet {flux_out:.2}, across x = 2H {flux_section:.2} (net crossings), slab estimate Σ m u / 0.5H at 2H {flux_slab:.2} kg/s/m ({frames} frames)"
+    );
     // Profile against the parabola, in bins of dx across the channel.
     let umax = 1.5 * U;
     let mut worst: f64 = 0.0;
@@ -84,7 +102,10 @@ fn channel_profile_develops_to_the_parabola_and_mass_flux_balances() {
     assert!(worst < 0.02, "profile error {:.2}% of the centreline speed (target 2%)", 100.0 * worst);
     assert!((flux_in / nominal - 1.0).abs() < 0.01, "inlet flux {flux_in} against the imposed {nominal}");
     assert!((flux_out / flux_in - 1.0).abs() < 0.01, "outlet flux {flux_out} against inlet flux {flux_in}");
-    assert!((flux_section / flux_in - 1.0).abs() < 0.01, "flux through x = 2H {flux_section} against inlet flux {flux_in}");
+    assert!((flux_section / flux_in - 1.0).abs() < 0.01, "flux across x = 2H {flux_section} against inlet flux {flux_in}");
+    // The slab estimate weighs the particles' velocities by their number in the slab, which the
+    // particle arrangement near the walls biases low (measured −1.0%): a looser check.
+    assert!((flux_slab / flux_in - 1.0).abs() < 0.02, "slab flux estimate at x = 2H {flux_slab} against inlet flux {flux_in}");
 }
 
 #[test]
