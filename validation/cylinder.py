@@ -7,7 +7,8 @@ particles), the recirculation length L_a (where the time-averaged u on the axis 
 cylinder turns positive, minus x = 0.25) and dp = p(0.15, 0.2) - p(0.25, 0.2) (probes), against
 the benchmark bounds in ../shared/reference/cylinder_schafer_turek1996.csv; and
 validation/cylinder_cd.png (Cd(t), Cl(t)) and validation/cylinder_wake.png (the wake's u).
-Usage: validation/.venv/bin/python validation/cylinder.py [--reuse] [--set key=value ...]
+Usage: validation/.venv/bin/python validation/cylinder.py [--reuse] [--tag=NAME] [key=value ...]
+(key=value: --set overrides of the case; --tag writes cylinder_NAME.md and its plots instead)
 """
 import csv
 import os
@@ -27,7 +28,9 @@ OUT = ROOT / "validation"
 WORK = OUT / "work" / "cylinder"
 SPH = pathlib.Path(os.environ.get("SPH", ROOT / "target" / "release" / "sph"))
 REUSE = "--reuse" in sys.argv
-SETS = [a for a in sys.argv[1:] if "=" in a]
+SETS = [a for a in sys.argv[1:] if "=" in a and not a.startswith("--")]
+TAG = next((a.split("=", 1)[1] for a in sys.argv[1:] if a.startswith("--tag=")), "")
+SUFFIX = f"_{TAG}" if TAG else ""
 RHO, U_MEAN, D = 1.0, 0.2, 0.1
 BOUNDS = {"drag_coefficient": (5.57, 5.59), "lift_coefficient": (0.0104, 0.0110),
           "recirculation_length": (0.0842, 0.0852), "pressure_difference": (0.1172, 0.1176)}
@@ -42,7 +45,7 @@ def read_csv(path):
 
 
 def main():
-    out = WORK / "run"
+    out = WORK / ("run" + SUFFIX)
     out.mkdir(parents=True, exist_ok=True)
     if not (REUSE and (out / "run.json").exists()):
         cmd = [str(SPH), "run", str(ROOT / "cases" / "cylinder_re20_2d.toml"), "--out", str(out), "--quiet"]
@@ -96,8 +99,8 @@ def main():
         lo, hi = BOUNDS[q]
         off = 0.0 if lo <= v <= hi else (v - lo) / lo if v < lo else (v - hi) / hi
         lines.append(f"| {q} | {v:.4f} | {lo}–{hi} | {100 * off:+.1f}% |")
-    lines += ["", "![Cd, Cl](cylinder_cd.png)", "", "![wake](cylinder_wake.png)", ""]
-    (OUT / "cylinder.md").write_text("\n".join(lines))
+    lines += ["", f"![Cd, Cl](cylinder{SUFFIX}_cd.png)", "", f"![wake](cylinder{SUFFIX}_wake.png)", ""]
+    (OUT / f"cylinder{SUFFIX}.md").write_text("\n".join(lines))
     fig, ax = plt.subplots(2, 1, figsize=(6, 5), sharex=True)
     ax[0].plot(t, cd)
     ax[0].axhspan(*BOUNDS["drag_coefficient"], color="g", alpha=0.3)
@@ -107,7 +110,7 @@ def main():
     ax[1].set_ylabel("Cl")
     ax[1].set_xlabel("t [s]")
     fig.tight_layout()
-    fig.savefig(OUT / "cylinder_cd.png", dpi=110)
+    fig.savefig(OUT / f"cylinder{SUFFIX}_cd.png", dpi=110)
     fig, ax = plt.subplots(figsize=(9, 2.2))
     s = wk == 0
     sc = ax.scatter(wx[s, 0], wx[s, 1], c=wv[s, 0], s=1.5, cmap="RdBu_r", vmin=-0.1, vmax=0.4)
@@ -115,7 +118,7 @@ def main():
     ax.set_xlim(0, 1.0)
     fig.colorbar(sc, ax=ax, label="u [m/s]")
     fig.tight_layout()
-    fig.savefig(OUT / "cylinder_wake.png", dpi=120)
+    fig.savefig(OUT / f"cylinder{SUFFIX}_wake.png", dpi=120)
     print("\n".join(lines))
 
 
