@@ -7,7 +7,7 @@
 //! sets' names and ranges (`sets/`; inlets may change them), the bodies' state (`bodies/`), the
 //! constraint hook's (`constraints/`), the scheme's warm starts and statistics (`scheme/`), and
 //! the world's clock, step counter, last dt and its limit, extremes (which the next dt reads) and
-//! work counter (`world/`). The cell grids are rebuilt from the restored positions without
+//! work counter (`world/`), and the open boundaries' next id, inlet buffer and totals (`open/`). The cell grids are rebuilt from the restored positions without
 //! moving a particle (each step re-sorts before its first neighbour walk).
 
 use crate::body::Body;
@@ -44,12 +44,16 @@ pub fn capture<D: Dim>(m: &Model<D>) -> Snapshot {
         bodies: _,
         constraints: _,
         reduce: _,
+        open: _,
     } = w;
     w.particles.save(&mut s);
     s.put_text("sets/name", w.sets.iter().map(|x| x.name.clone()).collect());
     s.put_u64("sets/start", w.sets.iter().map(|x| x.range.start as u64).collect());
     s.put_u64("sets/end", w.sets.iter().map(|x| x.range.end as u64).collect());
     save_bodies(&w.bodies, &mut s);
+    if let Some(o) = &w.open {
+        o.save(&mut s);
+    }
     w.constraints.save(&mut s);
     m.scheme.save_state(&mut s);
     let code = LIMITS.iter().position(|l| *l == w.dt_limit).unwrap_or(0) as u64;
@@ -82,6 +86,9 @@ pub fn restore<D: Dim>(m: &mut Model<D>, s: &Snapshot) -> Result<(), String> {
         }
     }
     load_bodies(&mut w.bodies, s)?;
+    if let Some(o) = &mut w.open {
+        o.load(s)?;
+    }
     w.constraints.load(s)?;
     let c = s.u64("world/counters")?;
     if c.len() != 3 {

@@ -10,6 +10,7 @@ mod geometry;
 mod joints;
 mod load;
 mod multi_fluid;
+mod open;
 mod quality;
 mod validate;
 mod value;
@@ -21,6 +22,7 @@ pub use dfsph::DfsphCfg;
 pub use joints::{GaitCfg, JointCfg, JointType, SpringCfg};
 pub use quality::{Preset, Quality};
 pub use value::Value;
+pub use open::{InletCfg, OutletCfg, PressureCfg, VelocityCfg};
 
 use crate::equations::density_diffusion::DiffusionModel;
 use crate::equations::viscosity::LaminarForm;
@@ -57,6 +59,12 @@ pub struct Scene {
     /// Springs and dampers between body points or a body point and a world point (2D).
     #[serde(default)]
     pub spring: Vec<SpringCfg>,
+    /// Open boundaries where fluid enters ([`crate::open_boundary`]).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub inlet: Vec<InletCfg>,
+    /// Open boundaries where fluid leaves.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub outlet: Vec<OutletCfg>,
 }
 
 fn d_h_over_dx() -> f64 {

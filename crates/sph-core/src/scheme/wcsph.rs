@@ -99,6 +99,7 @@ impl<D: Dim> Wcsph<D> {
             }
         }
         w.particles.a = a;
+        w.hold_open_buffers();
     }
 
     /// dρ/dt of fluid and wall particles at the current state (writes `drho`).
@@ -188,6 +189,9 @@ impl<D: Dim> Scheme<D> for Wcsph<D> {
         out.push(st("density", self.rates.describe(&w.sets)));
         if let Some(sh) = w.physics.shifting {
             out.push(st("shifting", vec![format!("fluid: Lind 2012 / Skillen 2013, A = {}", sh.coefficient)]));
+        }
+        if let Some(ob) = &w.open {
+            out.push(st("open boundaries", ob.describe()));
         }
         out.push(st("guard", vec![format!("non-finite state, particles leaving the domain, density error > {}", w.settings.max_density_error)]));
         out
@@ -292,6 +296,7 @@ impl<D: Dim> Scheme<D> for Wcsph<D> {
             w.particles.x.par_iter_mut().zip(shift.par_iter()).for_each(|(x, s)| *x += *s);
             w.wrap_periodic();
         }
+        w.update_open_boundaries();
         w.time += dt;
         w.steps += 1;
         w.dt = dt;
