@@ -38,6 +38,7 @@ pub mod scheme;
 pub mod simulation;
 pub mod study;
 pub mod terms;
+pub mod tracer;
 pub mod world;
 
 pub use dim::{Dim, D2, D3};

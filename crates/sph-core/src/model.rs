@@ -2,7 +2,7 @@
 
 use crate::dim::{Dim, D2, D3};
 use crate::error::StepError;
-use crate::scheme::{Scheme, Stage};
+use crate::scheme::{tracers, Scheme, Stage};
 use crate::world::{DtLimit, World};
 use std::ops::{Deref, DerefMut};
 
@@ -38,7 +38,11 @@ impl<D: Dim> Model<D> {
 
     /// The time step the next step will take before clipping to an output time, and its limit.
     pub fn next_dt(&self) -> (f64, DtLimit) {
-        self.scheme.max_dt(&self.world)
+        let (dt, limit) = self.scheme.max_dt(&self.world);
+        match tracers::max_dt(&self.world) {
+            Some(d) if d < dt && limit != DtLimit::Fixed => (d, DtLimit::Diffusion),
+            _ => (dt, limit),
+        }
     }
 
     /// Advance one step, no further than `t_stop`. Returns the step taken.
@@ -54,6 +58,9 @@ impl<D: Dim> Model<D> {
             limit = DtLimit::Output;
         }
         self.scheme.step(&mut self.world, dt)?;
+        if tracers::active(&self.world) {
+            tracers::step(&mut self.world, dt);
+        }
         self.world.dt_limit = limit;
         Ok(dt)
     }
@@ -65,7 +72,12 @@ impl<D: Dim> Model<D> {
 
     /// The assembled pipeline: the scheme's stages with their terms.
     pub fn stages(&self) -> Vec<Stage> {
-        self.scheme.stages(&self.world)
+        let mut out = self.scheme.stages(&self.world);
+        let t = tracers::describe(&self.world);
+        if !t.is_empty() {
+            out.push(Stage { name: "tracers".into(), lines: t });
+        }
+        out
     }
 }
 

@@ -98,6 +98,8 @@ pub struct Physics<D: Dim> {
     pub solid_bodies: bool,
     /// Pairs of bodies (indices) joined by a `[[joint]]`: no contact force between them.
     pub linked_bodies: Vec<(usize, usize)>,
+    /// Scalar tracers (`[[tracer]]`), in the order of [`crate::particles::Particles::tracers`].
+    pub tracers: Vec<crate::tracer::Tracer>,
 }
 
 impl<D: Dim> Physics<D> {

@@ -41,6 +41,8 @@ pub enum DtLimit {
     /// Particle-speed CFL condition of an incompressible scheme (dt ≤ cfl · dx/|v|max), or its
     /// largest step.
     Speed,
+    /// Tracer diffusion condition dt ≤ 0.1 h²/D (see [`crate::tracer::DIFFUSION_DT`]).
+    Diffusion,
     /// Shortened to land on an output time or the end time.
     Output,
 }
@@ -228,9 +230,12 @@ impl<D: Dim> World<D> {
         for k in self.fluid_sets() {
             let SetKind::Fluid { fluid } = self.sets[k].kind else { continue };
             let rho0 = self.physics.materials[fluid].eos.rho0;
-            let [v, a, d] = self.reduce.max_n(self.sets[k].range.clone(), |i| {
-                [D::norm2(ps.v[i]).sqrt(), D::norm2(ps.a[i]).sqrt(), (ps.rho[i] / rho0 - 1.0).abs()]
-            });
+            let [v, a, d] = if ps.rho0.is_empty() {
+                self.reduce.max_n(self.sets[k].range.clone(), |i| [D::norm2(ps.v[i]).sqrt(), D::norm2(ps.a[i]).sqrt(), (ps.rho[i] / rho0 - 1.0).abs()])
+            } else {
+                // Tracers set each particle's rest density.
+                self.reduce.max_n(self.sets[k].range.clone(), |i| [D::norm2(ps.v[i]).sqrt(), D::norm2(ps.a[i]).sqrt(), (ps.rho[i] / ps.rho0[i] - 1.0).abs()])
+            };
             e = Extremes { v_max: e.v_max.max(v), a_max: e.a_max.max(a), density_error: e.density_error.max(d) };
         }
         let g = self.gravity3();
@@ -306,7 +311,7 @@ impl<D: Dim> World<D> {
             let SetKind::Fluid { fluid } = self.sets[k].kind else { continue };
             let rho0 = self.physics.materials[fluid].eos.rho0;
             let check = |i: usize| -> Option<(&'static str, String)> {
-                let err = (ps.rho[i] / rho0 - 1.0).abs();
+                let err = (ps.rho[i] / if ps.rho0.is_empty() { rho0 } else { ps.rho0[i] } - 1.0).abs();
                 if !D::is_finite(ps.x[i]) {
                     Some(("position", format!("{:?}", D::to_vec(ps.x[i]))))
                 } else if !D::is_finite(ps.v[i]) || !D::is_finite(ps.a[i]) {

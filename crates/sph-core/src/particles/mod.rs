@@ -39,6 +39,13 @@ pub struct Particles<D: Dim> {
     /// Velocity at the start of the step (drift-kick-drift scratch; `v` then holds the prediction
     /// used by velocity-dependent terms).
     pub v_start: Vec<D::Vector>,
+    /// Tracer values, one array per `[[tracer]]` in [`crate::physics::Physics::tracers`] order
+    /// (every particle has an entry; only fluid particles carry a meaningful value). Empty
+    /// without tracers.
+    pub tracers: Vec<Vec<f64>>,
+    /// Per-particle rest density ρ₀ [kg/m³] set by tracers with a density coefficient (see
+    /// [`crate::tracer`]); empty otherwise, and then the fluid's ρ₀ applies.
+    pub rho0: Vec<f64>,
     scratch_vec: Vec<D::Vector>,
     scratch_f64: Vec<f64>,
     scratch_u64: Vec<u64>,
@@ -56,6 +63,8 @@ impl<D: Dim> Default for Particles<D> {
             a: Vec::new(),
             drho: Vec::new(),
             v_start: Vec::new(),
+            tracers: Vec::new(),
+            rho0: Vec::new(),
             scratch_vec: Vec::new(),
             scratch_f64: Vec::new(),
             scratch_u64: Vec::new(),
@@ -85,9 +94,16 @@ impl<D: Dim> Particles<D> {
         self.a.reserve_exact(n);
         self.drho.reserve_exact(n);
         self.v_start.reserve_exact(n);
+        for t in &mut self.tracers {
+            t.reserve_exact(n);
+        }
+        if !self.rho0.is_empty() {
+            self.rho0.reserve_exact(n);
+        }
     }
 
-    /// Append one particle with global label `id`.
+    /// Append one particle with global label `id` (tracer values 0; rest density, if particles
+    /// carry one, `rho`).
     pub fn push(&mut self, id: u64, x: D::Vector, v: D::Vector, rho: f64, m: f64) {
         self.id.push(id);
         self.x.push(x);
@@ -98,6 +114,12 @@ impl<D: Dim> Particles<D> {
         self.a.push(D::Vector::default());
         self.drho.push(0.0);
         self.v_start.push(v);
+        for t in &mut self.tracers {
+            t.push(0.0);
+        }
+        if !self.rho0.is_empty() {
+            self.rho0.push(rho);
+        }
     }
 
     /// Re-order the particles of `range` by `order` (new position `range.start + k` takes old
@@ -118,6 +140,12 @@ impl<D: Dim> Particles<D> {
         gather(&mut self.v_start[r.clone()], &mut self.scratch_vec, order);
         gather(&mut self.rho[r.clone()], &mut self.scratch_f64, order);
         gather(&mut self.m[r.clone()], &mut self.scratch_f64, order);
+        for t in &mut self.tracers {
+            gather(&mut t[r.clone()], &mut self.scratch_f64, order);
+        }
+        if !self.rho0.is_empty() {
+            gather(&mut self.rho0[r.clone()], &mut self.scratch_f64, order);
+        }
         gather(&mut self.id[r], &mut self.scratch_u64, order);
     }
 

@@ -175,6 +175,7 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>, gaug
         fluid: usize,
         fill: usize,
     }
+    let tracer_setup = super::tracers::Setup::new(scene, cx)?;
     let mut seeds: Vec<Seed> = Vec::new();
     let mut fill_hydro = Vec::new();
     let mut regions = Vec::new();
@@ -355,10 +356,14 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>, gaug
     for sd in &seeds {
         tops[sd.fill] = tops[sd.fill].max(height(&sd.x) + 0.5 * dx);
     }
+    let (mut particle_fill, mut particle_rho0) = (Vec::new(), Vec::new());
     for (f, mat) in materials.iter().enumerate() {
         let start = ps.len();
         for (id, sd) in seeds.iter().enumerate().filter(|(_, sd)| sd.fluid == f) {
-            let eos = mat.eos;
+            // A tracer with a density coefficient changes the fill's rest density (salt water).
+            let eos = Tait { rho0: mat.eos.rho0 * tracer_setup.factor(sd.fill), ..mat.eos };
+            particle_fill.push(sd.fill);
+            particle_rho0.push(mat.eos.rho0);
             let rho = if let Some(p) = sd.p {
                 eos.density(p)
             } else if fill_hydro[sd.fill] {
@@ -398,6 +403,8 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>, gaug
             bounds_hi[a] = bounds_hi[a].max(u[a]);
         }
     }
+
+    tracer_setup.install(&mut ps, &particle_fill, &particle_rho0);
 
     // Domain.
     let periodic: Vec<bool> = match &s.periodic {
@@ -500,6 +507,7 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>, gaug
         dx,
         materials,
         boundary_groups: groups,
+        tracers: tracer_setup.tracers,
     };
     let settings = Settings { cfl: s.cfl, fixed_dt: s.dt, max_density_error: s.max_density_error, periodic: per };
     let mut world = World::new(ps, sets, physics, settings, (lo, hi), bodies);

@@ -10,6 +10,7 @@ mod geometry;
 mod joints;
 mod load;
 mod quality;
+mod tracers;
 mod validate;
 mod value;
 
@@ -19,6 +20,7 @@ pub use body_cfg::{BodyCfg, Coupling, EllipseCfg, MotionCfg, Numbers};
 pub use dfsph::DfsphCfg;
 pub use joints::{GaitCfg, JointCfg, JointType, SpringCfg};
 pub use quality::{Preset, Quality};
+pub use tracers::TracerCfg;
 pub use value::Value;
 
 use crate::equations::density_diffusion::DiffusionModel;
@@ -56,6 +58,9 @@ pub struct Scene {
     /// Springs and dampers between body points or a body point and a world point (2D).
     #[serde(default)]
     pub spring: Vec<SpringCfg>,
+    /// Scalar tracers carried by the fluid (salinity, temperature, dye).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub tracer: Vec<TracerCfg>,
 }
 
 fn d_h_over_dx() -> f64 {
@@ -248,6 +253,9 @@ pub struct FillCfg {
     /// hexagonal packing is the stable arrangement of particles under pressure.
     #[serde(default)]
     pub lattice: Lattice,
+    /// Initial tracer values by `[[tracer]]` name (default 0 for each tracer).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tracers: Option<std::collections::BTreeMap<String, f64>>,
 }
 
 /// Fill arrangement.

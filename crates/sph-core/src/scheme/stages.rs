@@ -4,6 +4,7 @@
 
 use super::pass::{self, Source, BLOCK};
 use crate::dim::Dim;
+use crate::equations::eos::Tait;
 use crate::equations::shifting::{surface_threshold, tensile_factor};
 use crate::kernel::Kernel;
 use crate::neighbours::{Pairs, Walk};
@@ -49,6 +50,12 @@ pub fn equation_of_state<D: Dim>(w: &mut World<D>) {
     for set in &w.sets {
         let r = set.range.clone();
         match set.kind {
+            // Tracers that set the density (salt water) give each fluid particle its own ρ₀.
+            SetKind::Fluid { fluid } if !w.particles.rho0.is_empty() => {
+                let eos = w.physics.materials[fluid].eos;
+                let (p, rho, rho0) = (&mut w.particles.p[r.clone()], &w.particles.rho[r.clone()], &w.particles.rho0[r]);
+                p.par_iter_mut().zip(rho.par_iter().zip(rho0.par_iter())).with_min_len(1024).for_each(|(p, (&rho, &rho0))| *p = Tait { rho0, ..eos }.pressure(rho));
+            }
             SetKind::Fluid { fluid } | SetKind::Wall { fluid } => {
                 let eos = w.physics.materials[fluid].eos;
                 let (p, rho) = (&mut w.particles.p[r.clone()], &w.particles.rho[r]);

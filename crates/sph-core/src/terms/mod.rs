@@ -21,6 +21,7 @@ pub mod density_diffusion;
 pub mod laminar_viscosity;
 pub mod pressure;
 pub mod registry;
+pub mod tracer_diffusion;
 
 use crate::dim::Dim;
 use crate::neighbours::Pairs;
