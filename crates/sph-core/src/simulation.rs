@@ -254,6 +254,9 @@ impl Simulation {
             let order = ps.id_order();
             let vectors = |a: &[D::Vector]| Column::Vectors(order.iter().flat_map(|&i| D::to_vec(a[i])).collect(), D::N);
             let scalars = |a: &[f64]| Column::Scalars(order.iter().map(|&i| a[i]).collect());
+            if let Some(k) = w.physics.tracers.iter().position(|t| t.name == field) {
+                return scalars(&ps.tracers[k]);
+            }
             match field {
                 "position" => vectors(&ps.x),
                 "velocity" => vectors(&ps.v),
@@ -290,7 +293,29 @@ impl Simulation {
                 _ => unreachable!("column() returns the type of each field"),
             }
         }
+        for name in self.tracer_names() {
+            if let Column::Scalars(v) = self.column(&name) {
+                f.tracers.push((name, v));
+            }
+        }
         f
+    }
+
+    /// Names of the scene's tracers (`[[tracer]]`), in order.
+    pub fn tracer_names(&self) -> Vec<String> {
+        with_world!(&self.world, |w| w.physics.tracers.iter().map(|t| t.name.clone()).collect())
+    }
+
+    /// The values of tracer `name` in id order (every particle; only fluid particles carry one),
+    /// or `None` when the scene has no such tracer.
+    pub fn tracer(&self, name: &str) -> Option<Vec<f64>> {
+        match self.tracer_names().iter().any(|t| t == name) {
+            true => match self.column(name) {
+                Column::Scalars(v) => Some(v),
+                _ => None,
+            },
+            false => None,
+        }
     }
 
     /// Overwrite positions or velocities of fluid particles (id order, N × D row-major); other
@@ -455,6 +480,9 @@ impl FrameSource for Simulation {
     }
     fn sample_probes(&self) -> Vec<Sample> {
         Simulation::sample_probes(self)
+    }
+    fn tracer_names(&self) -> Vec<String> {
+        Simulation::tracer_names(self)
     }
     fn scene_text(&self) -> &str {
         &self.scene_text

@@ -262,6 +262,7 @@ mod tests {
             id: vec![0, 1, 2],
             kind: vec![0, 0, 1],
             material: vec![0, 0, 3],
+            tracers: Vec::new(),
         }
     }
 

@@ -25,6 +25,8 @@ pub struct Frame {
     pub kind: Vec<u8>,
     /// Fluid index (fluid and wall particles) or boundary group (boundary particles).
     pub material: Vec<u16>,
+    /// Tracer values by name (`[[tracer]]` order), each in id order; empty without tracers.
+    pub tracers: Vec<(String, Vec<f64>)>,
 }
 
 impl Frame {
@@ -35,6 +37,10 @@ impl Frame {
     /// True when empty.
     pub fn is_empty(&self) -> bool {
         self.id.is_empty()
+    }
+    /// The values of tracer `name`, if the frame has it.
+    pub fn tracer(&self, name: &str) -> Option<&[f64]> {
+        self.tracers.iter().find(|(n, _)| n == name).map(|(_, v)| v.as_slice())
     }
 }
 

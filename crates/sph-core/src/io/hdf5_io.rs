@@ -1,6 +1,7 @@
 //! `particles.h5`: root attributes `dimension`, `scene`; one group per frame `/frames/NNNNNN` with
 //! datasets `position` (N×D), `velocity` (N×D), `density`, `pressure`, `mass`, `id`, `kind`,
-//! `material` and attributes `time`, `step`. The file is flushed after each frame.
+//! `material` and attributes `time`, `step`; with `[[tracer]]`s one dataset per tracer, named after
+//! it, and the attribute `tracers` (their names, comma-separated). The file is flushed after each frame.
 
 use crate::error::Error;
 use super::Frame;
@@ -61,6 +62,19 @@ impl FrameWriter {
 }
 
 impl FrameWriter {
+    /// Add the tracers to frame `name`: one dataset of N floats per tracer, named after it, and
+    /// the attribute `tracers` listing their names (comma-separated).
+    pub fn write_tracers(&mut self, name: &str, tracers: &[(String, Vec<f64>)]) -> Result<(), Error> {
+        let g = self.frames.group(name)?;
+        for (field, v) in tracers {
+            g.new_dataset::<f64>().shape(v.len()).create(field.as_str())?.write_raw(v.as_slice())?;
+        }
+        let names: VarLenUnicode = tracers.iter().map(|t| t.0.as_str()).collect::<Vec<_>>().join(",").parse().map_err(|e| Error::Output(format!("tracer names: {e:?}")))?;
+        g.new_attr::<VarLenUnicode>().create("tracers")?.write_scalar(&names)?;
+        self.file.flush()?;
+        Ok(())
+    }
+
     /// Add the bodies' state to frame `name`: datasets `body_position`, `body_velocity`,
     /// `body_orientation` (w, x, y, z), `body_angular_velocity`, `body_force`, `body_torque`
     /// (one row of 3 or 4 per body) and the attribute `body_names` (comma-separated).
@@ -126,7 +140,15 @@ impl OutputReader {
     pub fn frame(&self, i: usize) -> Result<Frame, Error> {
         let name = self.names.get(i).ok_or_else(|| Error::Output(format!("no frame {i} (there are {})", self.len())))?;
         let g = self.file.group(&format!("frames/{name}"))?;
+        let mut tracers = Vec::new();
+        if g.attr_names()?.iter().any(|a| a == "tracers") {
+            let names = g.attr("tracers")?.read_scalar::<VarLenUnicode>()?.as_str().to_string();
+            for t in names.split(',').filter(|t| !t.is_empty()) {
+                tracers.push((t.to_string(), g.dataset(t)?.read_raw()?));
+            }
+        }
         Ok(Frame {
+            tracers,
             dimension: self.dimension,
             time: g.attr("time")?.read_scalar()?,
             step: g.attr("step")?.read_scalar()?,

@@ -55,6 +55,10 @@ pub trait FrameSource {
     fn sample_probes(&self) -> Vec<Sample>;
     /// The scene TOML as run.
     fn scene_text(&self) -> &str;
+    /// Names of the tracers (`[[tracer]]`), each also a [`FrameSource::column`] (default none).
+    fn tracer_names(&self) -> Vec<String> {
+        Vec::new()
+    }
     /// Columns of `gauges.csv` after `time` (empty: no gauge file).
     fn gauge_columns(&self) -> Vec<String>;
     /// Gauge values, one per column.
@@ -125,7 +129,8 @@ impl Output {
         };
         let joints = csv("joints.csv", JOINT_HEADER, !jr.is_empty())?;
         let springs = csv("springs.csv", SPRING_HEADER, !sr.is_empty())?;
-        let xdmf = xdmf::XdmfWriter::create(&dir.join("particles.xdmf"), "particles.h5", sim.dimension())?;
+        let mut xdmf = xdmf::XdmfWriter::create(&dir.join("particles.xdmf"), "particles.h5", sim.dimension())?;
+        xdmf.scalars = sim.tracer_names();
         Ok(Self { dir: dir.to_path_buf(), h5, frames: Vec::new(), dimension: sim.dimension(), diagnostics, probes, gauges, bodies, joints, springs, xdmf })
     }
 
@@ -151,6 +156,17 @@ impl Output {
         self.h5.write_columns(&name, sim.time(), sim.steps(), |field| sim.column(field))?;
         if !bodies.is_empty() {
             self.h5.write_bodies(&name, &bodies)?;
+        }
+        let tracers: Vec<(String, Vec<f64>)> = sim
+            .tracer_names()
+            .into_iter()
+            .filter_map(|t| match sim.column(&t) {
+                Column::Scalars(v) => Some((t, v)),
+                _ => None,
+            })
+            .collect();
+        if !tracers.is_empty() {
+            self.h5.write_tracers(&name, &tracers)?;
         }
         if let Some(f) = &mut self.bodies {
             for b in &bodies {

@@ -16,6 +16,8 @@ pub(crate) struct XdmfWriter {
     file: File,
     h5: String,
     dim: usize,
+    /// Extra per-particle float fields of every frame (the tracers, by name).
+    pub(crate) scalars: Vec<String>,
 }
 
 impl XdmfWriter {
@@ -26,12 +28,12 @@ impl XdmfWriter {
         file.write_all(HEADER.as_bytes())?;
         file.write_all(FOOTER.as_bytes())?;
         file.flush()?;
-        Ok(Self { file, h5: h5.to_string(), dim })
+        Ok(Self { file, h5: h5.to_string(), dim, scalars: Vec::new() })
     }
 
     /// Append the grid of frame `name` (time [s], `n` particles) before the footer.
     pub(crate) fn append(&mut self, name: &str, time: f64, n: usize) -> std::io::Result<()> {
-        let grid = grid(&self.h5, self.dim, name, time, n);
+        let grid = grid(&self.h5, self.dim, name, time, n, &self.scalars);
         self.file.seek(SeekFrom::End(-(FOOTER.len() as i64)))?;
         self.file.write_all(grid.as_bytes())?;
         self.file.write_all(FOOTER.as_bytes())?;
@@ -39,15 +41,17 @@ impl XdmfWriter {
     }
 }
 
-/// One frame's `<Grid>`: Polyvertex topology, geometry and every per-particle field from HDF5.
-fn grid(h5: &str, dim: usize, name: &str, time: f64, n: usize) -> String {
+/// One frame's `<Grid>`: Polyvertex topology, geometry and every per-particle field from HDF5
+/// (the built-in ones, then `scalars`: the tracers).
+fn grid(h5: &str, dim: usize, name: &str, time: f64, n: usize, scalars: &[String]) -> String {
     let geom = if dim == 2 { "XY" } else { "XYZ" };
     let g = format!("{h5}:/frames/{name}");
     let mut s = format!("   <Grid Name=\"frame{name}\" GridType=\"Uniform\">\n    <Time Value=\"{time:.9e}\"/>\n");
     s += &format!("    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{n}\"/>\n");
     s += &format!("    <Geometry GeometryType=\"{geom}\">\n     <DataItem Dimensions=\"{n} {dim}\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">{g}/position</DataItem>\n    </Geometry>\n");
     s += &format!("    <Attribute Name=\"velocity\" AttributeType=\"Vector\" Center=\"Node\">\n     <DataItem Dimensions=\"{n} {dim}\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">{g}/velocity</DataItem>\n    </Attribute>\n");
-    for (field, ty, prec) in [("density", "Float", 8), ("pressure", "Float", 8), ("mass", "Float", 8), ("id", "UInt", 8), ("kind", "UChar", 1), ("material", "UInt", 2)] {
+    let builtin = [("density", "Float", 8), ("pressure", "Float", 8), ("mass", "Float", 8), ("id", "UInt", 8), ("kind", "UChar", 1), ("material", "UInt", 2)];
+    for (field, ty, prec) in builtin.into_iter().chain(scalars.iter().map(|t| (t.as_str(), "Float", 8))) {
         s += &format!("    <Attribute Name=\"{field}\" AttributeType=\"Scalar\" Center=\"Node\">\n     <DataItem Dimensions=\"{n}\" NumberType=\"{ty}\" Precision=\"{prec}\" Format=\"HDF\">{g}/{field}</DataItem>\n    </Attribute>\n");
     }
     s += "   </Grid>\n";
@@ -125,7 +129,7 @@ mod tests {
             let t = std::time::Instant::now();
             let mut body = String::new();
             for i in 0..frames {
-                body += &grid("p.h5", 3, &format!("{i:06}"), i as f64, 100_000);
+                body += &grid("p.h5", 3, &format!("{i:06}"), i as f64, 100_000, &[]);
                 let tmp = dir.join("b.xdmf.tmp");
                 std::fs::write(&tmp, format!("{HEADER}{body}{FOOTER}")).unwrap();
                 std::fs::rename(&tmp, dir.join("b.xdmf")).unwrap();

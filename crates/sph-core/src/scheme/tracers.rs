@@ -12,7 +12,7 @@ use super::stages::neighbour_sums;
 use crate::dim::Dim;
 use crate::kernel::Kernel;
 use crate::particles::SetKind;
-use crate::terms::tracer_diffusion::TracerDiffusion;
+use crate::terms::tracer_diffusion::{lattice_calibration, TracerDiffusion};
 use crate::tracer::{density_factor, max_diffusivity, sets_density, DIFFUSION_DT};
 use crate::with_kernel;
 use crate::world::World;
@@ -36,12 +36,18 @@ pub fn describe<D: Dim>(w: &World<D>) -> Vec<String> {
         .physics
         .tracers
         .iter()
-        .map(|t| if t.diffusivity > 0.0 { TracerDiffusion::new(t.diffusivity, h).describe(&t.name) } else { format!("{}: advected (D = 0)", t.name) })
+        .map(|t| if t.diffusivity > 0.0 { TracerDiffusion::new(t.diffusivity, h, calibration(w)).describe(&t.name) } else { format!("{}: advected (D = 0)", t.name) })
         .collect();
     if sets_density(&w.physics.tracers) {
         out.push("fluid: rest density ρ₀ = ρ₀,fluid (1 + Σ β C) per particle, used by the equation of state".into());
     }
     out
+}
+
+/// λ of the scene's kernel and lattice ([`lattice_calibration`]).
+fn calibration<D: Dim>(w: &World<D>) -> f64 {
+    let (kind, h) = (w.physics.kernel, w.physics.h);
+    with_kernel!(kind, h, D::N, |k| lattice_calibration(&k, w.physics.dx, D::N, 0.01 * h * h))
 }
 
 /// Diffuse every tracer with D > 0 by one step `dt` and refresh the rest densities.
@@ -58,7 +64,7 @@ fn diffuse<D: Dim, K: Kernel, const PERIODIC: bool>(k: &K, w: &mut World<D>, dt:
         if d <= 0.0 {
             continue;
         }
-        let term = TracerDiffusion::new(d, w.physics.h);
+        let term = TracerDiffusion::new(d, w.physics.h, lattice_calibration(k, w.physics.dx, D::N, 0.01 * w.physics.h * w.physics.h));
         // Every rate from the old values, then the update.
         let rates: Vec<(usize, Vec<f64>)> = fluids
             .iter()

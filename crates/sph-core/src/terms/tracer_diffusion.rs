@@ -15,21 +15,55 @@
 /// Tracer diffusion between fluid particles, with diffusivity D and η² = 0.01 h².
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TracerDiffusion {
-    /// D [m²/s].
+    /// D [m²/s] times the lattice calibration λ ([`lattice_calibration`]).
     pub diffusivity: f64,
     /// η² = 0.01 h² [m²].
     pub eta2: f64,
+    /// λ.
+    pub calibration: f64,
+}
+
+/// The constant λ that makes the operator exact for a quadratic field on the initial lattice:
+/// λ = −d / Σ_b dx^d r_b² F(r_b) over a square (cubic) lattice of spacing `dx` around a particle.
+///
+/// The Brookshaw Laplacian's kernel sum Σ_b V_b r_b² F_b equals −d only in the continuum limit
+/// with η → 0; at a fixed h/dx its lattice value differs by a constant (measured: the uncalibrated
+/// operator missed the erf step by 0.56% of the jump at both dx = 1/100 and 1/200 with Wendland C2,
+/// h = 1.3 dx, tests/tracers.rs), so the error did not fall with dx. A single constant keeps every
+/// pair symmetric (the total stays conserved); it is the discrete analogue of the calibrated
+/// constant of the `laminar` viscosity ([`crate::equations::viscosity::constant`]).
+pub fn lattice_calibration<K: crate::kernel::Kernel>(k: &K, dx: f64, dim: usize, eta2: f64) -> f64 {
+    let n = (k.support() / dx).ceil() as i64 + 1;
+    let nz = if dim == 3 { n } else { 0 };
+    let mut sum = 0.0;
+    for a in -n..=n {
+        for b in -n..=n {
+            for c in -nz..=nz {
+                let r2 = ((a * a + b * b + c * c) as f64) * dx * dx;
+                let r = r2.sqrt();
+                if r == 0.0 || r >= k.support() {
+                    continue;
+                }
+                sum += dx.powi(dim as i32) * r2 * (k.fac(r) * r2 / (r2 + eta2));
+            }
+        }
+    }
+    -(dim as f64) / sum
 }
 
 impl TracerDiffusion {
-    /// The term for diffusivity `d` at smoothing length `h`.
-    pub fn new(d: f64, h: f64) -> Self {
-        Self { diffusivity: d, eta2: 0.01 * h * h }
+    /// The term for diffusivity `d` at smoothing length `h` with lattice calibration λ.
+    pub fn new(d: f64, h: f64, calibration: f64) -> Self {
+        Self { diffusivity: d * calibration, eta2: 0.01 * h * h, calibration }
     }
 
     /// What `sph check` prints.
     pub fn describe(&self, name: &str) -> String {
-        format!("{name}: Cleary & Monaghan 1999 diffusion, D = {:e} m²/s (harmonic mean of ρD), fluid ← fluid only", self.diffusivity)
+        format!(
+            "{name}: Cleary & Monaghan 1999 diffusion, D = {:e} m²/s (harmonic mean of ρD; lattice calibration λ = {:.5}), fluid ← fluid only",
+            self.diffusivity / self.calibration,
+            self.calibration
+        )
     }
 
     /// The pair's contribution (mⱼ/ρⱼ) k̄ᵢⱼ (Cᵢ − Cⱼ) Fᵢⱼ to ρᵢ dCᵢ/dt, at separation r (fac =
@@ -50,7 +84,7 @@ mod tests {
 
     #[test]
     fn pair_flux_is_antisymmetric_and_downhill() {
-        let t = TracerDiffusion::new(1e-3, 0.01);
+        let t = TracerDiffusion::new(1e-3, 0.01, 1.0);
         let (mi, mj, ri, rj) = (0.11, 0.1, 1050.0, 1000.0);
         let fac = -3.0;
         let fij = mi * t.pair(ri, rj, mj, 1.0, 0.0, 0.005, fac) / ri;
