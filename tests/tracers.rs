@@ -147,3 +147,53 @@ fn unknown_tracer_names_are_errors_naming_the_key() {
     let e = sph_core::Simulation::from_toml_str(&bad, "<test>", &[]).err().expect("reserved name must fail").to_string();
     assert!(e.contains("tracer[0].name"), "{e}");
 }
+
+/// Distances of the heavy (floor) and light (lid) fronts from the gate: the third-outermost brine
+/// particle to the right and fresh particle to the left (robust to a single stray particle).
+fn fronts(f: &Frame, s0: f64, gate: f64) -> (f64, f64) {
+    let s = f.tracer("salinity").unwrap();
+    let (mut brine, mut fresh): (Vec<f64>, Vec<f64>) = (Vec::new(), Vec::new());
+    for i in (0..f.len()).filter(|&i| f.kind[i] == 0) {
+        if s[i] > 0.5 * s0 { brine.push(f.position[2 * i]) } else { fresh.push(f.position[2 * i]) }
+    }
+    brine.sort_by(f64::total_cmp);
+    fresh.sort_by(f64::total_cmp);
+    (brine[brine.len() - 3] - gate, gate - fresh[2])
+}
+
+/// Least-squares slope of x(t) over the samples with x in [lo, hi].
+fn speed(t: &[f64], x: &[f64], lo: f64, hi: f64) -> (f64, usize) {
+    let p: Vec<(f64, f64)> = t.iter().zip(x).filter(|(_, &x)| x >= lo && x <= hi).map(|(&t, &x)| (t, x)).collect();
+    let n = p.len() as f64;
+    let (mt, mx) = (p.iter().map(|q| q.0).sum::<f64>() / n, p.iter().map(|q| q.1).sum::<f64>() / n);
+    let sxy: f64 = p.iter().map(|q| (q.0 - mt) * (q.1 - mx)).sum();
+    let sxx: f64 = p.iter().map(|q| (q.0 - mt).powi(2)).sum();
+    (sxy / sxx, p.len())
+}
+
+/// Lock exchange (`cases/lock_exchange_2d.toml`: brine S = 0.065 with β = 0.77, Δρ/ρ = 0.050,
+/// H = 0.2 m, full-depth lock in a closed tank 6H long) at CI resolution H/dx = 20: the fronts'
+/// speed over the constant-speed phase (each front 1H-2.2H from the gate), as Fr = U/√(g'H).
+#[test]
+fn lock_exchange_front_froude_number() {
+    let (h, s0, gate) = (0.2, 0.065, 0.6);
+    let gp = 9.81 * 0.77 * s0;
+    let mut sim = case("lock_exchange_2d", &["simulation.end_time=3.5"]);
+    let (mut t, mut xh, mut xl) = (Vec::new(), Vec::new(), Vec::new());
+    let mut next = 0.0;
+    while next <= 3.5 + 1e-9 {
+        advance(&mut sim, next);
+        let (a, b) = fronts(&sim.frame(), s0, gate);
+        t.push(sim.time());
+        xh.push(a);
+        xl.push(b);
+        next += 0.05;
+    }
+    let ((uh, nh), (ul, nl)) = (speed(&t, &xh, h, 2.2 * h), speed(&t, &xl, h, 2.2 * h));
+    let u_ref = (gp * h).sqrt();
+    let (fh, fl) = (uh / u_ref, ul / u_ref);
+    let fm = 0.5 * (fh + fl);
+    println!("heavy front Fr {fh:.3} ({nh} samples), light front Fr {fl:.3} ({nl} samples), mean {fm:.3}; theory 0.5, lab 0.46-0.48, target 0.45-0.50");
+    assert!(nh >= 5 && nl >= 5, "the fronts must cross the window 1H-2.2H ({nh}, {nl} samples)");
+    assert!((FR_CI.0..=FR_CI.1).contains(&fm), "mean front Froude number {fm:.3} outside the CI band {FR_CI:?}");
+}

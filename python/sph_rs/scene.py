@@ -23,7 +23,7 @@ if TYPE_CHECKING:
 __all__ = ["Scene"]
 
 # Top-level tables, in the order they are written.
-_ARRAYS = ("fluid", "fill", "boundary", "probe", "gauge", "body", "joint", "spring")
+_ARRAYS = ("fluid", "tracer", "fill", "boundary", "probe", "gauge", "body", "joint", "spring")
 
 
 def _plain(v: Any) -> Any:
@@ -64,7 +64,7 @@ class Scene:
     """A scene made in Python, with the structure of a TOML scene file.
 
     ``Scene(dimension=2, dx=0.01, end_time=1.0, gravity=[0.0, -9.81], ...)`` sets the
-    ``[simulation]`` table (any key of docs/scenes.md as a keyword); ``add_fluid``, ``add_fill``,
+    ``[simulation]`` table (any key of docs/scenes.md as a keyword); ``add_fluid``, ``add_tracer``, ``add_fill``,
     ``add_boundary``, ``add_probe``, ``add_body``, ``add_joint`` and ``add_spring`` append the other
     tables and return the scene, so calls chain. The tables are plain dicts and lists in
     ``simulation``, ``fluid``, ``fill``, ``boundary``, ``probe``, ``body``, ``joint`` and ``spring``,
@@ -77,6 +77,7 @@ class Scene:
         self.simulation: dict[str, Any] = {"dimension": dimension, "dx": dx, "end_time": end_time}
         self.simulation.update(_plain(simulation))
         self.fluid: list[dict[str, Any]] = []
+        self.tracer: list[dict[str, Any]] = []
         self.fill: list[dict[str, Any]] = []
         self.boundary: list[dict[str, Any]] = []
         self.probe: list[dict[str, Any]] = []
@@ -101,6 +102,13 @@ class Scene:
         self.fluid.append({"name": name, "density": density, **_plain(keys)})
         return self
 
+    def add_tracer(self, name: str, **keys: Any) -> Scene:
+        """Append a ``[[tracer]]`` (a scalar carried by the fluid particles): ``name`` and optional
+        ``diffusivity`` [m²/s] and ``density_coefficient`` (β in ρ₀ = ρ_fluid (1 + β C)). Fills
+        set initial values with ``tracers={"salinity": 0.035}``."""
+        self.tracer.append({"name": name, **_plain(keys)})
+        return self
+
     def add_fill(
         self,
         *,
@@ -114,7 +122,8 @@ class Scene:
         """Append a ``[[fill]]`` region of fluid particles at spacing dx: exactly one of ``box``
         (``(min, max)`` or a dict), ``circle`` / ``sphere`` (``(center, radius)`` or a dict) or
         ``polygon`` (vertices); ``fluid`` names the material (default: the first). Other keys:
-        ``velocity``, ``pressure`` (numbers or expressions in x, y, z), ``hydrostatic``, ``lattice``."""
+        ``velocity``, ``pressure`` (numbers or expressions in x, y, z), ``hydrostatic``, ``lattice``,
+        ``tracers`` (initial tracer values by name, a dict)."""
         t: dict[str, Any] = {}
         if fluid is not None:
             t["fluid"] = fluid

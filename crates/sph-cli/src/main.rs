@@ -386,8 +386,8 @@ fn render_cmd(outdir: &Path, frame: Option<usize>, all: bool, field: &str, width
         Err(c) => return c,
     };
     for i in frames {
-        let path = outdir.join(format!("{}_{:06}.png", field_name(field), i));
-        match reader.frame(i).and_then(|f| render::render(&f, field, &path, width)) {
+        let path = outdir.join(format!("{}_{:06}.png", field.name(), i));
+        match reader.frame(i).and_then(|f| render::render(&f, &field, &path, width)) {
             Ok(()) => println!("{}", path.display()),
             Err(e) => {
                 eprintln!("error: frame {i}: {e}");
@@ -398,11 +398,3 @@ fn render_cmd(outdir: &Path, frame: Option<usize>, all: bool, field: &str, width
     ExitCode::SUCCESS
 }
 
-fn field_name(f: Field) -> &'static str {
-    match f {
-        Field::Speed => "speed",
-        Field::Pressure => "pressure",
-        Field::Density => "density",
-        Field::Material => "material",
-    }
-}

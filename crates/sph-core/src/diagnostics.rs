@@ -140,7 +140,9 @@ pub fn measure<D: Dim>(w: &World<D>) -> Diagnostics {
         for (t, x) in sums.iter_mut().zip(s) {
             *t += x;
         }
-        let [v, d] = w.reduce.max_n(range, |i| [D::norm2(ps.v[i]).sqrt(), (ps.rho[i] / eos.rho0 - 1.0).abs()]);
+        // Tracers may set each particle's rest density.
+        let rho0 = |i: usize| if ps.rho0.is_empty() { eos.rho0 } else { ps.rho0[i] };
+        let [v, d] = w.reduce.max_n(range, |i| [D::norm2(ps.v[i]).sqrt(), (ps.rho[i] / rho0(i) - 1.0).abs()]);
         vmax = vmax.max(v);
         derr = derr.max(d);
     }

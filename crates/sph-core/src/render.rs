@@ -6,7 +6,7 @@ use crate::io::Frame;
 use std::path::Path;
 
 /// Field to colour by.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Field {
     /// |v| [m/s].
     Speed,
@@ -16,6 +16,8 @@ pub enum Field {
     Density,
     /// Fluid index.
     Material,
+    /// A tracer (`[[tracer]]`) by name.
+    Tracer(String),
 }
 
 impl std::str::FromStr for Field {
@@ -26,18 +28,32 @@ impl std::str::FromStr for Field {
             "pressure" => Ok(Field::Pressure),
             "density" => Ok(Field::Density),
             "material" => Ok(Field::Material),
-            _ => Err(format!("unknown field `{s}` (speed, pressure, density, material)")),
+            // Any other name is a tracer; a frame without it is refused by `render`.
+            t if !t.is_empty() && t.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') => Ok(Field::Tracer(t.to_string())),
+            _ => Err(format!("unknown field `{s}` (speed, pressure, density, material, or a tracer's name)")),
         }
     }
 }
 
 impl Field {
-    fn label(self) -> &'static str {
+    fn label(&self) -> String {
         match self {
-            Field::Speed => "speed m/s",
-            Field::Pressure => "pressure pa",
-            Field::Density => "density kg/m3",
+            Field::Speed => "speed m/s".into(),
+            Field::Pressure => "pressure pa".into(),
+            Field::Density => "density kg/m3".into(),
+            Field::Material => "material".into(),
+            Field::Tracer(t) => t.clone(),
+        }
+    }
+
+    /// The field's name (`speed`, ..., or the tracer's), e.g. for file names.
+    pub fn name(&self) -> &str {
+        match self {
+            Field::Speed => "speed",
+            Field::Pressure => "pressure",
+            Field::Density => "density",
             Field::Material => "material",
+            Field::Tracer(t) => t,
         }
     }
 }
@@ -168,7 +184,14 @@ pub(crate) fn fmt_num(v: f64) -> String {
 }
 
 /// Render `frame` coloured by `field` to `path` (PNG, `width` pixels wide).
-pub fn render(frame: &Frame, field: Field, path: &Path, width: usize) -> Result<(), Error> {
+pub fn render(frame: &Frame, field: &Field, path: &Path, width: usize) -> Result<(), Error> {
+    let tracer = match field {
+        Field::Tracer(t) => Some(frame.tracer(t).ok_or_else(|| {
+            let known: Vec<&str> = frame.tracers.iter().map(|t| t.0.as_str()).collect();
+            Error::Output(format!("unknown field `{t}` (speed, pressure, density, material; tracers: {})", if known.is_empty() { "none".into() } else { known.join(", ") }))
+        })?),
+        _ => None,
+    };
     let d = frame.dimension;
     let n = frame.len();
     let vert = d - 1;
@@ -197,6 +220,7 @@ pub fn render(frame: &Frame, field: Field, path: &Path, width: usize) -> Result<
             Field::Pressure => frame.pressure[i],
             Field::Density => frame.density[i],
             Field::Material => frame.material[i] as f64,
+            Field::Tracer(_) => tracer.map_or(0.0, |c| c[i]),
         }
     };
     let fluid: Vec<usize> = (0..n).filter(|&i| frame.kind[i] == 0).collect();
@@ -247,7 +271,7 @@ pub fn render(frame: &Frame, field: Field, path: &Path, width: usize) -> Result<
             img.put(x, y, colormap(t));
         }
     }
-    img.text(bx, by0 - 22, field.label(), 2);
+    img.text(bx, by0 - 22, &field.label(), 2);
     img.text(bx + 30, by0, &fmt_num(hi), 2);
     img.text(bx + 30, by1 - 10, &fmt_num(lo), 2);
     img.text(margin as i64, 4, &format!("t = {}", fmt_num(frame.time)), 2);

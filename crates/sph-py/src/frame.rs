@@ -4,8 +4,9 @@
 use crate::errors::core_error;
 use numpy::ndarray::Array2;
 use numpy::{Element, IntoPyArray, PyArray1, PyArray2, PyArrayMethods, PyUntypedArrayMethods};
-use pyo3::exceptions::{PyIndexError, PyValueError};
+use pyo3::exceptions::{PyIndexError, PyKeyError, PyValueError};
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
 use std::path::PathBuf;
 
 /// A read-only NumPy array that owns `v` (moved, not copied).
@@ -62,6 +63,10 @@ pub struct PyFrame {
     /// uint16 array of shape (N,): fluid index (fluid and wall particles) or boundary group.
     #[pyo3(get)]
     pub materials: Py<PyArray1<u16>>,
+    /// Tracers (`[[tracer]]`): dict of name → float64 array of shape (N,) (fluid particles carry
+    /// the value; others 0). Empty without tracers.
+    #[pyo3(get)]
+    pub tracers: Py<PyDict>,
 }
 
 impl PyFrame {
@@ -80,6 +85,13 @@ impl PyFrame {
             ids: ro1(py, f.id),
             kinds: ro1(py, f.kind),
             materials: ro1(py, f.material),
+            tracers: {
+                let d = PyDict::new(py);
+                for (name, v) in f.tracers {
+                    d.set_item(name, ro1(py, v))?;
+                }
+                d.unbind()
+            },
         })
     }
 }
@@ -90,6 +102,19 @@ impl PyFrame {
     #[getter]
     fn n_particles(&self, py: Python<'_>) -> usize {
         self.ids.bind(py).len()
+    }
+
+    /// The values of tracer `name`: read-only float64 array (N,), id order. Raises KeyError
+    /// naming the scene's tracers when there is no such tracer.
+    pub(crate) fn tracer(&self, py: Python<'_>, name: &str) -> PyResult<Py<PyAny>> {
+        let d = self.tracers.bind(py);
+        match d.get_item(name)? {
+            Some(v) => Ok(v.unbind()),
+            None => {
+                let known: Vec<String> = d.keys().iter().map(|k| k.to_string()).collect();
+                Err(PyKeyError::new_err(format!("no tracer `{name}` (tracers: {})", if known.is_empty() { "none".into() } else { known.join(", ") })))
+            }
+        }
     }
 
     /// Number of particles N.

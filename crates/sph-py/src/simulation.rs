@@ -584,6 +584,19 @@ impl PySimulation {
         Ok(self.snapshot(py)?.get().materials.clone_ref(py))
     }
 
+    /// Tracers (`[[tracer]]`): dict of name → read-only float64 array (N,), id order, per-step
+    /// snapshot (fluid particles carry the value; others 0).
+    #[getter]
+    fn tracers(&mut self, py: Python<'_>) -> PyResult<Py<PyDict>> {
+        Ok(self.snapshot(py)?.get().tracers.clone_ref(py))
+    }
+
+    /// The values of tracer `name` (e.g. `sim.tracer("salinity")`): read-only float64 array (N,),
+    /// id order, per-step snapshot. Raises KeyError naming the scene's tracers otherwise.
+    fn tracer(&mut self, py: Python<'_>, name: &str) -> PyResult<Py<PyAny>> {
+        self.snapshot(py)?.get().tracer(py, name)
+    }
+
     /// Simulated time [s].
     #[getter]
     fn time(&self) -> f64 {

@@ -2,7 +2,8 @@
 //! VTU (VTK XML UnstructuredGrid, + a `.pvd` time series), VTKHDF (VTK's HDF5 UnstructuredGrid,
 //! version 2.0), PLY (binary little endian) and CSV. One file per frame, named
 //! `frame_NNNNNN.<ext>` after the frame's index in `particles.h5`, each with every per-particle
-//! field: position, velocity, density, pressure, mass, id, kind, material. Layouts in
+//! field: position, velocity, density, pressure, mass, id, kind, material, then each tracer by
+//! name (`[[tracer]]`; float64, after `mass` in CSV and PLY). Layouts in
 //! `docs/output.md`.
 
 use super::OutputReader;
@@ -105,7 +106,7 @@ fn write_vtu(frame: &Frame, path: &Path) -> std::io::Result<()> {
     let offsets: Vec<i64> = (1..=n as i64).collect();
     // (name, VTK type, components, bytes)
     let points = ("Points", "Float64", 3, le_bytes(&to_3d(&frame.position, d), f64::to_le_bytes));
-    let point_data = vec![
+    let mut point_data = vec![
         ("velocity", "Float64", 3, le_bytes(&to_3d(&frame.velocity, d), f64::to_le_bytes)),
         ("density", "Float64", 1, le_bytes(&frame.density, f64::to_le_bytes)),
         ("pressure", "Float64", 1, le_bytes(&frame.pressure, f64::to_le_bytes)),
@@ -114,6 +115,7 @@ fn write_vtu(frame: &Frame, path: &Path) -> std::io::Result<()> {
         ("kind", "UInt8", 1, frame.kind.clone()),
         ("material", "UInt16", 1, le_bytes(&frame.material, u16::to_le_bytes)),
     ];
+    point_data.extend(frame.tracers.iter().map(|(name, v)| (name.as_str(), "Float64", 1, le_bytes(v, f64::to_le_bytes))));
     let cells = vec![
         ("connectivity", "Int64", 1, le_bytes(&ids, i64::to_le_bytes)),
         ("offsets", "Int64", 1, le_bytes(&offsets, i64::to_le_bytes)),
@@ -171,14 +173,14 @@ fn write_ply(frame: &Frame, path: &Path) -> std::io::Result<()> {
     }
     let mut w = BufWriter::new(File::create(path)?);
     write!(w, "ply\nformat binary_little_endian 1.0\ncomment sph frame time {:e} s step {}\nelement vertex {n}\n", frame.time, frame.step)?;
-    for p in ["x", "y", "z", "velocity_x", "velocity_y", "velocity_z", "density", "pressure", "mass"] {
+    for p in ["x", "y", "z", "velocity_x", "velocity_y", "velocity_z", "density", "pressure", "mass"].into_iter().chain(frame.tracers.iter().map(|t| t.0.as_str())) {
         writeln!(w, "property double {p}")?;
     }
     w.write_all(b"property uint id\nproperty uchar kind\nproperty uint material\nend_header\n")?;
     let x = to_3d(&frame.position, d);
     let v = to_3d(&frame.velocity, d);
     for i in 0..n {
-        for c in x[3 * i..3 * i + 3].iter().chain(&v[3 * i..3 * i + 3]).chain([&frame.density[i], &frame.pressure[i], &frame.mass[i]]) {
+        for c in x[3 * i..3 * i + 3].iter().chain(&v[3 * i..3 * i + 3]).chain([&frame.density[i], &frame.pressure[i], &frame.mass[i]]).chain(frame.tracers.iter().map(|t| &t.1[i])) {
             w.write_all(&c.to_le_bytes())?;
         }
         w.write_all(&(frame.id[i] as u32).to_le_bytes())?;
@@ -198,13 +200,18 @@ fn write_csv(frame: &Frame, path: &Path) -> std::io::Result<()> {
     head.extend(axes.iter().map(|a| a.to_string()));
     head.extend(axes.iter().map(|a| format!("velocity_{a}")));
     head.extend(["density".into(), "pressure".into(), "mass".into()]);
+    head.extend(frame.tracers.iter().map(|t| t.0.clone()));
     writeln!(w, "{}", head.join(","))?;
     for i in 0..frame.len() {
         write!(w, "{},{},{}", frame.id[i], frame.kind[i], frame.material[i])?;
         for c in frame.position[d * i..d * i + d].iter().chain(&frame.velocity[d * i..d * i + d]) {
             write!(w, ",{c}")?;
         }
-        writeln!(w, ",{},{},{}", frame.density[i], frame.pressure[i], frame.mass[i])?;
+        write!(w, ",{},{},{}", frame.density[i], frame.pressure[i], frame.mass[i])?;
+        for t in &frame.tracers {
+            write!(w, ",{}", t.1[i])?;
+        }
+        writeln!(w)?;
     }
     w.flush()
 }
@@ -232,7 +239,7 @@ fn write_vtkhdf(frame: &Frame, path: &Path) -> Result<(), hdf5::Error> {
     root.new_dataset::<u8>().shape(n).create("Types")?.write_raw(&vec![1u8; n])?;
     let pd = root.create_group("PointData")?;
     pd.new_dataset::<f64>().shape((n, 3)).create("velocity")?.write_raw(&to_3d(&frame.velocity, d))?;
-    for (name, v) in [("density", &frame.density), ("pressure", &frame.pressure), ("mass", &frame.mass)] {
+    for (name, v) in [("density", &frame.density), ("pressure", &frame.pressure), ("mass", &frame.mass)].into_iter().chain(frame.tracers.iter().map(|t| (t.0.as_str(), &t.1))) {
         pd.new_dataset::<f64>().shape(n).create(name)?.write_raw(v)?;
     }
     pd.new_dataset::<u64>().shape(n).create("id")?.write_raw(&frame.id)?;

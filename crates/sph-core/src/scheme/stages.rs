@@ -110,6 +110,17 @@ pub fn solid_pressure<D: Dim, K: Kernel, const PERIODIC: bool>(k: &K, w: &mut Wo
                 })
             })
             .collect();
+        // Tracers that set the rest density (salt water): the Shepard mean ρ₀ of the fluid around
+        // each solid particle gives its density, so the wall matches the fluid it supports.
+        let rest: Vec<(f64, f64)> = if w.particles.rho0.is_empty() {
+            Vec::new()
+        } else {
+            let rho0 = &w.particles.rho0;
+            neighbour_sums::<D, K, (f64, f64), PERIODIC>(k, &w.walk(), &w.particles.x, s, &fluids, |acc, _i, j, wv, _fac, _r| {
+                acc.0 += wv;
+                acc.1 += rho0[j] * wv;
+            })
+        };
         let range = w.sets[s].range.clone();
         for (kk, i) in range.enumerate() {
             let mut total = Extrapolation::<D::Vector>::default();
@@ -128,7 +139,10 @@ pub fn solid_pressure<D: Dim, K: Kernel, const PERIODIC: bool>(k: &K, w: &mut Wo
                 let pw = (total.sp + D::dot(g - a_w, total.sr)) / total.sw;
                 // Under a suction below −B the EOS gives zero density; a floor of ρ₀/10 keeps the
                 // particle's mass (which follows its density) finite for the guard to report on.
-                let eos = w.physics.materials[fluid].eos;
+                let mut eos = w.physics.materials[fluid].eos;
+                if let Some(&(sw, s0)) = rest.get(kk).filter(|r| r.0 > 0.0) {
+                    eos.rho0 = s0 / sw;
+                }
                 (pw, eos.density(pw).max(0.1 * eos.rho0))
             };
             // The volume m/ρ of a solid particle is fixed (Adami 2012): its mass follows its density.
