@@ -41,6 +41,7 @@ pub mod simulation;
 pub mod snapshot;
 pub mod study;
 pub mod terms;
+pub mod tracer;
 pub mod world;
 
 pub use dim::{Dim, D2, D3};

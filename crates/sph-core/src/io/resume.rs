@@ -57,7 +57,8 @@ impl Output {
         if open("particles.xdmf")?.is_none() {
             return Err(Error::Output("the checkpoint records no particles.xdmf".into()));
         }
-        let xdmf = xdmf::XdmfWriter::reopen(&dir.join("particles.xdmf"), "particles.h5", sim.dimension())?;
+        let mut xdmf = xdmf::XdmfWriter::reopen(&dir.join("particles.xdmf"), "particles.h5", sim.dimension())?;
+        xdmf.scalars = sim.tracer_names();
         Ok(Self {
             dir: dir.to_path_buf(),
             h5,

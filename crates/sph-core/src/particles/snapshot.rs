@@ -24,7 +24,7 @@ impl<D: Dim> Particles<D> {
     pub fn save(&self, s: &mut Snapshot) {
         // Every field named, no `..`: a new array does not compile until it is saved here (and
         // loaded below) or marked as scratch.
-        let Particles { x: _, v: _, rho: _, p: _, m: _, id: _, a: _, drho: _, v_start: _, scratch_vec: _, scratch_f64: _, scratch_u64: _ } = self;
+        let Particles { x: _, v: _, rho: _, p: _, m: _, id: _, a: _, drho: _, v_start: _, scratch_vec: _, scratch_f64: _, scratch_u64: _, tracers: _, rho0: _ } = self;
         s.put_u64("particles/id", self.id.clone());
         s.put_f64("particles/position", D::N, vectors::<D>(&self.x));
         s.put_f64("particles/velocity", D::N, vectors::<D>(&self.v));
@@ -34,12 +34,22 @@ impl<D: Dim> Particles<D> {
         s.put_f64("particles/acceleration", D::N, vectors::<D>(&self.a));
         s.put_f64("particles/density_rate", 1, self.drho.clone());
         s.put_f64("particles/velocity_start", D::N, vectors::<D>(&self.v_start));
+        // Tracers by index (their names are the scene's, in `Physics::tracers` order); the
+        // per-particle rest density only when a tracer sets it.
+        for (k, t) in self.tracers.iter().enumerate() {
+            s.put_f64(&format!("particles/tracer{k}"), 1, t.clone());
+        }
+        if !self.rho0.is_empty() {
+            s.put_f64("particles/rest_density", 1, self.rho0.clone());
+        }
     }
 
     /// Replace every array by the checkpoint's (same names as [`Particles::save`]; an array the
     /// checkpoint lacks, or one this build does not know, is an error).
     pub fn load(&mut self, s: &Snapshot) -> Result<(), String> {
-        if let Some(extra) = s.names_in("particles").into_iter().find(|n| !ARRAYS.contains(n)) {
+        let tracer_names: Vec<String> = (0..self.tracers.len()).map(|k| format!("tracer{k}")).collect();
+        let known = |n: &str| ARRAYS.contains(&n) || tracer_names.iter().any(|t| t == n) || (n == "rest_density" && !self.rho0.is_empty());
+        if let Some(extra) = s.names_in("particles").into_iter().find(|n| !known(n)) {
             return Err(format!("the checkpoint has a particle array 'particles/{extra}' that this build does not know"));
         }
         let id = s.u64("particles/id")?.to_vec();
@@ -53,6 +63,12 @@ impl<D: Dim> Particles<D> {
         self.a = unvectors::<D>(s, "particles/acceleration", n)?;
         self.drho = scalars("particles/density_rate")?;
         self.v_start = unvectors::<D>(s, "particles/velocity_start", n)?;
+        for k in 0..self.tracers.len() {
+            self.tracers[k] = scalars(&format!("particles/tracer{k}"))?;
+        }
+        if !self.rho0.is_empty() {
+            self.rho0 = scalars("particles/rest_density")?;
+        }
         self.id = id;
         Ok(())
     }

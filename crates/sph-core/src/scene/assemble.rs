@@ -178,6 +178,7 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>, gaug
         fluid: usize,
         fill: usize,
     }
+    let tracer_setup = super::tracers::Setup::new(scene, cx)?;
     let mut seeds: Vec<Seed> = Vec::new();
     let mut fill_hydro = Vec::new();
     let mut regions = Vec::new();
@@ -404,10 +405,14 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>, gaug
         None => scene.fluid[0].density,
         Some(n) => scene.fluid.iter().find(|m| &m.name == n).map_or(0.0, |m| m.density),
     };
+    let (mut particle_fill, mut particle_rho0) = (Vec::new(), Vec::new());
     for (f, mat) in materials.iter().enumerate() {
         let start = ps.len();
         for (id, sd) in seeds.iter().enumerate().filter(|(_, sd)| sd.fluid == f) {
-            let eos = mat.eos;
+            // A tracer with a density coefficient changes the fill's rest density (salt water).
+            let eos = Tait { rho0: mat.eos.rho0 * tracer_setup.factor(sd.fill), ..mat.eos };
+            particle_fill.push(sd.fill);
+            particle_rho0.push(mat.eos.rho0);
             let rho = if let Some(p) = sd.p {
                 eos.density(p)
             } else if fill_hydro[sd.fill] && multi_fluid.is_some() {
@@ -451,6 +456,8 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>, gaug
             bounds_hi[a] = bounds_hi[a].max(u[a]);
         }
     }
+
+    tracer_setup.install(&mut ps, &particle_fill, &particle_rho0);
 
     // Domain.
     let periodic: Vec<bool> = match &s.periodic {
@@ -554,6 +561,7 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>, gaug
         materials,
         boundary_groups: groups,
         multi_fluid,
+        tracers: tracer_setup.tracers,
     };
     let settings = Settings { cfl: s.cfl, fixed_dt: s.dt, max_density_error: s.max_density_error, periodic: per };
     if let Some(open) = &open {

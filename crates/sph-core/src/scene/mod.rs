@@ -12,6 +12,7 @@ mod load;
 mod multi_fluid;
 mod open;
 mod quality;
+mod tracers;
 mod validate;
 mod value;
 
@@ -21,6 +22,7 @@ pub use body_cfg::{BodyCfg, Coupling, EllipseCfg, MotionCfg, Numbers};
 pub use dfsph::DfsphCfg;
 pub use joints::{GaitCfg, JointCfg, JointType, SpringCfg};
 pub use quality::{Preset, Quality};
+pub use tracers::TracerCfg;
 pub use value::Value;
 pub use open::{InletCfg, OutletCfg, PressureCfg, VelocityCfg};
 
@@ -65,6 +67,9 @@ pub struct Scene {
     /// Open boundaries where fluid leaves.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub outlet: Vec<OutletCfg>,
+    /// Scalar tracers carried by the fluid (salinity, temperature, dye).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub tracer: Vec<TracerCfg>,
 }
 
 fn d_h_over_dx() -> f64 {
@@ -262,6 +267,9 @@ pub struct FillCfg {
     /// hexagonal packing is the stable arrangement of particles under pressure.
     #[serde(default)]
     pub lattice: Lattice,
+    /// Initial tracer values by `[[tracer]]` name (default 0 for each tracer).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tracers: Option<std::collections::BTreeMap<String, f64>>,
 }
 
 /// Fill arrangement.

@@ -4,6 +4,7 @@
 
 use super::pass::{self, Source, BLOCK};
 use crate::dim::Dim;
+use crate::equations::eos::Tait;
 use crate::equations::shifting::{surface_threshold, tensile_factor};
 use crate::kernel::Kernel;
 use crate::neighbours::{Pairs, Walk};
@@ -49,6 +50,12 @@ pub fn equation_of_state<D: Dim>(w: &mut World<D>) {
     for set in &w.sets {
         let r = set.range.clone();
         match set.kind {
+            // Tracers that set the density (salt water) give each fluid particle its own ρ₀.
+            SetKind::Fluid { fluid } if !w.particles.rho0.is_empty() => {
+                let eos = w.physics.materials[fluid].eos;
+                let (p, rho, rho0) = (&mut w.particles.p[r.clone()], &w.particles.rho[r.clone()], &w.particles.rho0[r]);
+                p.par_iter_mut().zip(rho.par_iter().zip(rho0.par_iter())).with_min_len(1024).for_each(|(p, (&rho, &rho0))| *p = Tait { rho0, ..eos }.pressure(rho));
+            }
             SetKind::Fluid { fluid } | SetKind::Wall { fluid } => {
                 let eos = w.physics.materials[fluid].eos;
                 let (p, rho) = (&mut w.particles.p[r.clone()], &w.particles.rho[r]);
@@ -103,6 +110,17 @@ pub fn solid_pressure<D: Dim, K: Kernel, const PERIODIC: bool>(k: &K, w: &mut Wo
                 })
             })
             .collect();
+        // Tracers that set the rest density (salt water): the Shepard mean ρ₀ of the fluid around
+        // each solid particle gives its density, so the wall matches the fluid it supports.
+        let rest: Vec<(f64, f64)> = if w.particles.rho0.is_empty() {
+            Vec::new()
+        } else {
+            let rho0 = &w.particles.rho0;
+            neighbour_sums::<D, K, (f64, f64), PERIODIC>(k, &w.walk(), &w.particles.x, s, &fluids, |acc, _i, j, wv, _fac, _r| {
+                acc.0 += wv;
+                acc.1 += rho0[j] * wv;
+            })
+        };
         let range = w.sets[s].range.clone();
         for (kk, i) in range.enumerate() {
             let mut total = Extrapolation::<D::Vector>::default();
@@ -121,7 +139,10 @@ pub fn solid_pressure<D: Dim, K: Kernel, const PERIODIC: bool>(k: &K, w: &mut Wo
                 let pw = (total.sp + D::dot(g - a_w, total.sr)) / total.sw;
                 // Under a suction below −B the EOS gives zero density; a floor of ρ₀/10 keeps the
                 // particle's mass (which follows its density) finite for the guard to report on.
-                let eos = w.physics.materials[fluid].eos;
+                let mut eos = w.physics.materials[fluid].eos;
+                if let Some(&(sw, s0)) = rest.get(kk).filter(|r| r.0 > 0.0) {
+                    eos.rho0 = s0 / sw;
+                }
                 (pw, eos.density(pw).max(0.1 * eos.rho0))
             };
             // The volume m/ρ of a solid particle is fixed (Adami 2012): its mass follows its density.

@@ -24,6 +24,7 @@ pub mod multi_fluid_pressure;
 pub mod pressure;
 pub mod registry;
 pub mod volume_continuity;
+pub mod tracer_diffusion;
 
 use crate::dim::Dim;
 use crate::neighbours::Pairs;
