@@ -59,6 +59,16 @@ pub struct MultiFluid {
     pub repulsion: f64,
 }
 
+/// Surface tension between two fluids (`[[surface_tension]]`; continuum surface force,
+/// [`crate::scheme::surface_tension`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SurfaceTension {
+    /// The two fluids (material indices); the colour is 1 in the first, 0 in the second.
+    pub fluids: (usize, usize),
+    /// σ [N/m].
+    pub sigma: f64,
+}
+
 /// A group of boundary force particles sharing one strength.
 #[derive(Clone, Debug, PartialEq)]
 pub struct BoundaryGroup {
@@ -100,6 +110,8 @@ pub struct Physics<D: Dim> {
     pub shifting: Option<Shifting>,
     /// The multi-fluid formulation; `None` with one fluid.
     pub multi_fluid: Option<MultiFluid>,
+    /// Surface tension per pair of fluids; empty unless the scene names `[[surface_tension]]`.
+    pub surface_tension: Vec<SurfaceTension>,
     /// Initial relaxation (end time, e-folding time) [s]; `None` unless the scene names it.
     pub damping: Option<(f64, f64)>,
     /// Initial particle spacing [m].
@@ -119,6 +131,15 @@ impl<D: Dim> Physics<D> {
     /// Largest sound speed among the fluids.
     pub fn c0_max(&self) -> f64 {
         self.materials.iter().map(|m| m.eos.c0).fold(0.0, f64::max)
+    }
+
+    /// The capillary time-step limit 0.25 √(ρ̄ h³/(2π σ)) over the surface-tension pairs, ρ̄ the
+    /// mean rest density of the two fluids (Brackbill, Kothe & Zemach 1992; Morris 2000); `None`
+    /// without surface tension.
+    pub fn capillary_dt(&self) -> Option<f64> {
+        let h3 = self.h * self.h * self.h;
+        let rho = |p: &SurfaceTension| 0.5 * (self.materials[p.fluids.0].eos.rho0 + self.materials[p.fluids.1].eos.rho0);
+        self.surface_tension.iter().filter(|p| p.sigma > 0.0).map(|p| 0.25 * (rho(p) * h3 / (2.0 * std::f64::consts::PI * p.sigma)).sqrt()).reduce(f64::min)
     }
 
     /// Largest kinematic viscosity among the fluids.

@@ -43,6 +43,8 @@ pub enum DtLimit {
     Speed,
     /// Shortened to land on an output time or the end time.
     Output,
+    /// Capillary condition 0.25 √(ρ̄ h³/(2π σ)) of surface tension.
+    Capillary,
 }
 
 /// Maxima of the current state, used for the next dt and the guard.
@@ -263,6 +265,10 @@ impl<D: Dim> World<D> {
         if e.a_max > 0.0 && 0.25 * (h / e.a_max).sqrt() < dt {
             dt = 0.25 * (h / e.a_max).sqrt();
             limit = DtLimit::Force;
+        }
+        if let Some(dt_cap) = self.physics.capillary_dt().filter(|&c| c < dt) {
+            dt = dt_cap;
+            limit = DtLimit::Capillary;
         }
         (dt, limit)
     }

@@ -286,6 +286,7 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>, gaug
     }
 
     let multi_fluid = super::multi_fluid::assemble(scene, cx, &used, &mut materials)?;
+    let surface_tension = super::surface_tension::assemble(scene, cx, &used)?;
 
     // Boundaries.
     // Without fluid the body particles' nominal density (their mass plays no part then).
@@ -518,6 +519,7 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>, gaug
         materials,
         boundary_groups: groups,
         multi_fluid,
+        surface_tension,
     };
     let settings = Settings { cfl: s.cfl, fixed_dt: s.dt, max_density_error: s.max_density_error, periodic: per };
     let mut world = World::new(ps, sets, physics, settings, (lo, hi), bodies);

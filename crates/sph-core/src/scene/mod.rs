@@ -11,6 +11,7 @@ mod joints;
 mod load;
 mod multi_fluid;
 mod quality;
+mod surface_tension;
 mod validate;
 mod value;
 
@@ -20,6 +21,7 @@ pub use body_cfg::{BodyCfg, Coupling, EllipseCfg, MotionCfg, Numbers};
 pub use dfsph::DfsphCfg;
 pub use joints::{GaitCfg, JointCfg, JointType, SpringCfg};
 pub use quality::{Preset, Quality};
+pub use surface_tension::SurfaceTensionCfg;
 pub use value::Value;
 
 use crate::equations::density_diffusion::DiffusionModel;
@@ -57,6 +59,9 @@ pub struct Scene {
     /// Springs and dampers between body points or a body point and a world point (2D).
     #[serde(default)]
     pub spring: Vec<SpringCfg>,
+    /// Surface tension between pairs of fluids (absent: none).
+    #[serde(default)]
+    pub surface_tension: Vec<SurfaceTensionCfg>,
 }
 
 fn d_h_over_dx() -> f64 {

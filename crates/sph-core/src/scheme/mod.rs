@@ -7,6 +7,7 @@
 pub mod dfsph;
 pub mod pass;
 pub mod stages;
+pub mod surface_tension;
 pub mod wcsph;
 
 use crate::dim::Dim;

@@ -12,7 +12,7 @@
 //! antisymmetric, so linear momentum is conserved to round-off.
 //!
 //! Stages: drift → neighbours → equation of state (+ solid pressure) → forces (pressure and
-//! non-pressure pair terms in one walk, gravity) → kick + drift → body dynamics (gather, constraint
+//! non-pressure pair terms in one walk, surface tension if named, gravity) → kick + drift → body dynamics (gather, constraint
 //! hook and kick, drift) → density (continuity walk) → shifting (if named) → guard.
 
 use super::pass::{self, Pass};
@@ -90,6 +90,13 @@ impl<D: Dim> Wcsph<D> {
                 pass::run::<D, _, D::Vector, ForceCore, false>(&k, &walk, &state, &self.forces, &mut a)
             });
         }
+        if !w.physics.surface_tension.is_empty() {
+            with_kernel!(kind, h, D::N, |k| if per {
+                super::surface_tension::add_accelerations::<D, _, true>(&k, w, &mut a)
+            } else {
+                super::surface_tension::add_accelerations::<D, _, false>(&k, w, &mut a)
+            });
+        }
         let g = w.physics.gravity;
         for (k, set) in w.sets.iter().enumerate() {
             if !self.forces.writes(k) {
@@ -165,6 +172,7 @@ impl<D: Dim> Scheme<D> for Wcsph<D> {
         if self.wall_velocity {
             forces.insert(0, "walls/solids: mirrored velocity 2 v_wall − ṽ for no-slip (Adami et al. 2012)".into());
         }
+        forces.extend(super::surface_tension::describe(w));
         if let Some(g) = w.physics.gravity {
             forces.push(format!("fluid: gravity {:?} m/s²", D::to_vec(g)));
         }
