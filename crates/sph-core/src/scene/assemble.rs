@@ -295,6 +295,7 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>, gaug
     }
 
     let multi_fluid = super::multi_fluid::assemble(scene, cx, &used, &mut materials)?;
+    let surface_tension = super::surface_tension::assemble(scene, cx, &used)?;
 
     // Boundaries.
     // Without fluid the body particles' nominal density (their mass plays no part then).
@@ -562,6 +563,7 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>, gaug
         boundary_groups: groups,
         multi_fluid,
         tracers: tracer_setup.tracers,
+        surface_tension,
     };
     let settings = Settings { cfl: s.cfl, fixed_dt: s.dt, max_density_error: s.max_density_error, periodic: per };
     if let Some(open) = &open {

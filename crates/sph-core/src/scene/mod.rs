@@ -13,6 +13,7 @@ mod multi_fluid;
 mod open;
 mod quality;
 mod tracers;
+mod surface_tension;
 mod validate;
 mod value;
 
@@ -23,6 +24,7 @@ pub use dfsph::DfsphCfg;
 pub use joints::{GaitCfg, JointCfg, JointType, SpringCfg};
 pub use quality::{Preset, Quality};
 pub use tracers::TracerCfg;
+pub use surface_tension::SurfaceTensionCfg;
 pub use value::Value;
 pub use open::{InletCfg, OutletCfg, PressureCfg, VelocityCfg};
 
@@ -70,6 +72,9 @@ pub struct Scene {
     /// Scalar tracers carried by the fluid (salinity, temperature, dye).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub tracer: Vec<TracerCfg>,
+    /// Surface tension between pairs of fluids (absent: none).
+    #[serde(default)]
+    pub surface_tension: Vec<SurfaceTensionCfg>,
 }
 
 fn d_h_over_dx() -> f64 {

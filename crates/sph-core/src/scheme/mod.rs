@@ -8,6 +8,7 @@ pub mod dfsph;
 pub mod pass;
 pub mod stages;
 pub mod tracers;
+pub mod surface_tension;
 pub mod wcsph;
 
 use crate::dim::Dim;
