@@ -194,12 +194,29 @@ fn check(scene: &Path, set: &[String]) -> ExitCode {
     ExitCode::SUCCESS
 }
 
+/// Build rayon's global pool with `threads` workers (default: `RAYON_NUM_THREADS` or all cores);
+/// false when `threads` is 0
+/// or the pool exists already. With `join`, the calling thread is worker 0 of the pool
+/// (`use_current_thread`): the step loop then runs inside the pool, so every parallel loop of a
+/// step is entered from a worker (no hand-off to another thread and wait on a latch per loop), and
+/// on 1 thread the run is sequential on the calling thread with no other thread at all. `join` must
+/// be false when other threads (study jobs) will submit work while this one waits for them: this
+/// thread does not take work it did not submit.
+pub(crate) fn global_pool(threads: Option<usize>, join: bool) -> bool {
+    if threads == Some(0) {
+        return false;
+    }
+    let mut b = rayon::ThreadPoolBuilder::new().num_threads(threads.unwrap_or(0));
+    if join {
+        b = b.use_current_thread();
+    }
+    b.build_global().is_ok()
+}
+
 fn run(scene: &Path, out: Option<PathBuf>, set: &[String], threads: Option<usize>, quiet: bool, resume: Option<PathBuf>) -> ExitCode {
-    if let Some(t) = threads {
-        if t == 0 || rayon::ThreadPoolBuilder::new().num_threads(t).build_global().is_err() {
-            eprintln!("error: --threads must be a positive number");
-            return ExitCode::from(2);
-        }
+    if !global_pool(threads, true) {
+        eprintln!("error: --threads must be a positive number");
+        return ExitCode::from(2);
     }
     let stop = match stop_flag() {
         Ok(f) => f,

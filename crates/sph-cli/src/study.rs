@@ -34,10 +34,8 @@ pub fn run(a: Args) -> ExitCode {
     if a.jobs == 0 {
         return bad("--jobs must be at least 1");
     }
-    if let Some(t) = a.threads {
-        if t == 0 || rayon::ThreadPoolBuilder::new().num_threads(t).build_global().is_err() {
-            return bad("--threads must be a positive number");
-        }
+    if !crate::global_pool(a.threads, a.jobs == 1) {
+        return bad("--threads must be a positive number");
     }
     let axes: Vec<Axis> = match a.vary.iter().map(|v| v.parse()).collect::<Result<_, String>>() {
         Ok(x) => x,
