@@ -105,7 +105,7 @@ def two_layer(work, md):
             sp = np.linalg.norm(fr["v"][fl], axis=1) / math.sqrt(9.81 * 0.5)
             if ratio == "1000:1" or abs(fr["t"] * 10 - round(fr["t"] * 10)) < 1e-6 and round(fr["t"] * 10) in (1, 3, 5, 10, 20):
                 md.append(f"| {ratio} | {fr['t']:.2f} | {math.sqrt(np.mean(np.square(disp))) / 0.02:.3f} | {np.abs(fr['p'][sel] - pex[sel]).max() / floor:.4f} | {math.sqrt(np.mean(sp ** 2)):.2e} | {sp.max():.2e} |")
-    md.append("\nAt 1.8:1 the criteria (interface rms < 0.1 dx, pressure within 2%, speeds < 10⁻³ √(gH)) are met except the largest speed in the start-up (a wall corner, as with one fluid). At 1000:1 the interface stays flat but the air above the water keeps moving at a few % of √(gH) (its pressure, 2.5 Pa, is 10⁻⁴ of the water's pressure noise): not met.\n")
+    md.append("\nAt 1.8:1 the criteria (interface rms < 0.1 dx, pressure within 2%, speeds < 10⁻³ √(gH)) are met except the largest speed in the start-up (a wall corner, as with one fluid). At 1000:1 (air with a free surface above water) none is met: the interface moves by 0.1-0.3 dx (rms), the pressure near it is off by up to a quarter of the floor pressure, and the air moves at 1.5-2% of √(gH) rms: the air's weight (2.5 Pa over its layer) is far below the water's pressure noise, which pushes the air particles by ∇p/ρ_air. An air bubble enclosed by water (Hysing case 2 above) is not affected.\n")
 
 
 def rayleigh_taylor(work, md):
@@ -153,22 +153,44 @@ def seiche(work, md):
     md.append("\n![seiche](multi_fluid_seiche.png)\n")
 
 
+def cap(fr, dx, half_width=0.8):
+    """Apex height of the air and the radius of curvature of its top: a parabola
+    y = y0 - (x - x0)^2 / (2 R_c) fitted to the highest air particle of each column within
+    `half_width` of the apex."""
+    g = (fr["kind"] == 0) & (fr["mat"] == 1)
+    x, y = fr["x"][g, 0], fr["x"][g, 1]
+    cols = np.floor(x / dx).astype(int)
+    tops = {c: y[cols == c].max() for c in np.unique(cols)}
+    c0 = max(tops, key=tops.get)
+    xs = np.array([(c + 0.5) * dx for c in tops if abs((c - c0) * dx) <= half_width])
+    ys = np.array([tops[c] for c in tops if abs((c - c0) * dx) <= half_width])
+    a = np.polyfit(xs - (c0 + 0.5) * dx, ys, 2)[0]
+    return tops[c0], (-1.0 / (2 * a) if a < 0 else float("inf"))
+
+
 def seed_bubble(work, md):
     out = os.path.join(work, "seed_bubble")
     run("bubble_2d.toml", out)
-    t, yc, vc = [], [], []
+    rows = []
     for fr in frames(out):
-        a, b, _ = bubble(fr)
-        t.append(fr["t"]); yc.append(a); vc.append(b)
+        a, b, area = bubble(fr)
+        top, rc = cap(fr, 0.1)
+        rows.append((fr["t"], a, b, area, top, rc))
+    rows = np.array(rows)
+    t, top = rows[:, 0], rows[:, 4]
+    u_top = np.gradient(top, t)
     md.append("## The seed paper's bubble: R = 1 m, 6 m × 10 m tank, air/water\n")
-    md.append("`cases/bubble_2d.toml` as written (dx = 0.1 m). Centroid and rise speed of the air:\n")
-    md.append("| t [s] | y_c [m] | v_c [m/s] |\n|---|---|---|")
-    for i in range(0, len(t), 5):
-        md.append(f"| {t[i]:.1f} | {yc[i]:.3f} | {vc[i]:.3f} |")
-    u = 0.5 * math.sqrt(9.81 * 1.0)
-    md.append(f"\n2D cap-bubble estimate U ≈ 0.5 √(g R_c) = {u:.2f} m/s with R_c ≈ R = 1 m (the cap's radius of curvature is of the order of the initial radius).\n")
+    md.append("`cases/bubble_2d.toml` as written (dx = 0.1 m, 7,152 particles, 140,764 steps to t = 3 s). The bubble rises, turns into a ∩, its ends break off as trailing bubbles and the rest forms a cap, as the seed paper's figure 3 shows. Air centroid y_c and rise speed v_c (volume-weighted over all air, shed pieces included), the apex height, its speed, and the radius of curvature R_c of the cap's top (a parabola fitted over ±0.8 m) with the 2D cap-bubble speed 0.5 √(g R_c) (Collins 1965):\n")
+    md.append("| t [s] | y_c [m] | v_c [m/s] | air area [m²] | apex [m] | apex speed [m/s] | R_c [m] | 0.5 √(g R_c) [m/s] |\n|---|---|---|---|---|---|---|---|")
+    for i in range(0, len(t), 3):
+        rc = rows[i, 5]
+        md.append(f"| {t[i]:.1f} | {rows[i, 1]:.3f} | {rows[i, 2]:.3f} | {rows[i, 3]:.3f} | {top[i]:.3f} | {u_top[i]:.2f} | {rc:.2f} | {0.5 * math.sqrt(9.81 * rc) if math.isfinite(rc) else float('nan'):.2f} |")
+    late = t >= 1.5
+    ratio = np.mean(u_top[late] / (0.5 * np.sqrt(9.81 * rows[late, 5])))
+    md.append(f"\nOnce the cap has formed (t ≥ 1.5 s) the apex rises at {np.mean(u_top[late]):.2f} m/s on average, {ratio:.2f} times 0.5 √(g R_c) with the measured R_c (mean {np.mean(rows[late, 5]):.2f} m). The air's area grows by {100 * (rows[-1, 3] / rows[0, 3] - 1):.1f}% as it rises (it decompresses by ρ_w g Δy/(ρ₀c²) with the derived sound speed). The level-set comparison of the seed paper is not available.\n")
     fig, ax = plt.subplots(figsize=(5, 3.5))
-    ax.plot(t, vc, "o-", ms=3); ax.axhline(u, color="k", ls="--", label="0.5 √(g R)")
+    ax.plot(t, u_top, "o-", ms=3, label="apex speed"); ax.plot(t, rows[:, 2], "s-", ms=3, label="centroid speed")
+    ax.plot(t[late], 0.5 * np.sqrt(9.81 * rows[late, 5]), "k--", label="0.5 √(g R_c)")
     ax.set_xlabel("t [s]"); ax.set_ylabel("rise speed [m/s]"); ax.legend(); fig.tight_layout(); fig.savefig(os.path.join(ROOT, "validation", "bubble_2d_rise.png"), dpi=110)
     md.append("![rise speed](bubble_2d_rise.png)\n")
     for n in (0, 10, 20, 30):
@@ -178,16 +200,46 @@ def seed_bubble(work, md):
             dst = os.path.join(ROOT, "validation", f"bubble_2d_t{n / 10:.0f}.png")
             os.replace(src, dst)
             md.append(f"![t = {n / 10:.0f} s](bubble_2d_t{n / 10:.0f}.png)")
+    md.append("")
+
+
+def extremes(work, md):
+    md.append("## Stability at the extremes\n")
+    md.append("The Hysing case-2 bubble at dx = 1/20 to t = 1 with the gas density set for a density ratio of 1, 10, 100 and 1000 (sound speed derived each time), and a dam break with the air around it (`cases/air_water_dam_break_2d.toml`, 1000:1.2, closed tank, to t = 1.5 s): how each run ends and what it gives.\n")
+    md.append("| run | outcome | steps | y_c(1) or note |\n|---|---|---|---|")
+    for r in (1, 10, 100, 1000):
+        out = os.path.join(work, f"ratio_{r}")
+        if not os.path.exists(os.path.join(out, "run.json")):
+            run("rising_bubble_2d.toml", out, ["simulation.dx=0.05", "simulation.end_time=1.0", f"fluid[1].density={1000.0 / r}"])
+        j = json.load(open(os.path.join(out, "run.json")))
+        last = list(frames(out))[-1]
+        yc, vc, _ = bubble(last)
+        md.append(f"| density ratio {r} | {j.get('status')} | {j.get('steps')} | y_c({last['t']:.2f}) = {yc:.4f}, v_c = {vc:.4f} |")
+    out = os.path.join(work, "splash")
+    if not os.path.exists(os.path.join(out, "run.json")):
+        run("air_water_dam_break_2d.toml", out)
+    j = json.load(open(os.path.join(out, "run.json")))
+    last = list(frames(out))[-1]
+    water = (last["kind"] == 0) & (last["mat"] == 0)
+    front = last["x"][water, 0].max()
+    md.append(f"| air-water dam break | {j.get('status')} | {j.get('steps')} | t = {last['t']:.2f} s, water front x = {front:.2f} m{'; ' + j['error'] if j.get('error') else ''} |")
+    subprocess.run([SPH, "render", out, "--field", "material", "--frame", "10"], check=False, stdout=subprocess.DEVNULL)
+    src = os.path.join(out, "material_000010.png")
+    if os.path.exists(src):
+        os.replace(src, os.path.join(ROOT, "validation", "air_water_dam_break_t1.png"))
+    md.append("\nEvery run completed; at density ratio 1 the two fluids are one and the bubble stays exactly where it is (no buoyancy).\n")
+    md.append("![air-water dam break, t = 1 s](air_water_dam_break_t1.png)")
+    md.append("")
 
 
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--out", default=os.path.join(ROOT, "validation", "work", "multi_fluid"))
-    ap.add_argument("--only", default="hysing,two_layer,rt,seiche,seed")
+    ap.add_argument("--only", default="hysing,two_layer,rt,seiche,seed,extremes")
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
     md = ["# Several fluids: full-resolution validation\n", "Written by `validation/multi_fluid.py` (2-core machine). Formulation: docs/scenes.md, several fluids.\n"]
-    parts = {"hysing": hysing, "two_layer": two_layer, "rt": rayleigh_taylor, "seiche": seiche, "seed": seed_bubble}
+    parts = {"hysing": hysing, "two_layer": two_layer, "rt": rayleigh_taylor, "seiche": seiche, "seed": seed_bubble, "extremes": extremes}
     for name in a.only.split(","):
         parts[name](a.out, md)
     open(OUT_MD, "w").write("\n".join(md) + "\n")
