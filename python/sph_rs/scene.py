@@ -23,7 +23,7 @@ if TYPE_CHECKING:
 __all__ = ["Scene"]
 
 # Top-level tables, in the order they are written.
-_ARRAYS = ("fluid", "tracer", "fill", "boundary", "probe", "gauge", "body", "joint", "spring", "inlet", "outlet")
+_ARRAYS = ("fluid", "tracer", "surface_tension", "fill", "boundary", "probe", "gauge", "body", "joint", "spring", "inlet", "outlet")
 
 
 def _plain(v: Any) -> Any:
@@ -87,6 +87,7 @@ class Scene:
         self.spring: list[dict[str, Any]] = []
         self.inlet: list[dict[str, Any]] = []
         self.outlet: list[dict[str, Any]] = []
+        self.surface_tension: list[dict[str, Any]] = []
 
     def set(self, **simulation: Any) -> Scene:
         """Set or replace keys of ``[simulation]`` (a value of None removes the key)."""
@@ -109,6 +110,12 @@ class Scene:
         ``diffusivity`` [m²/s] and ``density_coefficient`` (β in ρ₀ = ρ_fluid (1 + β C)). Fills
         set initial values with ``tracers={"salinity": 0.035}``."""
         self.tracer.append({"name": name, **_plain(keys)})
+        return self
+
+    def add_surface_tension(self, fluids: Sequence[str], coefficient: float) -> Scene:
+        """Append a ``[[surface_tension]]`` between two fluids: ``fluids`` (two names) and
+        ``coefficient`` σ [N/m] (continuum surface force, docs/scenes.md)."""
+        self.surface_tension.append({"fluids": list(fluids), "coefficient": coefficient})
         return self
 
     def add_fill(
