@@ -4,7 +4,7 @@
 //! errors for what the formulation does not cover.
 
 mod common;
-use common::{advance, case, reference_csv, scene};
+use common::{advance, bubble, case, reference_csv, scene};
 use sph_core::Frame;
 
 /// Interface height per column of width dx (mean of the top heavy and bottom light particle) minus
@@ -73,19 +73,6 @@ fn two_layer_tank_at_1_8_to_1_stays_at_rest_on_the_hydrostatic_profile() {
             assert!(s_max < 2e-3, "largest speed {s_max:.2e} √(gH) at t = {t}");
         }
     }
-}
-
-/// Centroid y_c and rise velocity v_c of the gas (volume-weighted over its particles).
-fn bubble(f: &Frame) -> (f64, f64) {
-    let d = f.dimension;
-    let (mut v, mut y, mut w) = (0.0, 0.0, 0.0);
-    for i in (0..f.len()).filter(|&i| f.kind[i] == 0 && f.material[i] == 1) {
-        let vol = f.mass[i] / f.density[i];
-        y += f.position[i * d + 1] * vol;
-        v += f.velocity[i * d + 1] * vol;
-        w += vol;
-    }
-    (y / w, v / w)
 }
 
 /// Hysing et al. 2009 case 2 (ρ 1000:1, μ 100:1, no surface tension, which at Eo = 125 is weak)

@@ -5,7 +5,7 @@
 //! (not momentum-conserving) CSF, and the refusals.
 
 mod common;
-use common::{advance, case, reference_csv, root, scene};
+use common::{advance, bubble, case, reference_csv, root, scene};
 use sph_core::kernel::{Kernel, WendlandC2};
 use sph_core::model::AnyWorld;
 use sph_core::scheme::surface_tension::interface;
@@ -213,19 +213,6 @@ fn static_droplet_obeys_the_laplace_law() {
     assert!(err.abs() < 0.05, "Laplace jump {dp:.4} against σ/R = {:.4} ({:+.2}%)", sigma / radius, 100.0 * err);
     assert!(vmax_late < 0.05 * u_cap, "spurious speed {vmax_late:.3e} m/s against √(σ/ρR) = {u_cap}");
     assert!(drift < 1e-3, "momentum drift {drift:.2e} of M √(σ/ρR)");
-}
-
-/// Centroid y_c and rise velocity v_c of fluid 1 (the gas; volume-weighted over its particles).
-fn bubble(f: &Frame) -> (f64, f64) {
-    let d = f.dimension;
-    let (mut v, mut y, mut w) = (0.0, 0.0, 0.0);
-    for i in (0..f.len()).filter(|&i| f.kind[i] == 0 && f.material[i] == 1) {
-        let vol = f.mass[i] / f.density[i];
-        y += f.position[i * d + 1] * vol;
-        v += f.velocity[i * d + 1] * vol;
-        w += vol;
-    }
-    (y / w, v / w)
 }
 
 /// Hysing et al. 2009 case 1 (ρ 1000:100, μ 10:1, g = 0.98, σ = 24.5) at dx = 1/20 (the bubble

@@ -94,3 +94,17 @@ pub fn hydrostatic_fit(f: &Frame, x_range: (f64, f64), y_range: (f64, f64)) -> (
     speeds.sort_by(f64::total_cmp);
     (mp - slope * my, slope, speeds[(0.99 * speeds.len() as f64) as usize], *speeds.last().unwrap())
 }
+
+/// Centroid y_c and rise velocity v_c of fluid 1 (a bubble's gas), volume-weighted over its
+/// particles.
+pub fn bubble(f: &Frame) -> (f64, f64) {
+    let d = f.dimension;
+    let (mut v, mut y, mut w) = (0.0, 0.0, 0.0);
+    for i in (0..f.len()).filter(|&i| f.kind[i] == 0 && f.material[i] == 1) {
+        let vol = f.mass[i] / f.density[i];
+        y += f.position[i * d + 1] * vol;
+        v += f.velocity[i * d + 1] * vol;
+        w += vol;
+    }
+    (y / w, v / w)
+}

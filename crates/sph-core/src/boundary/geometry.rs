@@ -4,26 +4,8 @@
 /// A lattice of spacing `dx` filling the axis-aligned box [lo, hi): points at lo + (i + ½)dx.
 /// Points are fixed-size (unused axes 0): a fill of 10⁶ particles allocates one array, not 10⁶.
 pub fn lattice(lo: &[f64], hi: &[f64], dx: f64) -> Vec<[f64; 3]> {
-    let d = lo.len();
-    let n: Vec<usize> = (0..d).map(|i| (((hi[i] - lo[i]) / dx) + 1e-9).floor().max(0.0) as usize).collect();
-    let total: usize = n.iter().product();
-    let mut out = Vec::with_capacity(total);
-    let mut idx = vec![0usize; d];
-    for _ in 0..total {
-        let mut p = [0.0; 3];
-        for i in 0..d {
-            p[i] = lo[i] + (idx[i] as f64 + 0.5) * dx;
-        }
-        out.push(p);
-        for i in 0..d {
-            idx[i] += 1;
-            if idx[i] < n[i] {
-                break;
-            }
-            idx[i] = 0;
-        }
-    }
-    out
+    let n: Vec<usize> = (0..lo.len()).map(|i| (((hi[i] - lo[i]) / dx) + 1e-9).floor().max(0.0) as usize).collect();
+    cells(lo, &vec![0; lo.len()], &n, dx)
 }
 
 /// The points of the square lattice of spacing `dx` with a cell corner at `anchor` (points at
@@ -34,13 +16,19 @@ pub fn anchored_lattice(lo: &[f64], hi: &[f64], dx: f64, anchor: &[f64]) -> Vec<
     let first: Vec<i64> = (0..d).map(|i| ((lo[i] - anchor[i]) / dx - 0.5).ceil() as i64).collect();
     let last: Vec<i64> = (0..d).map(|i| ((hi[i] - anchor[i]) / dx - 0.5).floor() as i64).collect();
     let n: Vec<usize> = (0..d).map(|i| (last[i] - first[i] + 1).max(0) as usize).collect();
+    cells(anchor, &first, &n, dx)
+}
+
+/// The centres origin + (first + k + ½) dx, k < n along each axis, first axis fastest.
+fn cells(origin: &[f64], first: &[i64], n: &[usize], dx: f64) -> Vec<[f64; 3]> {
+    let d = origin.len();
     let total: usize = n.iter().product();
     let mut out = Vec::with_capacity(total);
     let mut idx = vec![0usize; d];
     for _ in 0..total {
         let mut p = [0.0; 3];
         for i in 0..d {
-            p[i] = anchor[i] + ((first[i] + idx[i] as i64) as f64 + 0.5) * dx;
+            p[i] = origin[i] + ((first[i] + idx[i] as i64) as f64 + 0.5) * dx;
         }
         out.push(p);
         for i in 0..d {
