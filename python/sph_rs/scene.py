@@ -53,6 +53,13 @@ def _ball(v: Any) -> dict[str, Any]:
     return {"center": _plain(center), "radius": _plain(radius)}
 
 
+def _mesh(v: Any) -> dict[str, Any]:
+    """A mesh table from a file path or a dict with ``file`` (and ``scale``, ``rotation``, ``offset``)."""
+    if isinstance(v, (str, os.PathLike)):
+        return {"file": os.fspath(v)}
+    return _plain(v)
+
+
 def _table(lines: list[str], table: Mapping[str, Any]) -> None:
     for k, v in table.items():
         if v is None:
@@ -126,11 +133,13 @@ class Scene:
         circle: Any = None,
         sphere: Any = None,
         polygon: Any = None,
+        mesh: Any = None,
         **keys: Any,
     ) -> Scene:
         """Append a ``[[fill]]`` region of fluid particles at spacing dx: exactly one of ``box``
-        (``(min, max)`` or a dict), ``circle`` / ``sphere`` (``(center, radius)`` or a dict) or
-        ``polygon`` (vertices); ``fluid`` names the material (default: the first). Other keys:
+        (``(min, max)`` or a dict), ``circle`` / ``sphere`` (``(center, radius)`` or a dict),
+        ``polygon`` (vertices) or ``mesh`` (a closed mesh: a file path, or a dict with ``file``,
+        ``scale``, ``rotation``, ``offset``; 3D); ``fluid`` names the material (default: the first). Other keys:
         ``velocity``, ``pressure`` (numbers or expressions in x, y, z), ``hydrostatic``, ``lattice``,
         ``tracers`` (initial tracer values by name, a dict)."""
         t: dict[str, Any] = {}
@@ -144,6 +153,8 @@ class Scene:
             t["sphere"] = _ball(sphere)
         if polygon is not None:
             t["polygon"] = _plain(polygon)
+        if mesh is not None:
+            t["mesh"] = _mesh(mesh)
         t.update(_plain(keys))
         self.fill.append(t)
         return self
@@ -161,9 +172,12 @@ class Scene:
     ) -> Scene:
         """Append a ``[[boundary]]`` wall: exactly one of ``box`` (``(min, max)`` or a dict; inner
         faces at min/max), ``polyline`` (vertices, 2D), ``circle`` (``(center, radius)``, 2D) or
-        ``mesh`` (a dict with ``file``, 3D); ``model`` is ``"force_particles"`` (default) or
-        ``"dynamic_particles"``; ``open`` lists box sides left open (e.g. ``["top"]``). Other keys:
-        ``closed``, ``beta``, ``stiffness``, ``offset``, ``layers``."""
+        ``mesh`` (a file path, or a dict with ``file``, ``scale``, ``rotation``, ``offset``; 3D);
+        ``model`` is ``"adami2012"`` (wall particles, the default for boxes, polylines and circles),
+        ``"dynamic_particles"`` or ``"force_particles"`` (the default for meshes); ``open`` lists box
+        sides left open (e.g. ``["top"]``). Other keys: ``closed``, ``beta``, ``stiffness``,
+        ``offset``, ``layers``, ``slip``. Relative mesh paths are read from the scene file's folder
+        (the current folder for a scene built here)."""
         t: dict[str, Any] = {}
         if model is not None:
             t["model"] = model
@@ -176,7 +190,7 @@ class Scene:
         if circle is not None:
             t["circle"] = _ball(circle)
         if mesh is not None:
-            t["mesh"] = {"file": os.fspath(mesh)} if isinstance(mesh, (str, os.PathLike)) else _plain(mesh)
+            t["mesh"] = _mesh(mesh)
         t.update(_plain(keys))
         self.boundary.append(t)
         return self
@@ -194,7 +208,8 @@ class Scene:
     def add_body(self, name: str, **keys: Any) -> Scene:
         """Append a ``[[body]]`` rigid body: ``name`` and its keys as in docs/scenes.md, e.g. one
         shape (``circle={"center": [..], "radius": r}``, ``box={"min": [..], "max": [..]}`` or a
-        ``(min, max)`` pair, ``ellipse``, ``polygon``, ``sphere``), ``density`` [kg/m³] or
+        ``(min, max)`` pair, ``ellipse``, ``polygon``, ``sphere``, ``mesh`` (a dict with ``file``,
+        ``scale``, ``rotation``, ``offset``)), ``density`` [kg/m³] or
         ``mass``, ``fixed_until`` [s], ``motion`` (a dict, e.g. ``{"type": "sinusoid", ...}``),
         ``coupling``."""
         t: dict[str, Any] = {"name": name}

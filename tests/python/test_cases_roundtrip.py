@@ -11,7 +11,7 @@ from conftest import REPO
 
 CASES = sorted((REPO / "cases").glob("*.toml"))
 # Coarser than the cases' own resolution where they are large, to keep the test fast.
-COARSE = {"buoyant_cylinder_2d": {"simulation.dx": 0.02}, "dam_break_3d": {"simulation.dx": 0.03}}
+COARSE = {"buoyant_cylinder_2d": {"simulation.dx": 0.02}, "dam_break_3d": {"simulation.dx": 0.03}, "cad_tank_3d": {"simulation.dx": 0.03}}
 ARRAYS = ("positions", "velocities", "densities", "pressures", "masses", "ids", "kinds", "materials")
 
 

@@ -39,6 +39,7 @@ pub mod scene;
 pub mod scheme;
 pub mod simulation;
 pub mod snapshot;
+pub mod solid_mesh;
 pub mod study;
 pub mod terms;
 pub mod tracer;

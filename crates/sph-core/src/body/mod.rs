@@ -143,9 +143,23 @@ impl Body {
         self.velocity = v;
         if let Dynamics::Free { inertia, .. } = self.dynamics {
             let omega = if self.planar { DVec3::new(0.0, 0.0, omega.z) } else { omega };
-            self.angular_momentum = DVec3::from_array(inertia) * omega;
+            // L = Q I Qᵀ Ω (the body frame may be turned: a mesh body's principal axes).
+            let q = self.orientation;
+            self.angular_momentum = q * (DVec3::from_array(inertia) * (q.inverse() * omega));
             self.omega = omega;
         }
+    }
+
+    /// Make `axes` (the rotation from the body frame to the world) the body frame at t = 0: the
+    /// orientation becomes `axes` and the particles' body-frame offsets are turned back by it, so
+    /// they stay where they are. For a mesh body, whose principal axes need not be x, y, z.
+    pub fn set_frame(&mut self, axes: DQuat) {
+        let back = axes.inverse();
+        for s in &mut self.local {
+            *s = back * *s;
+        }
+        self.orientation = axes;
+        self.update_omega();
     }
 
     /// Mass [kg], infinite for prescribed bodies.

@@ -6,6 +6,7 @@
 //! for the symmetric shapes; a polygon's are returned as the polar moment, all 2D needs).
 
 use crate::boundary::geometry;
+use crate::solid_mesh::SolidMesh;
 
 /// A body shape in world coordinates at t = 0.
 #[derive(Clone, Debug, PartialEq)]
@@ -21,6 +22,9 @@ pub enum Shape {
     Ellipse { center: [f64; 3], semi_axes: [f64; 2] },
     /// Simple polygon, counter-clockwise or clockwise (2D).
     Polygon { vertices: Vec<[f64; 2]> },
+    /// Closed triangle mesh (3D); its principal moments are along its principal axes
+    /// ([`SolidMesh::mass`]), which become the body frame.
+    Mesh(Box<SolidMesh>),
 }
 
 /// Size, centroid and moments of a shape for unit density.
@@ -82,6 +86,10 @@ impl Shape {
                 let polar = (ixx + iyy) / 12.0 * a.signum() - a.abs() * (cx * cx + cy * cy);
                 MassProperties { measure: a.abs(), centroid: [cx, cy, 0.0], inertia: [polar; 3] }
             }
+            Shape::Mesh(m) => {
+                let mm = m.mass();
+                MassProperties { measure: mm.volume, centroid: mm.centroid, inertia: mm.moments }
+            }
         }
     }
 
@@ -125,6 +133,18 @@ impl Shape {
                 let inner: Vec<Vec<f64>> = inset_polygon(vertices, inset).iter().map(|v| v.to_vec()).collect();
                 geometry::polyline(&inner, true, ds).into_iter().map(to3).collect()
             }
+            Shape::Mesh(m) => {
+                // Each triangle sampled at ds and moved inward along its normal by the inset.
+                let pts = m
+                    .triangles()
+                    .flat_map(|[a, b, c]| {
+                        let [va, vb, vc] = [a, b, c].map(glam::DVec3::from_array);
+                        let n = (vb - va).cross(vc - va).normalize();
+                        geometry::triangle(&a, &b, &c, ds).into_iter().map(move |p| (0..3).map(|k| p[k] - inset * n[k]).collect::<Vec<f64>>())
+                    })
+                    .collect();
+                geometry::dedup(pts, 0.25 * ds).into_iter().map(to3).collect()
+            }
         }
     }
 
@@ -143,6 +163,7 @@ impl Shape {
                 let inside = geometry::inside_polygon(p, &poly);
                 if margin >= 0.0 { inside || edge < margin } else { inside && edge > -margin }
             }
+            Shape::Mesh(m) => m.contains([p[0], p[1], p.get(2).copied().unwrap_or(0.0)], margin),
         }
     }
 
@@ -164,6 +185,7 @@ impl Shape {
                 }
                 (lo, hi)
             }
+            Shape::Mesh(m) => m.bounds(),
         }
     }
 
@@ -178,6 +200,7 @@ impl Shape {
                 let c = [mp.centroid[0], mp.centroid[1]];
                 (0..vertices.len()).map(|k| segment_distance(&c, vertices[k], vertices[(k + 1) % vertices.len()])).fold(f64::MAX, f64::min)
             }
+            Shape::Mesh(m) => m.half_thickness(),
         }
     }
 }

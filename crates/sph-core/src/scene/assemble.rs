@@ -359,6 +359,15 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>, gaug
             }
         }
     }
+    // Fill particles inside a closed-mesh obstacle (deeper than its wall layers) are left out too.
+    let fluid_points: Vec<[f64; 3]> = seeds.iter().map(|sd| sd.x).collect();
+    for (name, solid) in super::geometry::mesh_obstacles::<D>(scene, &cx, &fluid_points, support)? {
+        let before = seeds.len();
+        seeds.retain(|sd| !solid.inside(sd.x));
+        if seeds.len() < before {
+            warnings.push(format!("the fill reaches into the mesh obstacle {name}: {} fluid particles inside it were left out", before - seeds.len()));
+        }
+    }
     if seeds.is_empty() && !no_fluid {
         return Err(cx.err("fill", "every fill particle lies inside a wall"));
     }

@@ -26,12 +26,12 @@ pub(super) fn shapes<D: Dim>(scene: &Scene, cx: &Ctx) -> Result<Vec<Shape>, Scen
 }
 
 fn shape<D: Dim>(cx: &Ctx, key: &str, b: &BodyCfg) -> Result<Shape, SceneError> {
-    let count = [b.circle.is_some(), b.sphere.is_some(), b.ellipse.is_some(), b.box_.is_some(), b.polygon.is_some()]
+    let count = [b.circle.is_some(), b.sphere.is_some(), b.ellipse.is_some(), b.box_.is_some(), b.polygon.is_some(), b.mesh.is_some()]
         .iter()
         .filter(|&&x| x)
         .count();
     if count != 1 {
-        return Err(cx.err(key, format!("needs exactly one shape of circle, ellipse, box, polygon (2D) or sphere, box (3D) (found {count})")));
+        return Err(cx.err(key, format!("needs exactly one shape of circle, ellipse, box, polygon (2D) or sphere, box, mesh (3D) (found {count})")));
     }
     let need = |name: &str, dim: usize| -> Result<(), SceneError> {
         if D::N != dim {
@@ -62,6 +62,10 @@ fn shape<D: Dim>(cx: &Ctx, key: &str, b: &BodyCfg) -> Result<Shape, SceneError> 
             return Err(cx.err(&format!("{key}.box"), "max must exceed min on every axis"));
         }
         return Ok(Shape::Box { min: to3(&bx.min), max: to3(&bx.max), dim: D::N });
+    }
+    if let Some(m) = &b.mesh {
+        need("mesh", 3)?;
+        return Ok(Shape::Mesh(Box::new(super::geometry::solid_mesh::<D>(cx, &format!("{key}.mesh"), m)?)));
     }
     let poly = b.polygon.as_ref().expect("one shape");
     need("polygon", 2)?;
@@ -289,7 +293,12 @@ pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, shapes: &[Shape], origins: 
         }
         let members: Vec<u64> = (first..ps.len() as u64).collect();
         sets.push(ParticleSet { name: format!("body {name}"), kind: SetKind::Body { body: bodies.len(), group: group as usize, solid }, range: first as usize..ps.len(), measured: false });
+        let free = matches!(dynamics, Dynamics::Free { .. });
         let mut body = Body::new(name, dynamics, group, members, &points, center, D::N == 2);
+        if let (Shape::Mesh(m), true) = (shape, free) {
+            // The principal moments are about the mesh's principal axes: they are the body frame.
+            body.set_frame(m.mass().axes);
+        }
         let v = match &b.velocity {
             Some(v) => vec3::<D>(cx, &format!("{key}.velocity"), v)?,
             None => DVec3::ZERO,

@@ -1,6 +1,6 @@
 //! `[[body]]` tables: shapes, mass, motion and coupling of rigid bodies.
 
-use super::{BoxCfg, CircleCfg};
+use super::{BoxCfg, CircleCfg, MeshCfg};
 use serde::{Deserialize, Serialize};
 
 fn d_beta() -> f64 {
@@ -19,7 +19,7 @@ pub struct EllipseCfg {
 
 /// `[[body]]`: a rigid body, pressure-coupled through solid particles (the default) or made of
 /// boundary force particles (`coupling = "boundary_force"`). Exactly one shape of `circle`, `ellipse`,
-/// `box`, `polygon` (2D) or `sphere`, `box` (3D); free bodies give `density` or `mass`,
+/// `box`, `polygon` (2D) or `sphere`, `box`, `mesh` (3D); free bodies give `density` or `mass`,
 /// prescribed bodies give `motion`.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq, Default)]
 #[serde(deny_unknown_fields)]
@@ -37,6 +37,10 @@ pub struct BodyCfg {
     pub box_: Option<BoxCfg>,
     /// Polygon vertices [m] (2D).
     pub polygon: Option<Vec<Vec<f64>>>,
+    /// Closed triangle mesh (3D): volume, centre of mass and inertia from the mesh; the body frame
+    /// is the mesh's principal axes.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mesh: Option<MeshCfg>,
     /// Body density [kg/m³]: mass and inertia from the shape.
     pub density: Option<f64>,
     /// Mass [kg] (per metre in 2D), instead of `density`.

@@ -2,10 +2,11 @@
 //! particles (force particles along its shape, or wall-particle layers).
 
 use super::validate::{positive, vector, Ctx};
-use super::{BoundaryCfg, FillCfg};
+use super::{BoundaryCfg, FillCfg, MeshCfg};
 use crate::boundary::geometry;
 use crate::dim::Dim;
 use crate::error::SceneError;
+use crate::solid_mesh::{SolidMesh, Triangle};
 
 pub(super) struct Region {
     pub(super) lo: Vec<f64>,
@@ -14,12 +15,20 @@ pub(super) struct Region {
 }
 
 pub(super) fn region<D: Dim>(cx: &Ctx, key: &str, f: &FillCfg) -> Result<Region, SceneError> {
-    let count = [f.box_.is_some(), f.circle.is_some(), f.sphere.is_some(), f.polygon.is_some()]
+    let count = [f.box_.is_some(), f.circle.is_some(), f.sphere.is_some(), f.polygon.is_some(), f.mesh.is_some()]
         .iter()
         .filter(|&&b| b)
         .count();
     if count != 1 {
-        return Err(cx.err(key, format!("needs exactly one shape of box, circle, sphere, polygon (found {count})")));
+        return Err(cx.err(key, format!("needs exactly one shape of box, circle, sphere, polygon, mesh (found {count})")));
+    }
+    if let Some(m) = &f.mesh {
+        if D::N != 3 {
+            return Err(cx.err(&format!("{key}.mesh"), "a mesh fill needs dimension 3"));
+        }
+        let solid = solid_mesh::<D>(cx, &format!("{key}.mesh"), m)?;
+        let (lo, hi) = solid.bounds();
+        return Ok(Region { lo: lo.to_vec(), hi: hi.to_vec(), inside: Box::new(move |p| solid.inside([p[0], p[1], p[2]])) });
     }
     if let Some(b) = &f.box_ {
         vector::<D>(cx, &format!("{key}.box.min"), &b.min)?;
@@ -60,8 +69,84 @@ pub(super) fn region<D: Dim>(cx: &Ctx, key: &str, f: &FillCfg) -> Result<Region,
     Ok(Region { lo, hi, inside: Box::new(move |p| geometry::inside_polygon(p, &poly)) })
 }
 
-/// How many particles fit in the available memory at ~400 B each (build transients included);
-/// 1e9 when /proc/meminfo is unreadable.
+/// The triangles of a `mesh` table: read from its file (relative to the scene file), scaled,
+/// rotated and offset.
+pub(super) fn mesh_triangles<D: Dim>(cx: &Ctx, key: &str, m: &MeshCfg) -> Result<Vec<Triangle>, SceneError> {
+    let base = std::path::Path::new(cx.file).parent().unwrap_or(std::path::Path::new("."));
+    let tris = crate::io::mesh::read(&base.join(&m.file)).map_err(|e| cx.err(&format!("{key}.file"), e))?;
+    let scale = m.scale.unwrap_or(1.0);
+    if !(scale > 0.0 && scale.is_finite()) {
+        return Err(cx.err(&format!("{key}.scale"), format!("must be a positive number, got {scale}")));
+    }
+    let three = |k: &str, v: &Option<Vec<f64>>| -> Result<[f64; 3], SceneError> {
+        match v {
+            None => Ok([0.0; 3]),
+            Some(v) if v.len() == 3 && v.iter().all(|c| c.is_finite()) => Ok([v[0], v[1], v[2]]),
+            Some(v) => Err(cx.err(&format!("{key}.{k}"), format!("needs 3 finite numbers, got {}", v.len()))),
+        }
+    };
+    Ok(crate::solid_mesh::transform(&tris, scale, three("rotation", &m.rotation)?, three("offset", &m.offset)?))
+}
+
+/// A `mesh` table as a closed solid (fills, bodies, wall-particle layers); an open mesh is refused
+/// naming the edge.
+pub(super) fn solid_mesh<D: Dim>(cx: &Ctx, key: &str, m: &MeshCfg) -> Result<SolidMesh, SceneError> {
+    let tris = mesh_triangles::<D>(cx, key, m)?;
+    SolidMesh::new(&tris).map_err(|e| cx.err(&format!("{key}.file"), format!("{}: {e}", m.file)))
+}
+
+/// Whether the fluid lies inside a closed mesh (a tank) rather than outside it (an obstacle): a
+/// vote of the fill points within `depth` of its surface (of all fill points in its bounds when
+/// none is that close; outside when there are none).
+pub(super) fn fluid_inside(solid: &SolidMesh, fluid: &[[f64; 3]], depth: f64) -> bool {
+    let (lo, hi) = solid.bounds();
+    let near: Vec<&[f64; 3]> = fluid.iter().filter(|p| (0..3).all(|a| p[a] >= lo[a] - depth && p[a] <= hi[a] + depth)).collect();
+    let vote = |pts: &mut dyn Iterator<Item = &&[f64; 3]>| pts.map(|p| if solid.inside(**p) { 1i64 } else { -1 }).sum::<i64>();
+    let close = vote(&mut near.iter().filter(|p| solid.distance(***p) <= depth));
+    if close != 0 {
+        close > 0
+    } else {
+        vote(&mut near.iter()) > 0
+    }
+}
+
+/// Wall-particle layers along a closed mesh: the fluid's lattice points (`origin + (k + ½) dx`)
+/// on the wall side of the surface (outside a tank, inside an obstacle) no deeper than `depth`.
+fn mesh_layers(solid: &SolidMesh, fluid: &[[f64; 3]], origin: &[f64], dx: f64, depth: f64) -> Vec<Vec<f64>> {
+    let wall_outside = fluid_inside(solid, fluid, depth);
+    let (lo, hi) = solid.bounds();
+    let range = |a: usize| ((lo[a] - depth - origin[a]) / dx - 0.5).floor() as i64..=((hi[a] + depth - origin[a]) / dx - 0.5).ceil() as i64;
+    let mut out = Vec::new();
+    for k in range(2) {
+        for j in range(1) {
+            for i in range(0) {
+                let p = [0, 1, 2].map(|a| origin[a] + ([i, j, k][a] as f64 + 0.5) * dx);
+                if solid.distance(p) <= depth && solid.inside(p) != wall_outside {
+                    out.push(p.to_vec());
+                }
+            }
+        }
+    }
+    out
+}
+
+/// The scene's closed-mesh boundaries that the fluid lies outside of (obstacles), by name: fill
+/// particles inside them are left out. Open meshes (force particles only) are not obstacles.
+pub(super) fn mesh_obstacles<D: Dim>(scene: &super::Scene, cx: &Ctx, fluid: &[[f64; 3]], depth: f64) -> Result<Vec<(String, SolidMesh)>, SceneError> {
+    let mut out = Vec::new();
+    for (i, b) in scene.boundary.iter().enumerate() {
+        if let (3, Some(m)) = (D::N, &b.mesh) {
+            let key = format!("boundary[{i}].mesh");
+            if let Ok(solid) = SolidMesh::new(&mesh_triangles::<D>(cx, &key, m)?) {
+                if !fluid_inside(&solid, fluid, depth) {
+                    out.push((format!("boundary[{i}]"), solid));
+                }
+            }
+        }
+    }
+    Ok(out)
+}
+
 const SIDES: [[&str; 2]; 3] = [["left", "right"], ["bottom", "top"], ["back", "front"]];
 
 fn side_index(name: &str) -> Option<(usize, usize)> {
@@ -121,9 +206,17 @@ pub(super) fn boundary_points<D: Dim>(cx: &Ctx, key: &str, b: &BoundaryCfg, dx: 
             positive(cx, &format!("{key}.circle.radius"), c.radius)?;
             return Ok(crate::boundary::layers::circle(&c.center, c.radius, fluid, origin, dx, depth));
         }
-        let Some(bx) = &b.box_ else {
-            return Err(cx.err(&format!("{key}.model"), "wall-particle walls (dynamic_particles, adami2012) are built along a box, polyline or circle; use force_particles for a mesh"));
-        };
+        if let Some(m) = &b.mesh {
+            if D::N != 3 {
+                return Err(cx.err(&format!("{key}.mesh"), "a mesh boundary needs dimension 3"));
+            }
+            let solid = solid_mesh::<D>(cx, &format!("{key}.mesh"), m).map_err(|e| SceneError {
+                message: format!("{} (wall-particle layers need a closed mesh; model = \"force_particles\" takes an open one)", e.message),
+                ..e
+            })?;
+            return Ok(mesh_layers(&solid, fluid, origin, dx, depth));
+        }
+        let Some(bx) = &b.box_ else { unreachable!("one shape") };
         vector::<D>(cx, &format!("{key}.box.min"), &bx.min)?;
         vector::<D>(cx, &format!("{key}.box.max"), &bx.max)?;
         let mut pts = Vec::new();
@@ -193,15 +286,8 @@ pub(super) fn boundary_points<D: Dim>(cx: &Ctx, key: &str, b: &BoundaryCfg, dx: 
         if D::N != 3 {
             return Err(cx.err(&format!("{key}.mesh"), "a mesh boundary needs dimension 3"));
         }
-        let base = std::path::Path::new(cx.file).parent().unwrap_or(std::path::Path::new("."));
-        let tris = crate::io::mesh::read(&base.join(&m.file)).map_err(|e| cx.err(&format!("{key}.mesh.file"), e))?;
-        let scale = m.scale.unwrap_or(1.0);
-        let offset = match &m.offset {
-            Some(o) => D::to_vec(vector::<D>(cx, &format!("{key}.mesh.offset"), o)?),
-            None => vec![0.0; 3],
-        };
-        let tf = |p: &[f64; 3]| -> Vec<f64> { (0..3).map(|i| p[i] * scale + offset[i]).collect() };
-        tris.iter().flat_map(|t| geometry::triangle(&tf(&t[0]), &tf(&t[1]), &tf(&t[2]), ds)).collect()
+        let tris = mesh_triangles::<D>(cx, &format!("{key}.mesh"), m)?;
+        tris.iter().flat_map(|t| geometry::triangle(&t[0], &t[1], &t[2], ds)).collect()
     };
     Ok(geometry::dedup(pts, 1e-3 * ds))
 }

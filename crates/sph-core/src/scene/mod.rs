@@ -260,6 +260,9 @@ pub struct FillCfg {
     pub sphere: Option<CircleCfg>,
     /// Polygon region (2D), vertices [m].
     pub polygon: Option<Vec<Vec<f64>>>,
+    /// The inside of a closed triangle mesh (3D).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mesh: Option<MeshCfg>,
     /// Initial velocity [m/s] (default zero): per component a number or an expression in x, y, z
     /// (and `pi`), e.g. `["-cos(2*pi*x)*sin(2*pi*y)", "sin(2*pi*x)*cos(2*pi*y)"]`.
     pub velocity: Option<Vec<Value>>,
@@ -321,15 +324,20 @@ impl BoundaryModel {
     }
 }
 
-/// A triangle mesh file (3D): Wavefront OBJ (`v`/`f` lines) or ASCII STL.
+/// A triangle mesh file (3D): Wavefront OBJ (`v`/`f` lines), ASCII or binary STL. The vertices
+/// are scaled, then rotated, then offset. A fill or a body needs a closed mesh.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct MeshCfg {
     /// Path, relative to the scene file.
     pub file: String,
-    /// Scale factor applied to the vertices (default 1).
+    /// Scale factor applied to the vertices (default 1; e.g. 0.001 for a CAD file in mm).
     pub scale: Option<f64>,
-    /// Offset added after scaling [m].
+    /// Rotation [degrees] about the x, then the y, then the z axis (world axes, through the
+    /// origin of the file's coordinates, after scaling; default none).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rotation: Option<Vec<f64>>,
+    /// Offset added after scaling and rotating [m].
     pub offset: Option<Vec<f64>>,
 }
 
