@@ -305,7 +305,7 @@ fn piston_follows_its_law_and_makes_the_biesel_wave_height() {
     let (d, period, stroke, dx) = (0.25, 1.0, 0.04, 0.0125);
     let mut sim = case("wave_maker_2d", &[]);
     let x0 = body(&sim).position[0];
-    let (mut worst, mut first) = (0.0f64, (0.0, 0.0));
+    let (mut worst, mut first, mut gauge) = (0.0f64, (0.0, 0.0), (0.0, 0.0));
     let (mut n, mut k) = (0, 0);
     let omega = std::f64::consts::TAU / period;
     while sim.time() < 4.0 - 1e-9 {
@@ -318,11 +318,15 @@ fn piston_follows_its_law_and_makes_the_biesel_wave_height() {
         if t > 2.0 + 1e-9 {
             let eta = elevation(&sim, 1.0, dx, d);
             first = (first.0 + eta * (omega * t).cos(), first.1 + eta * (omega * t).sin());
+            // The case's wave gauge at x = 1 m (gauges.csv column x1_0_elevation).
+            let g = sim.sample_gauges()[1][0] - d;
+            gauge = (gauge.0 + g * (omega * t).cos(), gauge.1 + g * (omega * t).sin());
             n += 1;
         }
     }
     // First harmonic over whole periods: amplitude = 2 |Σ η e^{-iωt}| / n.
     let h = 2.0 * 2.0 * (first.0 * first.0 + first.1 * first.1).sqrt() / n as f64;
+    let h_gauge = 2.0 * 2.0 * (gauge.0 * gauge.0 + gauge.1 * gauge.1).sqrt() / n as f64;
     // Linear dispersion ω² = g k tanh(kd) by Newton's method, then Biesel.
     let mut kw = omega * omega / 9.81;
     for _ in 0..50 {
@@ -335,6 +339,12 @@ fn piston_follows_its_law_and_makes_the_biesel_wave_height() {
     println!("piston error {worst:.2e} m; kd = {:.3}; H = {h:.4} m vs Biesel {h_theory:.4} m ({:+.1}%) from {n} samples", kw * d, 100.0 * (h / h_theory - 1.0));
     assert!(worst < 1e-9, "the piston left its law by {worst:.3e} m");
     assert!((h / h_theory - 1.0).abs() < 0.10, "H = {h:.4} m vs {h_theory:.4} m");
+    // The wave gauge (the kernel-smoothed surface, gauge.rs) reads the same wave: its first
+    // harmonic within 10% of Biesel and within 5% of the particles' elevation above (measured
+    // -6.0% and -1.1%).
+    println!("wave gauge at x = 1 m: H = {h_gauge:.4} m ({:+.1}% of Biesel, {:+.1}% of the particles' H)", 100.0 * (h_gauge / h_theory - 1.0), 100.0 * (h_gauge / h - 1.0));
+    assert!((h_gauge / h_theory - 1.0).abs() < 0.10, "gauge H = {h_gauge:.4} m vs {h_theory:.4} m");
+    assert!((h_gauge / h - 1.0).abs() < 0.05, "gauge H = {h_gauge:.4} m vs particles' {h:.4} m");
 }
 
 /// Bad body tables are rejected naming the key.
