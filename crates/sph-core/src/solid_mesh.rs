@@ -4,10 +4,14 @@
 //! - Closed: every edge belongs to exactly two triangles that traverse it in opposite directions
 //!   (vertices welded by position first, as STL stores each triangle's corners separately); a mesh
 //!   with a hole, a non-manifold edge or flipped triangles is refused, naming the edge.
-//! - Inside: the generalised winding number w(p) = Σ Ω_t(p) / 4π over the triangles' solid angles
-//!   (Van Oosterom & Strackee 1983, IEEE Trans. Biomed. Eng. 30, 125), 1 inside and 0 outside a
-//!   closed mesh; p is inside when w > ½. No ray is cast, so points level with an edge or a
-//!   vertex (every lattice point beside an axis-aligned face) are decided as robustly as others.
+//! - Inside: the parity of the surface crossings of the vertical line through p below p. The
+//!   triangles are bucketed by their xy bounds, so a query reads only those over its column. A line
+//!   through an edge or a vertex (common on a lattice beside axis-aligned faces) is decided as if
+//!   moved by (−ε, −ε²) in xy: the "top-left" rule of rasterisers, with each edge's side evaluated
+//!   once in a canonical vertex order, so an edge shared by two triangles counts for exactly one.
+//!   The generalised winding number (Van Oosterom & Strackee 1983, IEEE Trans. Biomed. Eng. 30,
+//!   125: 1 inside, 0 outside) is kept as an independent check (the tests compare the two).
+//! - Distance: to the nearest triangle within a reach, read from a 3D bucket grid.
 //! - Mass properties: volume, centroid and second moments by the divergence theorem, one signed
 //!   tetrahedron (origin, a, b, c) per triangle, ∫ x xᵀ dV = V/20 (Σ vᵢ vᵢᵀ + (Σ vᵢ)(Σ vᵢ)ᵀ)
 //!   (exact for polyhedra); principal moments and axes by Jacobi rotations.
@@ -24,6 +28,14 @@ pub struct SolidMesh {
     tris: Vec<[DVec3; 3]>,
     lo: [f64; 3],
     hi: [f64; 3],
+    /// Bucket edge [m] of `columns`.
+    cell: f64,
+    /// Triangles by the xy buckets their bounds overlap.
+    columns: HashMap<[i64; 2], Vec<u32>>,
+    /// Bucket edge [m] of `cells`: the reach of distance queries ([`SolidMesh::set_reach`]).
+    cell3: f64,
+    /// Triangles by the 3D buckets their bounds overlap.
+    cells: HashMap<[i64; 3], Vec<u32>>,
 }
 
 /// Volume, centroid and principal inertia of a solid of unit density.
@@ -109,13 +121,43 @@ impl SolidMesh {
             };
             return Err(format!("not a closed surface: the edge {}–{} {what} ({} such edges); a fill or a body needs a closed, consistently oriented mesh", at(*i), at(*j), bad.len()));
         }
-        let mut m = SolidMesh { tris: kept, lo, hi };
+        // Buckets: about 2√T per side (16-256), so a bucket holds a few triangles of a fine mesh.
+        let per_side = (2.0 * (kept.len() as f64).sqrt()).clamp(16.0, 256.0);
+        let cell = size / per_side;
+        let mut m = SolidMesh { tris: kept, lo, hi, cell, columns: HashMap::new(), cell3: cell, cells: HashMap::new() };
         if m.signed_volume() < 0.0 {
             for t in &mut m.tris {
                 t.swap(1, 2);
             }
         }
+        for (k, t) in m.tris.iter().enumerate() {
+            let (a, b) = (bucket(t[0].min(t[1]).min(t[2]).to_array(), cell), bucket(t[0].max(t[1]).max(t[2]).to_array(), cell));
+            for i in a[0]..=b[0] {
+                for j in a[1]..=b[1] {
+                    m.columns.entry([i, j]).or_default().push(k as u32);
+                }
+            }
+        }
+        m.set_reach(size / 16.0);
         Ok(m)
+    }
+
+    /// Size the distance buckets for queries reaching `reach` [m] (e.g. a wall's layer depth), so
+    /// that a query reads the 27 buckets around its point. Queries reaching farther still work,
+    /// reading more buckets.
+    pub fn set_reach(&mut self, reach: f64) {
+        self.cell3 = reach.max(self.cell);
+        self.cells.clear();
+        for (k, t) in self.tris.iter().enumerate() {
+            let (a, b) = (bucket(t[0].min(t[1]).min(t[2]).to_array(), self.cell3), bucket(t[0].max(t[1]).max(t[2]).to_array(), self.cell3));
+            for i in a[0]..=b[0] {
+                for j in a[1]..=b[1] {
+                    for l in a[2]..=b[2] {
+                        self.cells.entry([i, j, l]).or_default().push(k as u32);
+                    }
+                }
+            }
+        }
     }
 
     /// The triangles, outward oriented.
@@ -146,9 +188,15 @@ impl SolidMesh {
         omega / (4.0 * std::f64::consts::PI)
     }
 
-    /// True when `p` is inside the closed surface.
+    /// True when `p` is inside the closed surface (crossing parity, see the module docs).
     pub fn inside(&self, p: [f64; 3]) -> bool {
-        (0..3).all(|a| p[a] >= self.lo[a] && p[a] <= self.hi[a]) && self.winding_number(p) > 0.5
+        if (0..3).any(|a| p[a] < self.lo[a] || p[a] > self.hi[a]) {
+            return false;
+        }
+        let b = bucket(p, self.cell);
+        let Some(list) = self.columns.get(&[b[0], b[1]]) else { return false };
+        let below = list.iter().filter(|&&k| crossing(&self.tris[k as usize], p[0], p[1]).is_some_and(|z| z < p[2])).count();
+        below % 2 == 1
     }
 
     /// Distance from `p` to the surface [m].
@@ -157,19 +205,39 @@ impl SolidMesh {
         self.tris.iter().map(|&[a, b, c]| (closest_point(p, a, b, c) - p).length()).fold(f64::MAX, f64::min)
     }
 
+    /// Distance from `p` to the surface when it is at most `reach`, else `None` (reads only the
+    /// buckets within `reach`).
+    pub fn distance_within(&self, p: [f64; 3], reach: f64) -> Option<f64> {
+        let (a, b) = (bucket(p.map(|c| c - reach), self.cell3), bucket(p.map(|c| c + reach), self.cell3));
+        let q = DVec3::from_array(p);
+        let mut best = f64::INFINITY;
+        let mut seen: Vec<u32> = Vec::new();
+        for i in a[0]..=b[0] {
+            for j in a[1]..=b[1] {
+                for l in a[2]..=b[2] {
+                    if let Some(list) = self.cells.get(&[i, j, l]) {
+                        seen.extend_from_slice(list);
+                    }
+                }
+            }
+        }
+        seen.sort_unstable();
+        seen.dedup();
+        for k in seen {
+            let [ta, tb, tc] = self.tris[k as usize];
+            best = best.min((closest_point(q, ta, tb, tc) - q).length());
+        }
+        (best <= reach).then_some(best)
+    }
+
     /// True when `p` lies inside the solid grown by `margin` (shrunk for a negative margin).
     pub fn contains(&self, p: [f64; 3], margin: f64) -> bool {
-        let reach = margin.max(0.0);
-        if (0..3).any(|a| p[a] < self.lo[a] - reach || p[a] > self.hi[a] + reach) {
-            return false;
-        }
-        let inside = self.winding_number(p) > 0.5;
-        if margin == 0.0 {
-            inside
-        } else if margin > 0.0 {
-            inside || self.distance(p) < margin
+        if margin > 0.0 {
+            self.inside(p) || self.distance_within(p, margin).is_some_and(|d| d < margin)
+        } else if margin < 0.0 {
+            self.inside(p) && self.distance_within(p, -margin).is_none_or(|d| d > -margin)
         } else {
-            inside && self.distance(p) > -margin
+            self.inside(p)
         }
     }
 
@@ -198,6 +266,43 @@ impl SolidMesh {
     pub fn half_thickness(&self) -> f64 {
         self.distance(self.mass().centroid)
     }
+}
+
+fn bucket(p: [f64; 3], cell: f64) -> [i64; 3] {
+    p.map(|c| (c / cell).floor() as i64)
+}
+
+/// Height at which the vertical line through (x, y), moved by (−ε, −ε²), crosses the triangle;
+/// `None` when it misses it (or the triangle is vertical). Each edge's side is evaluated from its
+/// vertices in lexicographic order and negated for the other direction, so two triangles sharing
+/// an edge see exactly opposite values.
+fn crossing(t: &[DVec3; 3], x: f64, y: f64) -> Option<f64> {
+    // e(p→q) > 0: (x, y) left of p→q.
+    let side = |p: DVec3, q: DVec3| -> f64 {
+        let (p0, p1, sign) = if (p.x, p.y) <= (q.x, q.y) { (p, q, 1.0) } else { (q, p, -1.0) };
+        sign * ((p1.x - p0.x) * (y - p0.y) - (p1.y - p0.y) * (x - p0.x))
+    };
+    let [a, mut b, mut c] = *t;
+    let area = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+    if area == 0.0 {
+        return None;
+    }
+    if area < 0.0 {
+        std::mem::swap(&mut b, &mut c);
+    }
+    let mut e = [0.0; 3];
+    for (k, (p, q)) in [(b, c), (c, a), (a, b)].into_iter().enumerate() {
+        let v = side(p, q);
+        // On the edge: inside when the moved point is, i.e. the edge rises (dy > 0) or runs
+        // left along y (dy = 0, dx < 0).
+        let (dx, dy) = (q.x - p.x, q.y - p.y);
+        if v < 0.0 || (v == 0.0 && !(dy > 0.0 || (dy == 0.0 && dx < 0.0))) {
+            return None;
+        }
+        e[k] = v;
+    }
+    let sum = e[0] + e[1] + e[2];
+    Some(if sum > 0.0 { (e[0] * a.z + e[1] * b.z + e[2] * c.z) / sum } else { (a.z + b.z + c.z) / 3.0 })
 }
 
 /// Eigenvalues and a proper rotation of eigenvectors of a symmetric 3 × 3 matrix (cyclic Jacobi).
@@ -335,7 +440,35 @@ mod tests {
                 }
             }
         }
+        // The crossing parity agrees with the winding number on a turned box and a sphere-like
+        // mesh (an octahedron), at lattice points level with vertices and edges.
+        let turned = SolidMesh::new(&transform(&box_triangles([0.0; 3], [1.0, 0.5, 0.25]), 1.0, [10.0, 20.0, 45.0], [0.0; 3])).unwrap();
+        let octa: Vec<Triangle> = {
+            let v = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [-1.0, 0.0, 0.0], [0.0, -1.0, 0.0]];
+            (0..4).flat_map(|k| [[v[k], v[(k + 1) % 4], [0.0, 0.0, 1.0]], [v[(k + 1) % 4], v[k], [0.0, 0.0, -1.0]]]).collect()
+        };
+        let octa = SolidMesh::new(&octa).unwrap();
+        assert!((octa.mass().volume - 4.0 / 3.0).abs() < 1e-12);
+        for solid in [&turned, &octa] {
+            let mut n_in = 0;
+            for i in -12..=12 {
+                for j in -12..=12 {
+                    for k in -12..=12 {
+                        let p = [i as f64 / 10.0, j as f64 / 10.0, k as f64 / 10.0];
+                        let w = solid.winding_number(p);
+                        if solid.distance(p) < 1e-9 {
+                            continue; // on the surface: either answer
+                        }
+                        assert_eq!(solid.inside(p), w > 0.5, "{p:?}: winding number {w}");
+                        n_in += solid.inside(p) as usize;
+                    }
+                }
+            }
+            assert!(n_in > 20, "{n_in}");
+        }
         assert!((m.distance([0.5, 0.5, 0.5]) - 0.5).abs() < 1e-12);
+        assert_eq!(m.distance_within([0.5, 0.5, 0.5], 0.4), None);
+        assert!((m.distance_within([0.5, 0.5, 0.2], 0.4).unwrap() - 0.2).abs() < 1e-12);
         assert!((m.distance([2.0, 0.5, 0.5]) - 1.0).abs() < 1e-12);
         assert!(m.contains([1.05, 0.5, 0.5], 0.1) && !m.contains([0.95, 0.5, 0.5], -0.1));
     }

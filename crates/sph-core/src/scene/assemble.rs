@@ -251,7 +251,7 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>, gaug
     // Bodies displace the fluid: clear fill particles inside a pressure-coupled body, and within
     // dx/2 of a boundary-force body's surface, so the first fluid row starts at the resting
     // stand-off from its particles.
-    let shapes = super::bodies::shapes::<D>(scene, cx)?;
+    let shapes = super::bodies::shapes::<D>(scene, cx, dx)?;
     if !shapes.is_empty() {
         let margin: Vec<f64> = scene.body.iter().map(|b| if b.coupling == super::Coupling::Pressure { 0.0 } else { 0.5 * dx }).collect();
         seeds.retain(|sd| !shapes.iter().zip(&margin).any(|(s, m)| s.contains(&sd.x[..D::N], *m)));

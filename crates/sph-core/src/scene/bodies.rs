@@ -21,11 +21,11 @@ fn vec3<D: Dim>(cx: &Ctx, key: &str, v: &[f64]) -> Result<DVec3, SceneError> {
 }
 
 /// The shape of every body, validated.
-pub(super) fn shapes<D: Dim>(scene: &Scene, cx: &Ctx) -> Result<Vec<Shape>, SceneError> {
-    scene.body.iter().enumerate().map(|(i, b)| shape::<D>(cx, &format!("body[{i}]"), b)).collect()
+pub(super) fn shapes<D: Dim>(scene: &Scene, cx: &Ctx, dx: f64) -> Result<Vec<Shape>, SceneError> {
+    scene.body.iter().enumerate().map(|(i, b)| shape::<D>(cx, &format!("body[{i}]"), b, dx)).collect()
 }
 
-fn shape<D: Dim>(cx: &Ctx, key: &str, b: &BodyCfg) -> Result<Shape, SceneError> {
+fn shape<D: Dim>(cx: &Ctx, key: &str, b: &BodyCfg, dx: f64) -> Result<Shape, SceneError> {
     let count = [b.circle.is_some(), b.sphere.is_some(), b.ellipse.is_some(), b.box_.is_some(), b.polygon.is_some(), b.mesh.is_some()]
         .iter()
         .filter(|&&x| x)
@@ -65,7 +65,11 @@ fn shape<D: Dim>(cx: &Ctx, key: &str, b: &BodyCfg) -> Result<Shape, SceneError> 
     }
     if let Some(m) = &b.mesh {
         need("mesh", 3)?;
-        return Ok(Shape::Mesh(Box::new(super::geometry::solid_mesh::<D>(cx, &format!("{key}.mesh"), m)?)));
+        let mut solid = super::geometry::solid_mesh::<D>(cx, &format!("{key}.mesh"), m)?;
+        // Distance queries reach the solid-particle depth (about the kernel support).
+        let (lo, hi) = solid.bounds();
+        solid.set_reach(((0..3).map(|a| hi[a] - lo[a]).fold(0.0, f64::max) / 8.0).min(4.0 * dx));
+        return Ok(Shape::Mesh(Box::new(solid)));
     }
     let poly = b.polygon.as_ref().expect("one shape");
     need("polygon", 2)?;

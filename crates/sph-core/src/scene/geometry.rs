@@ -102,7 +102,7 @@ pub(super) fn fluid_inside(solid: &SolidMesh, fluid: &[[f64; 3]], depth: f64) ->
     let (lo, hi) = solid.bounds();
     let near: Vec<&[f64; 3]> = fluid.iter().filter(|p| (0..3).all(|a| p[a] >= lo[a] - depth && p[a] <= hi[a] + depth)).collect();
     let vote = |pts: &mut dyn Iterator<Item = &&[f64; 3]>| pts.map(|p| if solid.inside(**p) { 1i64 } else { -1 }).sum::<i64>();
-    let close = vote(&mut near.iter().filter(|p| solid.distance(***p) <= depth));
+    let close = vote(&mut near.iter().filter(|p| solid.distance_within(***p, depth).is_some()));
     if close != 0 {
         close > 0
     } else {
@@ -121,7 +121,7 @@ fn mesh_layers(solid: &SolidMesh, fluid: &[[f64; 3]], origin: &[f64], dx: f64, d
         for j in range(1) {
             for i in range(0) {
                 let p = [0, 1, 2].map(|a| origin[a] + ([i, j, k][a] as f64 + 0.5) * dx);
-                if solid.distance(p) <= depth && solid.inside(p) != wall_outside {
+                if solid.distance_within(p, depth).is_some() && solid.inside(p) != wall_outside {
                     out.push(p.to_vec());
                 }
             }
@@ -137,7 +137,8 @@ pub(super) fn mesh_obstacles<D: Dim>(scene: &super::Scene, cx: &Ctx, fluid: &[[f
     for (i, b) in scene.boundary.iter().enumerate() {
         if let (3, Some(m)) = (D::N, &b.mesh) {
             let key = format!("boundary[{i}].mesh");
-            if let Ok(solid) = SolidMesh::new(&mesh_triangles::<D>(cx, &key, m)?) {
+            if let Ok(mut solid) = SolidMesh::new(&mesh_triangles::<D>(cx, &key, m)?) {
+                solid.set_reach(depth);
                 if !fluid_inside(&solid, fluid, depth) {
                     out.push((format!("boundary[{i}]"), solid));
                 }
@@ -214,6 +215,8 @@ pub(super) fn boundary_points<D: Dim>(cx: &Ctx, key: &str, b: &BoundaryCfg, dx: 
                 message: format!("{} (wall-particle layers need a closed mesh; model = \"force_particles\" takes an open one)", e.message),
                 ..e
             })?;
+            let mut solid = solid;
+            solid.set_reach(depth);
             return Ok(mesh_layers(&solid, fluid, origin, dx, depth));
         }
         let Some(bx) = &b.box_ else { unreachable!("one shape") };
