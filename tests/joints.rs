@@ -39,6 +39,11 @@ fn slow_mode() -> (f64, f64) {
 /// The compound pendulum of `cases/compound_pendulum_2d.toml`, started hanging straight with
 /// angular velocities `w1`, `w2` (and the consistent centre velocities), fixed step `dt`.
 fn pendulum(dt: f64, w1: f64, w2: f64) -> Simulation {
+    pendulum_with(dt, w1, w2, "")
+}
+
+/// [`pendulum`] with `knee` (TOML lines) added to the knee joint's table.
+fn pendulum_with(dt: f64, w1: f64, w2: f64, knee: &str) -> Simulation {
     let (c, i) = (0.5 * L, inertia());
     let text = format!(
         r#"
@@ -77,6 +82,7 @@ name = "knee"
 type = "hinge"
 bodies = ["upper", "lower"]
 anchor = [0.0, -{L}]
+{knee}
 "#,
         hw = 0.5 * W,
         L2 = 2.0 * L,
@@ -152,6 +158,49 @@ fn compound_pendulum_energy_error_is_second_order_and_hinges_hold() {
     println!("compound pendulum energy: max |ΔE|/(m g L) {:.3e} at dt = 2e-3, {:.3e} at dt = 1e-3 (ratio {:.2}); hinge residual / L {:.2e}, {:.2e}", e1 / scale, e2 / scale, e1 / e2, r1, r2);
     assert!(r1.max(r2) < 1e-8, "hinge residual {r1:e} {r2:e}");
     assert!(e1 / e2 >= 3.0, "energy error {e1:e} -> {e2:e} not second order");
+}
+
+/// The compound pendulum with a rotational spring–damper on the knee (c [N m s/rad], k [N m/rad]),
+/// run for `t_end` at step `dt`: (E₀, the damper's Σ P dt, max |E₀ − E − Σ P dt|), E the bars'
+/// kinetic and potential energy plus the spring's ½ k θ².
+fn damped_knee(dt: f64, t_end: f64, c: f64, k: f64) -> (f64, f64, f64) {
+    let mut sim = pendulum_with(dt, 3.0, -1.0, &format!("damping = {c}\nstiffness = {k}"));
+    let e = |sim: &Simulation| energy(sim) + 0.5 * k * sim.joints().0[1].angle.powi(2);
+    let e0 = e(&sim);
+    let (mut absorbed, mut worst) = (0.0, 0.0f64);
+    while sim.time() < t_end - 0.5 * dt {
+        let t = sim.time() + dt;
+        sim.step_toward(t).unwrap();
+        let knee = &sim.joints().0[1];
+        assert!(knee.damper_power >= 0.0, "{knee:?}");
+        absorbed += knee.damper_power * dt;
+        worst = worst.max((e0 - e(&sim) - absorbed).abs());
+    }
+    (e0, absorbed, worst)
+}
+
+/// No fluid: the energy the bars lose is the damper's Σ P dt. The damper is a soft row of the
+/// implicit midpoint kick, so each kick takes exactly P dt of kinetic energy; what is left,
+/// E₀ − E − Σ P dt, is the integrator's error (the spring's mid-step torque, the projection),
+/// second order in dt.
+#[test]
+fn damped_hinge_absorbs_what_the_bars_lose_to_second_order() {
+    let (c, k) = (0.2, 2.0);
+    let (e0, w1, err1) = damped_knee(2e-3, 2.0, c, k);
+    let (_, w2, err2) = damped_knee(1e-3, 2.0, c, k);
+    // The energy above the bars hanging at rest (centres L/2 and 3L/2 below the pivot).
+    let e0 = e0 + 2.0 * M * G * L;
+    println!(
+        "damped knee (c = {c} N m s/rad, k = {k} N m/rad, 2 s): E0 = {e0:.6} J above rest, damper took {w2:.6} J ({:.1}% of E0); \
+         max |E0 − E − ∫P dt| = {err1:.3e} J at dt = 2e-3, {err2:.3e} J at dt = 1e-3 (ratio {:.2}; {:.2e} of ∫P dt)",
+        100.0 * w2 / e0,
+        err1 / err2,
+        err2 / w2
+    );
+    assert!(w2 > 0.1 * e0, "the damper took only {w2} of {e0}");
+    assert!((w1 / w2 - 1.0).abs() < 1e-3, "∫P dt {w1} against {w2}");
+    assert!(err2 < 1e-4 * w2, "energy balance off by {err2:e} J");
+    assert!(err1 / err2 >= 3.0, "balance error {err1:e} -> {err2:e} not second order");
 }
 
 #[test]

@@ -177,7 +177,8 @@ class Simulation:
     @property
     def joints(self) -> list[dict[str, Any]]:
         """Joints then springs: kind ("joint"), name, angle [rad], angular_velocity [rad/s],
-        force [N, (x, y) on the second body], torque [N m], power [W], residual; kind ("spring"),
+        force [N, (x, y) on the second body], torque [N m], power [W], residual, damper_torque
+        [N m], damper_power [W] (a hinge's spring–damper; 0 without one); kind ("spring"),
         name, length, extension [m], rate [m/s], tension [N], dissipated_power [W]. Empty without
         [[joint]]/[[spring]]."""
     def sample_probes(self) -> dict[str, dict[str, Any]]:

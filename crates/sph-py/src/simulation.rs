@@ -513,7 +513,8 @@ impl PySimulation {
 
     /// The scene's joints and springs: a list of dicts, one per `[[joint]]` ("kind": "joint",
     /// "name", "angle" [rad, relative to t = 0], "angular_velocity" [rad/s], "force" [N, on the
-    /// second body, (x, y)], "torque" [N m], "power" [W], "residual" [m or rad]) then one per
+    /// second body, (x, y)], "torque" [N m], "power" [W], "residual" [m or rad], "damper_torque"
+    /// [N m] and "damper_power" [W] of a hinge's spring–damper, 0 without one) then one per
     /// `[[spring]]` ("kind": "spring", "name", "length", "extension" [m], "rate" [m/s],
     /// "tension" [N], "dissipated_power" [W]); empty without them.
     #[getter]
@@ -530,6 +531,8 @@ impl PySimulation {
             d.set_item("torque", j.torque.z)?;
             d.set_item("power", j.power)?;
             d.set_item("residual", j.residual_length.max(j.residual_angle))?;
+            d.set_item("damper_torque", j.damper_torque)?;
+            d.set_item("damper_power", j.damper_power)?;
             out.append(d)?;
         }
         for s in sr {

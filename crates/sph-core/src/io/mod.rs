@@ -27,7 +27,7 @@ use std::path::{Path, PathBuf};
 pub const BODY_HEADER: &str = "time,body,x,y,z,vx,vy,vz,angle,omega_x,omega_y,omega_z,fx,fy,fz,torque_x,torque_y,torque_z";
 
 /// Columns of `joints.csv`: one row per `[[joint]]` per frame.
-pub const JOINT_HEADER: &str = "time,joint,angle,angular_velocity,fx,fy,torque,power,residual";
+pub const JOINT_HEADER: &str = "time,joint,angle,angular_velocity,fx,fy,torque,power,residual,damper_torque,damper_power";
 
 /// Columns of `springs.csv`: one row per `[[spring]]` per frame.
 pub const SPRING_HEADER: &str = "time,spring,length,extension,rate,tension,dissipated_power";
@@ -194,7 +194,11 @@ impl Output {
             if let Some(f) = &mut self.joints {
                 for j in &jr {
                     let res = j.residual_length.max(j.residual_angle);
-                    writeln!(f, "{t:.9e},{},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{res:.3e}", j.name, j.angle, j.angular_velocity, j.force.x, j.force.y, j.torque.z, j.power)?;
+                    writeln!(
+                        f,
+                        "{t:.9e},{},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{res:.3e},{:.9e},{:.9e}",
+                        j.name, j.angle, j.angular_velocity, j.force.x, j.force.y, j.torque.z, j.power, j.damper_torque, j.damper_power
+                    )?;
                 }
                 f.flush()?;
             }

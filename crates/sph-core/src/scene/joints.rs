@@ -43,6 +43,14 @@ pub struct JointCfg {
     pub axis: Option<Vec<f64>>,
     /// Prescribed relative angle θ_b − θ_a − θ₀ (θ₀ at t = 0) [rad]. Hinges only.
     pub gait: Option<GaitCfg>,
+    /// Rotational damper c [N m s/rad] (per metre of depth in 2D): torque −c (ω_b − ω_a) on b,
+    /// the opposite on a; default 0 (none). Hinges without a gait only.
+    pub damping: Option<f64>,
+    /// Rotational spring k [N m/rad] (per metre of depth in 2D): torque −k (θ − rest_angle) on b;
+    /// default 0. Hinges without a gait only.
+    pub stiffness: Option<f64>,
+    /// The spring's rest angle θ − θ₀ [rad] (default 0: the pose at t = 0). Needs `stiffness`.
+    pub rest_angle: Option<f64>,
 }
 
 /// `joint.gait`: `type = "sinusoid" | "table"`.
@@ -183,6 +191,31 @@ fn gait(cx: &Ctx, key: &str, g: &GaitCfg) -> Result<(Gait, String), SceneError> 
     })
 }
 
+/// The hinge spring–damper of `[[joint]]` `j` (None when it names neither damping nor stiffness,
+/// or both are 0: nothing is built); refused on welds, sliders and gaits (no free angle to damp).
+fn hinge_damper(cx: &Ctx, key: &str, j: &JointCfg) -> Result<Option<joints::HingeDamper>, SceneError> {
+    let c = j.damping.map(|v| non_negative(cx, &format!("{key}.damping"), v)).transpose()?;
+    let k = j.stiffness.map(|v| non_negative(cx, &format!("{key}.stiffness"), v)).transpose()?;
+    let rest = j.rest_angle.map(|v| finite(cx, &format!("{key}.rest_angle"), v)).transpose()?;
+    let named = [(c.is_some(), "damping"), (k.is_some(), "stiffness"), (rest.is_some(), "rest_angle")];
+    let Some(&(_, first)) = named.iter().find(|(on, _)| *on) else { return Ok(None) };
+    if j.kind != JointType::Hinge {
+        let kind = if j.kind == JointType::Weld { "weld" } else { "slider" };
+        return Err(cx.err(&format!("{key}.{first}"), format!("a rotational spring–damper acts on a hinge's free angle; a {kind} has none")));
+    }
+    if j.gait.is_some() {
+        return Err(cx.err(&format!("{key}.{first}"), "the gait prescribes this hinge's angle: a spring–damper on it would only load the motor (give one or the other)"));
+    }
+    if rest.is_some() && k.is_none() {
+        return Err(cx.err(&format!("{key}.rest_angle"), "needs stiffness: the rest angle is the rotational spring's"));
+    }
+    let (damping, stiffness) = (c.unwrap_or(0.0), k.unwrap_or(0.0));
+    if damping == 0.0 && stiffness == 0.0 {
+        return Ok(None);
+    }
+    Ok(Some(joints::HingeDamper { damping, stiffness, rest_angle: rest.unwrap_or(0.0) }))
+}
+
 /// True when `p` lies within one body size (the largest side of its bounding box) of `shape`.
 fn near(shape: &Shape, p: DVec3) -> bool {
     let (lo, hi) = shape.bounds();
@@ -252,6 +285,7 @@ pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, shapes: &[Shape], bodies: &
         if j.gait.is_some() && j.kind != JointType::Hinge {
             return Err(cx.err(&format!("{key}.gait"), format!("a gait drives a hinge's angle; a {} has no free angle to drive", if j.kind == JointType::Weld { "weld" } else { "slider" })));
         }
+        let damper = hinge_damper(cx, &key, j)?;
         let fail = |e: JointError| cx.err(&key, e.to_string());
         let k = match j.kind {
             JointType::Hinge => c.hinge(bodies, &name, a, b, anchor).map_err(fail)?,
@@ -278,6 +312,10 @@ pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, shapes: &[Shape], bodies: &
             let (law, text) = gait(cx, &format!("{key}.gait"), g)?;
             c.set_gait(k, law);
             line.push_str(&format!(", {text}"));
+        }
+        if let Some(d) = damper {
+            c.set_damper(k, d);
+            line.push_str(&format!(", rotational damper c {} N m s/rad, spring k {} N m/rad about {} rad", d.damping, d.stiffness, d.rest_angle));
         }
         lines.push(line);
     }

@@ -75,6 +75,7 @@
 //! increment). Only planar bodies are supported (a joint on a 3D body returns
 //! [`JointError::NotPlanar`]); the 3D revolute joint is not implemented.
 
+mod damper;
 mod dense;
 mod rows;
 mod snapshot;
@@ -83,6 +84,7 @@ mod spring;
 #[cfg(test)]
 mod tests;
 
+pub use damper::HingeDamper;
 pub use spring::{Spring, SpringReport};
 
 use super::Body;
@@ -230,6 +232,12 @@ pub struct Joint {
     impulse: Vec<f64>,
     /// Relative angle (from θ_ref) at the last projection, unwrapped.
     angle: f64,
+    /// Rotational spring–damper on a hinge (None: none, nothing computed).
+    pub damper: Option<HingeDamper>,
+    /// Power the damper took out of the bodies in the last kick, c (ω_b − ω_a)² averaged \[W\].
+    damper_power: f64,
+    /// Spring–damper torque on body b in the last kick \[N m\].
+    damper_torque: f64,
 }
 
 /// What a joint does, from the last kick's multipliers and the current state.
@@ -260,6 +268,12 @@ pub struct JointReport {
     pub residual_length: f64,
     /// Angle residual \[rad\] (0 for a plain hinge).
     pub residual_angle: f64,
+    /// Torque of the hinge's spring–damper on body b in the last kick, −c Δω̄ − k (θ − θ₀)
+    /// \[N m\] (0 without one).
+    pub damper_torque: f64,
+    /// Power the hinge's damper absorbed in the last kick, c Δω̄² ≥ 0, Δω̄ the relative angular
+    /// velocity averaged over the kick \[W\] (exactly the kinetic energy it took, per dt).
+    pub damper_power: f64,
 }
 
 /// Statistics of one projection.
@@ -360,6 +374,9 @@ impl Constraints {
             projection_work: 0.0,
             impulse: Vec::new(),
             angle: 0.0,
+            damper: None,
+            damper_power: 0.0,
+            damper_torque: 0.0,
         });
         Ok(self.joints.len() - 1)
     }
@@ -384,6 +401,11 @@ impl Constraints {
     /// Prescribe the relative angle of joint `joint`: θ_b − θ_a − θ_ref = φ(t).
     pub fn set_gait(&mut self, joint: usize, gait: Gait) {
         self.joints[joint].gait = Some(gait);
+    }
+
+    /// Put a rotational spring–damper on hinge `joint` (module [`damper`](HingeDamper)).
+    pub fn set_damper(&mut self, joint: usize, damper: HingeDamper) {
+        self.joints[joint].damper = Some(damper);
     }
 
     /// A linear spring–damper from the world point `pa` on `a` to the world point `pb` on `b`

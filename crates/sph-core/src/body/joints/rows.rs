@@ -23,6 +23,9 @@ pub(super) struct Row {
     /// Whether the row's target moves with the gait.
     pub gait: bool,
     pub scale: f64,
+    /// Added to the row's diagonal of J M⁻¹ Jᵀ: 0 for a constraint, 2/(c dt) for a damper's
+    /// soft row (damper.rs).
+    pub soft: f64,
 }
 
 impl Row {
@@ -90,7 +93,7 @@ pub(super) fn spin_row(bodies: &[Body], group: &[usize], joint: usize) -> Row {
             (Some(i), [-b.mass() * d.y, b.mass() * d.x, iz])
         })
         .collect();
-    Row { joint, kind: RowKind::Angle, c: 0.0, jac, rate: 0.0, gait: false, scale: 1.0 }
+    Row { joint, kind: RowKind::Angle, c: 0.0, jac, rate: 0.0, gait: false, scale: 1.0, soft: 0.0 }
 }
 
 impl Constraints {
@@ -153,7 +156,7 @@ impl Constraints {
             let (pa, arm_a) = point(bodies, j.a, j.s_a);
             let (pb, arm_b) = point(bodies, j.b, j.s_b);
             let (ea, eb) = (j.a, j.b);
-            let pt = |c: f64, ja: [f64; 3], jb: [f64; 3]| Row { joint: ji, kind: RowKind::Point, c, jac: vec![(ea, ja), (eb, jb)], rate: 0.0, gait: false, scale: j.size };
+            let pt = |c: f64, ja: [f64; 3], jb: [f64; 3]| Row { joint: ji, kind: RowKind::Point, c, jac: vec![(ea, ja), (eb, jb)], rate: 0.0, gait: false, scale: j.size, soft: 0.0 };
             match j.kind {
                 JointKind::Hinge | JointKind::Weld => {
                     // C = p_a − p_b; d p/dt = V + ω ẑ × arm. The arms go to the common point
@@ -189,6 +192,7 @@ impl Constraints {
                     rate: dphi,
                     gait: j.gait.is_some(),
                     scale: 1.0,
+                    soft: 0.0,
                 });
             }
         }
@@ -214,6 +218,7 @@ impl Constraints {
                 g[i][k] = s;
                 g[k][i] = s;
             }
+            g[i][i] += rows[i].soft;
         }
         cholesky_solve(&g, r).map_err(|bad| {
             let mut names: Vec<String> = Vec::new();

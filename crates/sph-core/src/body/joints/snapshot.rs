@@ -1,6 +1,7 @@
 //! The joint solver's state in a checkpoint (`constraints/...`): per joint the last kick's
 //! multipliers λ, the last projection's impulses μ, power, projection work and the unwrapped
-//! relative angle, and the last kick's step. The constraints themselves (anchors, axes, θ_ref)
+//! relative angle, the last kick's step, and (only when a hinge has a spring–damper) each joint's
+//! damper power and torque. The constraints themselves (anchors, axes, θ_ref)
 //! are rebuilt from the scene; λ and μ are not warm starts (every kick solves afresh) but feed
 //! `joints.csv`, and the unwrapped angle carries the turn count.
 
@@ -14,7 +15,7 @@ impl Constraints {
         // marked as built from the scene (`_`).
         let Constraints { joints: _, springs: _, rule: _, dt: _ } = self;
         for j in &self.joints {
-            let super::Joint { name: _, kind: _, a: _, b: _, gait: _, s_a: _, s_b: _, axis_a: _, theta_ref: _, size: _, lambda: _, power: _, projection_work: _, impulse: _, angle: _ } = j;
+            let super::Joint { name: _, kind: _, a: _, b: _, gait: _, s_a: _, s_b: _, axis_a: _, theta_ref: _, size: _, lambda: _, power: _, projection_work: _, impulse: _, angle: _, damper: _, damper_power: _, damper_torque: _ } = j;
         }
         let flat = |f: &dyn Fn(&super::Joint) -> &Vec<f64>| -> (Vec<u64>, Vec<f64>) {
             (self.joints.iter().map(|j| f(j).len() as u64).collect(), self.joints.iter().flat_map(|j| f(j).iter().copied()).collect())
@@ -30,6 +31,9 @@ impl Constraints {
         s.put_f64("constraints/projection_work", 1, self.joints.iter().map(|j| j.projection_work).collect());
         s.put_f64("constraints/angle", 1, self.joints.iter().map(|j| j.angle).collect());
         s.put_f64("constraints/dt", 1, vec![self.dt]);
+        if self.joints.iter().any(|j| j.damper.is_some()) {
+            s.put_f64("constraints/damper", 2, self.joints.iter().flat_map(|j| [j.damper_power, j.damper_torque]).collect());
+        }
     }
 
     /// Restore what [`Constraints::save`] wrote (the joints must be the scene's, by name).
@@ -63,6 +67,12 @@ impl Constraints {
             j.angle = angle[k];
         }
         self.dt = s.scalar("constraints/dt")?;
+        if self.joints.iter().any(|j| j.damper.is_some()) {
+            let d = s.f64_n("constraints/damper", 2 * n)?;
+            for (j, x) in self.joints.iter_mut().zip(d.chunks_exact(2)) {
+                (j.damper_power, j.damper_torque) = (x[0], x[1]);
+            }
+        }
         Ok(())
     }
 }

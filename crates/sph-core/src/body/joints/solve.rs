@@ -47,12 +47,36 @@ impl Constraints {
                 u[i] = v;
             }
         }
-        let rows = self.rows(bodies, t_half);
+        // Hinge spring–dampers (damper.rs): the spring's torque at the mid-step angle joins the
+        // external forces; each damper adds a soft row, always in the midpoint form.
+        let mut spring_torque = vec![0.0; self.joints.len()];
+        let mut rows = self.rows(bodies, t_half);
+        let n_hard = rows.len();
+        for (ji, j) in self.joints.iter().enumerate() {
+            let Some(d) = j.damper else { continue };
+            if d.stiffness != 0.0 {
+                let rel = wrap(end_angle(bodies, j.b) - end_angle(bodies, j.a) - j.theta_ref);
+                let tau = -d.stiffness * (j.angle + wrap(rel - j.angle) - d.rest_angle);
+                spring_torque[ji] = tau;
+                for (e, sign) in [(j.a, -1.0), (j.b, 1.0)] {
+                    if let Some(i) = e {
+                        f[i][2] += sign * tau * w[i][2];
+                    }
+                }
+            }
+            if d.damping > 0.0 {
+                let jac = vec![(j.a, [0.0, 0.0, -1.0]), (j.b, [0.0, 0.0, 1.0])];
+                rows.push(Row { joint: ji, kind: RowKind::Angle, c: 0.0, jac, rate: 0.0, gait: false, scale: 1.0, soft: 2.0 / (d.damping * dt) });
+            }
+        }
         let r: Vec<f64> = rows
             .iter()
             .map(|row| {
                 let jf = row.dot(&f);
                 let ju = row.dot(&u);
+                if row.soft > 0.0 {
+                    return -2.0 * (ju + 0.5 * dt * jf) / dt;
+                }
                 match self.rule {
                     VelocityRule::Endpoint => {
                         let b = if row.gait { self.joints[row.joint].gait.as_ref().unwrap().eval(t1).1 } else { 0.0 };
@@ -87,17 +111,25 @@ impl Constraints {
                 b.angular_acceleration = DVec3::new(0.0, 0.0, a[2]);
             }
         }
-        for j in &mut self.joints {
+        for (j, tau) in self.joints.iter_mut().zip(&spring_torque) {
             j.lambda.clear();
             j.power = 0.0;
             j.projection_work = 0.0;
             j.impulse.clear();
+            j.damper_torque = *tau;
+            j.damper_power = 0.0;
         }
         self.dt = dt;
-        for (row, l) in rows.iter().zip(&lambda) {
+        for (row, l) in rows[..n_hard].iter().zip(&lambda) {
             let j = &mut self.joints[row.joint];
             j.lambda.push(*l);
             j.power += l * row.dot(&mean);
+        }
+        // A damper's multiplier is its torque on b; the kinetic energy it takes is −λ g·ū dt.
+        for (row, l) in rows[n_hard..].iter().zip(&lambda[n_hard..]) {
+            let j = &mut self.joints[row.joint];
+            j.damper_torque += l;
+            j.damper_power = -l * row.dot(&mean);
         }
         Ok(())
     }
@@ -200,6 +232,8 @@ impl Constraints {
                     projection_work: j.projection_work,
                     residual_length: 0.0,
                     residual_angle: 0.0,
+                    damper_torque: j.damper_torque,
+                    damper_power: j.damper_power,
                 };
                 let mine: Vec<&Row> = rows.iter().filter(|r| r.joint == ji).collect();
                 let mut sq = 0.0;
