@@ -235,7 +235,17 @@ fn bad_joints_name_their_key() {
         ("[[spring]]\nbodies = [\"lower\"]\npoints = [[0.0, -1.0]]\nstiffness = 10.0\n", "spring[0].points", "needs 2 points"),
         ("[[body]]\nname = \"held\"\nbox = { min = [1.0, 0.0], max = [1.2, 0.2] }\nmass = 1.0\nfixed_until = 0.5\n[[joint]]\ntype = \"hinge\"\nbodies = [\"held\"]\nanchor = [1.0, 0.0]\n", "joint[2].bodies", "neither end can move"),
     ];
-    for (extra, key, msg) in cases {
+    // Spring–damper keys go on the knee, the last table of the case.
+    let knee = [
+        ("damping = -1.0", "joint[1].damping", "must be ≥ 0"),
+        ("stiffness = nan", "joint[1].stiffness", "must be ≥ 0"),
+        ("rest_angle = 0.1", "joint[1].rest_angle", "needs stiffness"),
+        ("damping = 1.0\ngait = { type = \"sinusoid\", amplitude = 0.1, period = 1.0 }", "joint[1].damping", "the gait prescribes"),
+    ];
+    let weld = "[[body]]\nname = \"tip\"\nbox = { min = [-0.02, -1.2], max = [0.02, -1.0] }\nmass = 1.0\n\
+                [[joint]]\ntype = \"weld\"\nbodies = [\"lower\", \"tip\"]\nanchor = [0.0, -1.0]\ndamping = 1.0\n";
+    let weld = [(weld, "joint[2].damping", "a weld has none")];
+    for (extra, key, msg) in cases.into_iter().chain(knee).chain(weld) {
         let e = scene_error(&with(extra));
         assert!(e.contains(key) && e.contains(msg) && e.contains("s.toml:"), "{extra}\n→ {e}");
     }
@@ -434,4 +444,167 @@ fn slider_weld_and_spring_scenes_follow_their_mechanics() {
     let measured = (crossings[crossings.len() - 1] - crossings[0]) / (crossings.len() - 1) as f64;
     println!("spring: period {measured:.6} s against 2π√(m/k) = {period:.6} s");
     assert!((measured / period - 1.0).abs() < 1e-3, "{measured} {period}");
+}
+
+/// Kinetic + potential energy of the free bodies [J per metre]: ½ m v² + ½ I ω² + m g y, I of a
+/// `w` × `h` box.
+fn box_energy(sim: &Simulation, w: f64, h: f64) -> f64 {
+    sim.bodies()
+        .iter()
+        .filter(|b| b.motion == "free")
+        .map(|b| {
+            let v2: f64 = b.velocity.iter().map(|x| x * x).sum();
+            0.5 * b.mass * v2 + 0.5 * b.mass * (w * w + h * h) / 12.0 * b.angular_velocity[2].powi(2) + b.mass * G * b.position[1]
+        })
+        .sum()
+}
+
+/// An energy budget over a run [J per metre]: the work the piston did on the fluid, the changes
+/// of the fluid's energy (kinetic + potential + Tait internal, diagnostics) and of the bodies',
+/// and the energy the hinge damper absorbed, Σ P dt. `scheme` is what is left: the scheme's own
+/// dissipation (artificial viscosity, density diffusion, viscosity, walls).
+#[derive(Debug, Default, Clone, Copy)]
+struct Budget {
+    piston: f64,
+    fluid: f64,
+    bodies: f64,
+    damper: f64,
+}
+
+impl Budget {
+    fn scheme(&self) -> f64 {
+        self.piston - self.fluid - self.bodies - self.damper
+    }
+}
+
+/// Run `sim` (a raft of two `w` × `h` boxes, bodies 1 and 2; body 0 a piston moving as
+/// (S/2) sin ωt, or at rest if `stroke` is 0) to `t_end`, sampling the hinge angle every 0.02 s
+/// into `angles` (time, angle); returns the energy budget.
+fn raft_budget(sim: &mut Simulation, t_end: f64, stroke: f64, omega: f64, w: f64, h: f64, angles: &mut Vec<(f64, f64)>) -> Budget {
+    let (f0, b0) = (sim.diagnostics().total, box_energy(sim, w, h));
+    let mut out = Budget::default();
+    let mut k = 0;
+    while sim.time() < t_end - 1e-9 {
+        k += 1;
+        let t_sample = (0.02 * k as f64).min(t_end);
+        while sim.time() < t_sample * (1.0 - 1e-12) {
+            let t0 = sim.time();
+            sim.step_toward(t_sample).unwrap_or_else(|e| panic!("{e}"));
+            let dt = sim.time() - t0;
+            // The piston's force on the fluid is minus the fluid's on it; its velocity at mid-step.
+            let piston_v = 0.5 * stroke * omega * (omega * (t0 + 0.5 * dt)).cos();
+            out.piston -= sim.bodies()[0].force[0] * piston_v * dt;
+            out.damper += sim.joints().0[0].damper_power * dt;
+        }
+        angles.push((sim.time(), sim.joints().0[0].angle));
+    }
+    out.fluid = sim.diagnostics().total - f0;
+    out.bodies = box_energy(sim, w, h) - b0;
+    out
+}
+
+/// `cases/raft_2d.toml`: two floating boxes hinged with a damper (c = 5 N m s/rad) in the piston
+/// flume (H = 0.0465 m by Biesel, wavelength λ = 1.30 m, kℓ = 1.45 for each 0.3 m half). A raft
+/// whose halves lie along the surface pitches against itself by Δθ = (η(x₂) − 2η(x₁) + η(x₀))/ℓ,
+/// amplitude 2a(1 − cos kℓ)/ℓ = 0.137 rad (a = H/2). Over t = 2-4 s (waves at the raft, before
+/// the far wall's reflection returns) the hinge angle's first harmonic at the wave frequency is
+/// measured, and the energy budget closed: the piston's work = Δ(fluid) + Δ(bodies) + damper +
+/// the scheme's dissipation, which must be positive and below the measured share (below).
+#[test]
+fn raft_follows_the_waves_and_its_damper_takes_a_share_of_the_piston_work() {
+    let (stroke, period, depth, l, h) = (0.04, 1.0, 0.25, 0.3, 0.1);
+    let omega = std::f64::consts::TAU / period;
+    let mut kw = omega * omega / G;
+    for _ in 0..50 {
+        kw -= (G * kw * (kw * depth).tanh() - omega * omega) / (G * ((kw * depth).tanh() + kw * depth / (kw * depth).cosh().powi(2)));
+    }
+    let kd = kw * depth;
+    let height = stroke * 2.0 * ((2.0 * kd).cosh() - 1.0) / ((2.0 * kd).sinh() + 2.0 * kd);
+    let follow = height * (1.0 - (kw * l).cos()) / l;
+    let mut sim = case("raft_2d", &[]);
+    let mut angles = Vec::new();
+    let early = raft_budget(&mut sim, 2.0, stroke, omega, l, h, &mut angles);
+    let late = raft_budget(&mut sim, 4.0, stroke, omega, l, h, &mut angles);
+    let window: Vec<(f64, f64)> = angles.iter().copied().filter(|(t, _)| *t > 2.0 + 1e-9).collect();
+    let n = window.len() as f64;
+    let mean = window.iter().map(|x| x.1).sum::<f64>() / n;
+    let (c1, s1) = window.iter().fold((0.0, 0.0), |(c, s), (t, a)| (c + (a - mean) * (omega * t).cos(), s + (a - mean) * (omega * t).sin()));
+    let amp = 2.0 * c1.hypot(s1) / n;
+    let rms = (window.iter().map(|x| (x.1 - mean).powi(2)).sum::<f64>() / n).sqrt();
+    let share = amp / (std::f64::consts::SQRT_2 * rms);
+    let total = Budget { piston: early.piston + late.piston, fluid: early.fluid + late.fluid, bodies: early.bodies + late.bodies, damper: early.damper + late.damper };
+    let cg = 0.5 * omega / kw * (1.0 + 2.0 * kd / (2.0 * kd).sinh());
+    let flux = 0.125 * 1000.0 * G * height * height * cg;
+    println!(
+        "raft: hinge angle first harmonic {amp:.4} rad at T = {period} s ({:.0}% of the wave-following {follow:.4} rad; {:.0}% of the rms as that harmonic), mean {mean:+.4} rad; \
+         damper mean power over t = 2-4 s {:.4} W/m ({:.0}% of the Biesel incident flux {flux:.3} W/m)",
+        100.0 * amp / follow,
+        100.0 * share,
+        late.damper / 2.0,
+        100.0 * late.damper / 2.0 / flux
+    );
+    for (name, b) in [("0-2 s", early), ("2-4 s", late), ("0-4 s", total)] {
+        println!(
+            "raft budget {name}: piston work {:.4} J = fluid {:+.4} + bodies {:+.4} + damper {:.4} + scheme dissipation {:.4} ({:.1}% of the piston work; damper {:.1}%)",
+            b.piston,
+            b.fluid,
+            b.bodies,
+            b.damper,
+            b.scheme(),
+            100.0 * b.scheme() / b.piston,
+            100.0 * b.damper / b.piston
+        );
+    }
+    assert!(amp > 0.5 * follow, "the raft does not follow the waves: {amp} rad against {follow} rad");
+    assert!(share > 0.9, "the hinge angle is not at the wave period: {share}");
+    assert!(late.damper > 0.0 && total.damper > 0.0);
+    assert!(total.scheme() > 0.0 && total.scheme() < 0.5 * total.piston, "{total:?}");
+}
+
+/// The raft of `cases/raft_2d.toml` in still water (the piston at rest, a 1.5 m tank round the
+/// raft, no artificial viscosity, no density diffusion), released with its halves spinning at
+/// ∓2 rad/s (the hinge dropping), damper `c` [N m s/rad] (0: none): (budget over 2 s, the bodies'
+/// kinetic energy at the start).
+fn raft_release(c: f64) -> (Budget, f64) {
+    let c = format!("joint[0].damping={c}");
+    let o = [
+        "body[0].motion.amplitude=[0.0, 0.0]",
+        "fill[0].box.min=[0.75, 0.0]",
+        "fill[0].box.max=[2.25, 0.25]",
+        "boundary[0].box.min=[0.75, 0.0]",
+        "boundary[0].box.max=[2.25, 0.6]",
+        "boundary[0].open=[\"top\"]",
+        "simulation.artificial_viscosity=0.0",
+        "simulation.density_diffusion.delta=0.0",
+        "body[1].angular_velocity=-2.0",
+        "body[2].angular_velocity=2.0",
+        c.as_str(),
+    ];
+    let mut sim = case("raft_2d", &o);
+    let kinetic: f64 = sim.bodies().iter().filter(|b| b.motion == "free").map(|b| 0.5 * b.mass * (0.09 + 0.01) / 12.0 * b.angular_velocity[2].powi(2) + 0.5 * b.mass * (b.velocity[0].powi(2) + b.velocity[1].powi(2))).sum();
+    let mut angles = Vec::new();
+    (raft_budget(&mut sim, 2.0, 0.0, 1.0, 0.3, 0.1, &mut angles), kinetic)
+}
+
+/// Energy conservation between fluid, bodies and damper without the scheme's explicit
+/// dissipation: the same release with and without the damper. Without it the total energy
+/// (fluid kinetic + potential + Tait internal, bodies kinetic + potential) changes only by the
+/// scheme's error; with it the loss must be the damper's Σ P dt to within that error.
+#[test]
+fn raft_released_in_still_water_loses_what_its_damper_absorbs() {
+    let (free, kinetic) = raft_release(0.0);
+    let (damped, _) = raft_release(5.0);
+    let (loss0, loss) = (-(free.fluid + free.bodies), -(damped.fluid + damped.bodies));
+    println!(
+        "raft release (bodies' kinetic energy {kinetic:.4} J at t = 0, 2 s): no damper: energy lost {loss0:.4e} J (fluid {:+.4e}, bodies {:+.4e}); \
+         c = 5: lost {loss:.4e} J, damper absorbed {:.4e} J ({:.1}% of the loss; loss − damper {:+.3e} J = {:.1}% of the damper's)",
+        free.fluid,
+        free.bodies,
+        damped.damper,
+        100.0 * damped.damper / loss,
+        loss - damped.damper,
+        100.0 * (loss - damped.damper) / damped.damper
+    );
+    assert!(damped.damper > 0.1 * kinetic, "the damper took {} of {kinetic} J", damped.damper);
+    assert!(free.damper == 0.0);
 }

@@ -17,8 +17,9 @@ def test_pendulum_joints_and_csv(tmp_path):
     assert [j["name"] for j in joints] == ["pivot", "knee"]
     assert joints[0]["angle"] > 0.05 and joints[0]["residual"] < 1e-12
     assert len(joints[0]["force"]) == 2
+    assert joints[0]["damper_power"] == 0.0 and joints[0]["damper_torque"] == 0.0  # no damper on the pivot
     rows = list(csv.DictReader(open(tmp_path / "joints.csv")))
-    assert rows[0].keys() >= {"time", "joint", "angle", "angular_velocity", "fx", "fy", "torque", "power"}
+    assert rows[0].keys() >= {"time", "joint", "angle", "angular_velocity", "fx", "fy", "torque", "power", "damper_torque", "damper_power"}
     assert {r["joint"] for r in rows} == {"pivot", "knee"}
     assert not (tmp_path / "springs.csv").exists()
 
@@ -37,3 +38,15 @@ def test_scene_builder_makes_a_spring_pendulum():
     sim.run(progress=False)
     (spring,) = sim.joints
     assert spring["extension"] > 0.0 and spring["tension"] > 0.0  # the bob fell: the spring stretched and pulls
+
+
+def test_damped_knee_reports_its_absorbed_power():
+    # The compound pendulum with a rotational damper on the knee: sim.joints reports the damper's
+    # torque and its absorbed power c Δω̄² (≥ 0, > 0 while the knee bends).
+    sim = sph_rs.Simulation.from_toml(
+        ROOT / "cases" / "compound_pendulum_2d.toml", overrides={"simulation.end_time": 0.1, "joint[1].damping": 0.5}
+    )
+    sim.run(progress=False)
+    knee = [j for j in sim.joints if j["name"] == "knee"][0]
+    assert knee["damper_power"] > 0.0
+    assert abs(knee["damper_power"] - 0.5 * knee["angular_velocity"] ** 2) < 0.5 * abs(knee["damper_power"]) + 1e-12

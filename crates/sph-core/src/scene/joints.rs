@@ -315,7 +315,12 @@ pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, shapes: &[Shape], bodies: &
         }
         if let Some(d) = damper {
             c.set_damper(k, d);
-            line.push_str(&format!(", rotational damper c {} N m s/rad, spring k {} N m/rad about {} rad", d.damping, d.stiffness, d.rest_angle));
+            if d.damping > 0.0 {
+                line.push_str(&format!(", rotational damper c {} N m s/rad", d.damping));
+            }
+            if d.stiffness > 0.0 {
+                line.push_str(&format!(", rotational spring k {} N m/rad about {} rad", d.stiffness, d.rest_angle));
+            }
         }
         lines.push(line);
     }

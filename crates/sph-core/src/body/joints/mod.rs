@@ -65,6 +65,12 @@
 //! mid-step positions and the velocities u⁻ (the damper lags by dt/2, a first-order error in the
 //! damping only; measured decay rate c/(2m) +2e-4 relative at ω₀ dt = 5e-3).
 //!
+//! A hinge may carry a rotational spring–damper ([`HingeDamper`], damper.rs): the spring's torque at
+//! the mid-step angle joins F_ext; the damper is a soft row g·ū + λ_d/c = 0 of the same kick
+//! (2/(c dt) on its diagonal of J M⁻¹ Jᵀ), implicit and unconditionally stable, and its absorbed
+//! power c (g·ū)² is exactly the kinetic energy it takes per dt (a damped compound pendulum:
+//! E₀ − E − Σ P dt = 1.2e-5 J of 0.18 J absorbed at dt = 1e-3, ratio 4.01 per halving).
+//!
 //! The engine's step with constraints: drift ½dt; gather fluid forces; [`Constraints::add_spring_forces`];
 //! [`Constraints::solve_kick`] (kicks every body: those in no joint through [`Body::kick`]);
 //! drift ½dt; [`Constraints::project`]. Call `project` once at t = 0 before the first step so that
