@@ -503,7 +503,7 @@ fn raft_budget(sim: &mut Simulation, t_end: f64, stroke: f64, omega: f64, w: f64
     out
 }
 
-/// `cases/raft_2d.toml`: two floating boxes hinged with a damper (c = 5 N m s/rad) in the piston
+/// `cases/raft_2d.toml`: two floating boxes hinged with a damper (c = 1 N m s/rad) in the piston
 /// flume (H = 0.0465 m by Biesel, wavelength λ = 1.30 m, kℓ = 1.45 for each 0.3 m half). A raft
 /// whose halves lie along the surface pitches against itself by Δθ = (η(x₂) − 2η(x₁) + η(x₀))/ℓ,
 /// amplitude 2a(1 − cos kℓ)/ℓ = 0.137 rad (a = H/2). Over t = 2-4 s (waves at the raft, before
@@ -562,10 +562,13 @@ fn raft_follows_the_waves_and_its_damper_takes_a_share_of_the_piston_work() {
 }
 
 /// The raft of `cases/raft_2d.toml` in still water (the piston at rest, a 1.5 m tank round the
-/// raft, no artificial viscosity, no density diffusion), released with its halves spinning at
-/// ∓2 rad/s (the hinge dropping), damper `c` [N m s/rad] (0: none): (budget over 2 s, the bodies'
-/// kinetic energy at the start).
-fn raft_release(c: f64) -> (Budget, f64) {
+/// raft with `adami2012` walls, no artificial viscosity, density diffusion kept), driven from rest
+/// by a rotational spring at the hinge (k = 50 N m/rad, rest angle 0.2 rad: ½ k θ₀² = 1 J), with
+/// damper `c` [N m s/rad] (0: none), for `t_end`. Returns, over the run, the change of the total
+/// energy E = fluid (kinetic + potential + Tait internal) + bodies (kinetic + potential) + the
+/// spring's ½ k (θ − θ₀)², its largest |E − E₀| on the way, and the damper's Σ P dt.
+fn raft_release(c: f64, t_end: f64) -> (f64, f64, f64) {
+    let (k, rest) = (50.0, 0.2);
     let c = format!("joint[0].damping={c}");
     let o = [
         "body[0].motion.amplitude=[0.0, 0.0]",
@@ -574,37 +577,53 @@ fn raft_release(c: f64) -> (Budget, f64) {
         "boundary[0].box.min=[0.75, 0.0]",
         "boundary[0].box.max=[2.25, 0.6]",
         "boundary[0].open=[\"top\"]",
+        "boundary[0].model=adami2012",
         "simulation.artificial_viscosity=0.0",
-        "simulation.density_diffusion.delta=0.0",
-        "body[1].angular_velocity=-2.0",
-        "body[2].angular_velocity=2.0",
+        "joint[0].stiffness=50.0",
+        "joint[0].rest_angle=0.2",
         c.as_str(),
     ];
     let mut sim = case("raft_2d", &o);
-    let kinetic: f64 = sim.bodies().iter().filter(|b| b.motion == "free").map(|b| 0.5 * b.mass * (0.09 + 0.01) / 12.0 * b.angular_velocity[2].powi(2) + 0.5 * b.mass * (b.velocity[0].powi(2) + b.velocity[1].powi(2))).sum();
-    let mut angles = Vec::new();
-    (raft_budget(&mut sim, 2.0, 0.0, 1.0, 0.3, 0.1, &mut angles), kinetic)
+    let energy = |sim: &Simulation| sim.diagnostics().total + box_energy(sim, 0.3, 0.1) + 0.5 * k * (sim.joints().0[0].angle - rest).powi(2);
+    let e0 = energy(&sim);
+    let (mut absorbed, mut worst) = (0.0, 0.0f64);
+    let mut n = 0;
+    while sim.time() < t_end - 1e-9 {
+        let t0 = sim.time();
+        sim.step_toward(t_end).unwrap_or_else(|e| panic!("{e}"));
+        absorbed += sim.joints().0[0].damper_power * (sim.time() - t0);
+        n += 1;
+        if n % 20 == 0 {
+            worst = worst.max((energy(&sim) - e0).abs());
+        }
+    }
+    (energy(&sim) - e0, worst, absorbed)
 }
 
-/// Energy conservation between fluid, bodies and damper without the scheme's explicit
-/// dissipation: the same release with and without the damper. Without it the total energy
-/// (fluid kinetic + potential + Tait internal, bodies kinetic + potential) changes only by the
-/// scheme's error; with it the loss must be the damper's Σ P dt to within that error.
+/// Energy conservation between fluid, bodies and damper without artificial viscosity: the raft
+/// released by its hinge spring in still water, with and without the damper. Without it the total
+/// energy changes only by the scheme's error (density diffusion, walls, time stepping); with it,
+/// by that error minus the damper's Σ P dt.
 #[test]
 fn raft_released_in_still_water_loses_what_its_damper_absorbs() {
-    let (free, kinetic) = raft_release(0.0);
-    let (damped, _) = raft_release(5.0);
-    let (loss0, loss) = (-(free.fluid + free.bodies), -(damped.fluid + damped.bodies));
+    let t_end = 1.0;
+    let (free, free_worst, none) = raft_release(0.0, t_end);
+    let (damped, damped_worst, absorbed) = raft_release(5.0, t_end);
+    let spring = 0.5 * 50.0 * 0.2f64.powi(2);
     println!(
-        "raft release (bodies' kinetic energy {kinetic:.4} J at t = 0, 2 s): no damper: energy lost {loss0:.4e} J (fluid {:+.4e}, bodies {:+.4e}); \
-         c = 5: lost {loss:.4e} J, damper absorbed {:.4e} J ({:.1}% of the loss; loss − damper {:+.3e} J = {:.1}% of the damper's)",
-        free.fluid,
-        free.bodies,
-        damped.damper,
-        100.0 * damped.damper / loss,
-        loss - damped.damper,
-        100.0 * (loss - damped.damper) / damped.damper
+        "raft release (spring energy {spring:.3} J at t = 0, {t_end} s): no damper: ΔE = {free:+.4e} J (largest |ΔE| {free_worst:.3e} J); \
+         c = 5: ΔE = {damped:+.4e} J (largest {damped_worst:.3e} J), damper absorbed {absorbed:.4e} J ({:.0}% of the spring's energy); \
+         −ΔE − damper = {:+.3e} J ({:.1}% of the damper's)",
+        100.0 * absorbed / spring,
+        -damped - absorbed,
+        100.0 * (-damped - absorbed) / absorbed
     );
-    assert!(damped.damper > 0.1 * kinetic, "the damper took {} of {kinetic} J", damped.damper);
-    assert!(free.damper == 0.0);
+    assert!(none == 0.0);
+    assert!(absorbed > 0.5 * spring, "the damper took {absorbed} of {spring} J");
+    // The scheme's own error is what the undamped run shows: the balance must hold within twice
+    // its largest excursion (measured: 0.13 J of the 1 J, against 0.12 J here at t = 1.5 s from
+    // the frames), and that bound must be tight enough to see a damper power off by a third.
+    let tol = 2.0 * free_worst;
+    assert!(tol < absorbed / 3.0, "the scheme's error {free_worst} J is too large to check the damper's {absorbed} J");
+    assert!((-damped - absorbed).abs() < tol, "lost {} J, the damper absorbed {absorbed} J (tolerance {tol} J)", -damped);
 }

@@ -29,6 +29,23 @@ REUSE = "--reuse" in sys.argv
 # Case constants (cases/raft_2d.toml): stroke, period, depth, half length, box height, hinge x.
 STROKE, PERIOD, DEPTH, HALF, HEIGHT = 0.04, 1.0, 0.25, 0.3, 0.1
 DAMPINGS = [1.0, 5.0, 20.0]
+# The release in still water (tests/joints.rs, raft_released_in_still_water_...): the piston at
+# rest, a 1.5 m tank with adami2012 walls, no artificial viscosity, the hinge's spring (k, rest
+# angle) driving the raft from rest.
+K, REST = 50.0, 0.2
+RELEASE = [
+    "body[0].motion.amplitude=[0.0, 0.0]",
+    "fill[0].box.min=[0.75, 0.0]",
+    "fill[0].box.max=[2.25, 0.25]",
+    "boundary[0].box.min=[0.75, 0.0]",
+    "boundary[0].box.max=[2.25, 0.6]",
+    'boundary[0].open=["top"]',
+    "boundary[0].model=adami2012",
+    "simulation.artificial_viscosity=0.0",
+    f"joint[0].stiffness={K}",
+    f"joint[0].rest_angle={REST}",
+    "simulation.end_time=1.5",
+]
 
 
 def run(out, *sets):
@@ -132,7 +149,7 @@ def main():
     fig.tight_layout()
     fig.savefig(OUT / "raft_hinge.png", dpi=120)
 
-    b = results[5.0]
+    b = results[1.0]
     fig, ax = plt.subplots(figsize=(7, 4))
     ax.plot(b["t"], b["piston"], "k", label="piston work on the fluid")
     ax.plot(b["t"], b["fluid"], label="Δ fluid energy (kinetic + potential + internal)")
@@ -141,7 +158,7 @@ def main():
     ax.plot(b["t"], b["piston"] - b["fluid"] - b["bodies"] - b["damper"], "--", label="remainder: the scheme's dissipation")
     ax.set_xlabel("t [s]")
     ax.set_ylabel("energy [J/m]")
-    ax.set_title("raft_2d, c = 5 N m s/rad (from the frames)")
+    ax.set_title("raft_2d, c = 1 N m s/rad (from the frames)")
     ax.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(OUT / "raft_energy.png", dpi=120)
@@ -157,6 +174,24 @@ def main():
     print("\n".join(lines))
     print(f"theory: H = {h:.4f} m, k = {k:.3f} 1/m, cg = {cg:.3f} m/s, flux = {flux:.3f} W/m, wave-following hinge amplitude = {follow:.4f} rad")
     (WORK / "table.md").write_text("\n".join(lines) + "\n")
+
+    fig, ax = plt.subplots(figsize=(7, 4))
+    for c, style in [(0.0, "-"), (5.0, "--")]:
+        out = WORK / f"release_c{c:g}"
+        run(out, *RELEASE, f"joint[0].damping={c}")
+        b = budget(out)
+        total = b["fluid"] + b["bodies"] + 0.5 * K * (b["angle"] - REST) ** 2 - 0.5 * K * REST**2
+        ax.plot(b["t"], total, "k" + style, label=f"c = {c:g}: Δ(fluid + raft + spring energy)")
+        if c > 0:
+            ax.plot(b["t"], -b["damper"], "g" + style, label=f"c = {c:g}: −damper ∫P dt")
+            ax.plot(b["t"], total + b["damper"], "r" + style, label=f"c = {c:g}: Δ total + damper ∫P dt (the scheme's error)")
+        print(f"release c = {c:g}: ΔE = {total[-1]:+.4f} J, largest |ΔE| = {abs(total).max():.4f} J, damper {b['damper'][-1]:.4f} J (frames)")
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("energy [J/m]")
+    ax.set_title("raft released by its hinge spring in still water (½kθ₀² = 1 J)")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(OUT / "raft_release_energy.png", dpi=120)
 
 
 if __name__ == "__main__":
