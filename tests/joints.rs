@@ -627,3 +627,45 @@ fn raft_released_in_still_water_loses_what_its_damper_absorbs() {
     assert!(tol < absorbed / 3.0, "the scheme's error {free_worst} J is too large to check the damper's {absorbed} J");
     assert!((-damped - absorbed).abs() < tol, "lost {} J, the damper absorbed {absorbed} J (tolerance {tol} J)", -damped);
 }
+
+/// Issue 14 item 7, stiff springs: an explicit spring is stable only for ω dt < 2 (ω² = k w, w
+/// the ends' inverse effective mass; dampers of `[[spring]]`: c w dt < 2). A fixed step past that
+/// is refused at assembly naming the spring (or hinge) and the quantity; an adaptive step keeps
+/// a quarter of it (`DtLimit::Spring`), so a very stiff hinge spring in water stays stable.
+#[test]
+fn too_stiff_springs_are_refused_or_limit_the_step() {
+    let block = "[[body]]\nname = \"block\"\nbox = { min = [-0.1, -0.05], max = [0.1, 0.05] }\nmass = 2.0\n";
+    let text = |dt: f64, tables: &str| format!("[simulation]\ndimension = 2\ndx = 0.02\nend_time = 0.1\ndt = {dt}\ngravity = [0.0, 0.0]\ndomain = {{ min = [-3.0, -3.0], max = [3.0, 3.0] }}\n{block}{tables}");
+    // ω ≤ √(k (1/m + |arm|²/I)) = √(1e7 × 1.7) = 4123 1/s: unstable at dt = 1e-3, refused.
+    let spring = "[[spring]]\nname = \"stiff\"\nbodies = [\"block\"]\npoints = [[0.1, 0.0], [1.0, 0.0]]\nstiffness = 1.0e7\n";
+    let e = scene_error(&text(1e-3, spring));
+    assert!(e.contains("s.toml:") && e.contains("spring[0].stiffness") && e.contains("`stiff` is too stiff"), "{e}");
+    // Its damper alone: c w = 1e4 × 1.7 1/s.
+    let e = scene_error(&text(1e-3, &spring.replace("stiffness = 1.0e7", "stiffness = 1.0\ndamping = 1.0e4")));
+    assert!(e.contains("spring[0].damping"), "{e}");
+    // A hinge's rotational spring to the world: ω = √(k/I).
+    let hinge = "[[joint]]\nname = \"pin\"\ntype = \"hinge\"\nbodies = [\"block\"]\nanchor = [0.0, 0.0]\nstiffness = 1.0e5\n";
+    let e = scene_error(&text(1e-3, hinge));
+    assert!(e.contains("joint[0].stiffness") && e.contains("`pin` is too stiff"), "{e}");
+    // Below the limit it runs, and the spring oscillates at ω: 2 kg on k = 1e5 N/m through its
+    // centre line (no arm: ω = 223.6 1/s), dt = 1e-3 (ω dt = 0.22).
+    let soft = spring.replace("stiffness = 1.0e7", "stiffness = 1.0e5\nrest_length = 0.91");
+    let mut sim = scene(&text(1e-3, &soft), &[]);
+    advance(&mut sim, 0.1);
+    assert!(sim.joints().1[0].extension.abs() < 0.011, "{:?}", sim.joints().1);
+    // Adaptive, in water: the raft's hinge with k = 1e7 N m/rad (ω = √(k (1/I_a + 1/I_b)) = 12650
+    // 1/s, i.e. ω dt = 4.5 at the acoustic step 3.6e-4 s of dx = 0.025): the step drops to
+    // ½/ω = 4.0e-5 s and the hinge stays stable (its spring energy bounded).
+    let mut sim = case("raft_2d", &["simulation.dx=0.025", "simulation.end_time=0.05", "joint[0].stiffness=1.0e7", "joint[0].damping=0.0"]);
+    let inertia: f64 = 15.0 * (0.09 + 0.01) / 12.0;
+    let omega = (1.0e7 * 2.0 / inertia).sqrt();
+    let mut worst = 0.0f64;
+    while sim.time() < 0.05 - 1e-12 {
+        sim.step_toward(0.05).unwrap_or_else(|e| panic!("{e}"));
+        let dt = sim.diagnostics().dt;
+        assert!(dt <= 0.5 / omega * (1.0 + 1e-9), "dt {dt} above the spring limit {}", 0.5 / omega);
+        worst = worst.max(sim.joints().0[0].angle.abs());
+    }
+    println!("stiff hinge spring in water: ω = {omega:.0} 1/s, dt = {:.3e} s (ω dt = {:.3}), largest |angle| {worst:.2e} rad over 0.05 s", 0.5 / omega, 0.5);
+    assert!(worst < 1e-3, "the stiff hinge moved {worst} rad");
+}

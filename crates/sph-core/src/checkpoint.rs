@@ -18,7 +18,7 @@ use crate::snapshot::Snapshot;
 use crate::world::{DtLimit, Extremes, World};
 use glam::{DQuat, DVec3};
 
-const LIMITS: [DtLimit; 6] = [DtLimit::Acoustic, DtLimit::Viscous, DtLimit::Force, DtLimit::Fixed, DtLimit::Speed, DtLimit::Output];
+const LIMITS: [DtLimit; 7] = [DtLimit::Acoustic, DtLimit::Viscous, DtLimit::Force, DtLimit::Fixed, DtLimit::Speed, DtLimit::Output, DtLimit::Spring];
 
 /// Everything that evolves in `m`.
 pub fn capture<D: Dim>(m: &Model<D>) -> Snapshot {

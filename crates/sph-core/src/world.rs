@@ -48,6 +48,9 @@ pub enum DtLimit {
     Output,
     /// Capillary condition 0.25 √(ρ̄ h³/(2π σ)) of surface tension.
     Capillary,
+    /// An explicit spring between bodies: dt ≤ ½/ω (ω² = k/m_eff) or ½ m_eff/c
+    /// ([`crate::body::joints::SPRING_DT`]).
+    Spring,
 }
 
 /// Maxima of the current state, used for the next dt and the guard.
@@ -317,7 +320,15 @@ impl<D: Dim> World<D> {
             dt = dt_cap;
             limit = DtLimit::Capillary;
         }
-        (dt, limit)
+        self.spring_limit(dt, limit)
+    }
+
+    /// `(dt, limit)` shortened to the explicit springs' limit when that is smaller.
+    pub fn spring_limit(&self, dt: f64, limit: DtLimit) -> (f64, DtLimit) {
+        match self.constraints.max_dt() {
+            Some((d, _)) if d < dt => (d, DtLimit::Spring),
+            _ => (dt, limit),
+        }
     }
 
     /// Wrap positions into the period on periodic axes.

@@ -31,6 +31,11 @@ pub trait Constraints: Send + Sync + Debug {
     fn load(&mut self, _s: &crate::snapshot::Snapshot) -> Result<(), String> {
         Ok(())
     }
+    /// The largest stable-and-accurate step of the hook's explicit springs and the spring or
+    /// joint that sets it (None: no limit).
+    fn max_dt(&self) -> Option<(f64, String)> {
+        None
+    }
     /// A boxed copy.
     fn boxed(&self) -> Box<dyn Constraints>;
 }

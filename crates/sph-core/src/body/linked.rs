@@ -18,18 +18,24 @@ pub struct Linked {
     pub lines: Vec<String>,
     /// What the springs did at the last kick.
     springs: Vec<SpringReport>,
+    /// The explicit springs' step limit (SPRING_DT × 2/rate of the stiffest) and its owner.
+    dt_limit: Option<(f64, String)>,
 }
 
 impl Linked {
     /// Wrap `inner`, described by `lines`.
     pub fn new(inner: joints::Constraints, lines: Vec<String>) -> Self {
-        Linked { inner, lines, springs: Vec::new() }
+        Linked { inner, lines, springs: Vec::new(), dt_limit: None }
     }
 
     /// Project the initial state onto the constraints (t = 0) and evaluate the springs once so
     /// the first frame reports them. Returns the solver's error text.
     pub fn start(&mut self, bodies: &mut [Body], t: f64) -> Result<(), joints::JointError> {
         self.inner.project(bodies, t)?;
+        self.dt_limit = self.inner.stiffest(bodies).map(|s| {
+            let what = if s.hinge { format!("joint {} (rotational {})", s.name, s.key) } else { format!("spring {} ({})", s.name, s.key) };
+            (joints::SPRING_DT * 2.0 / s.rate, what)
+        });
         let mut scratch = bodies.to_vec();
         self.springs = self.inner.add_spring_forces(&mut scratch);
         Ok(())
@@ -57,6 +63,10 @@ impl Constraints for Linked {
 
     fn after_drift(&mut self, bodies: &mut [Body], t: f64) -> Result<(), String> {
         self.inner.project(bodies, t).map(|_| ()).map_err(|e| e.to_string())
+    }
+
+    fn max_dt(&self) -> Option<(f64, String)> {
+        self.dt_limit.clone()
     }
 
     fn joint_reports(&self, bodies: &[Body], t: f64) -> Vec<JointReport> {

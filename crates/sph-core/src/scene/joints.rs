@@ -355,6 +355,30 @@ pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, shapes: &[Shape], bodies: &
     }
     let mut linked = Linked::new(c, lines);
     linked.start(bodies, 0.0).map_err(|e| solver_err(cx, scene, e, "joint"))?;
+    // A fixed step must be inside the explicit springs' stability limit ω dt < 2 (c w dt < 2);
+    // an adaptive step keeps a quarter of it (DtLimit::Spring).
+    if let (Some(dt), Some(s)) = (scene.simulation.dt, linked.inner.stiffest(bodies)) {
+        if s.rate * dt >= 2.0 {
+            let key = if s.hinge {
+                format!("joint[{}].{}", scene.joint.iter().enumerate().position(|(i, j)| j.name.clone().unwrap_or_else(|| format!("joint{i}")) == s.name).unwrap_or(0), s.key)
+            } else {
+                format!("spring[{}].{}", spring_names.iter().position(|n| *n == s.name).unwrap_or(0), s.key)
+            };
+            let what = if s.key == "stiffness" { "ω = √(k w)" } else { "c w" };
+            return Err(cx.err(
+                &key,
+                format!(
+                    "`{}` is too stiff for simulation.dt = {dt}: {what} = {:.4e} 1/s with the bodies' masses (w = Σ 1/m + |arm|²/I), and the explicit spring step is unstable for dt ≥ 2/{} = {:.3e} s; take dt ≤ {:.3e} s ({} of the limit) or a softer spring",
+                    s.name,
+                    s.rate,
+                    if s.key == "stiffness" { "ω" } else { "(c w)" },
+                    2.0 / s.rate,
+                    joints::SPRING_DT * 2.0 / s.rate,
+                    joints::SPRING_DT
+                ),
+            ));
+        }
+    }
     Ok(Some(linked))
 }
 

@@ -91,7 +91,7 @@ mod spring;
 mod tests;
 
 pub use damper::HingeDamper;
-pub use spring::{Spring, SpringReport};
+pub use spring::{Spring, SpringRate, SpringReport, SPRING_DT};
 
 use super::Body;
 use glam::DVec3;

@@ -2,8 +2,36 @@
 //! (mooring lines, power take-off).
 
 use super::Constraints;
-use crate::body::Body;
+use crate::body::{Body, Dynamics};
 use glam::DVec3;
+
+/// The explicit spring forces are stable for ω dt < 2 (ω² = k w, w the end points' inverse
+/// effective mass) and explicit dampers for c w dt < 2; the adaptive step keeps
+/// dt ≤ SPRING_DT × 2/rate, a quarter of the stability limit (the spring's period then spans at
+/// least 4π steps: ~1% period error).
+pub const SPRING_DT: f64 = 0.25;
+
+/// The stiffest explicit spring of a set of constraints: its rate (ω or c w) [1/s], what sets it
+/// (`k` or `c`), and the spring or hinge it belongs to.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SpringRate {
+    /// max(√(k w), c w) [1/s]; the step is unstable above dt = 2/rate.
+    pub rate: f64,
+    /// "stiffness" or "damping".
+    pub key: &'static str,
+    /// Spring or joint name.
+    pub name: String,
+    /// Whether it is a hinge's rotational spring (else a `[[spring]]`).
+    pub hinge: bool,
+}
+
+/// 1/m and 1/I_z of a free body (0, 0 for the world or a prescribed body).
+fn inverse(bodies: &[Body], e: Option<usize>) -> (f64, f64) {
+    match e.map(|i| &bodies[i].dynamics) {
+        Some(Dynamics::Free { mass, inertia, .. }) => (1.0 / mass, 1.0 / inertia[2]),
+        _ => (0.0, 0.0),
+    }
+}
 
 /// A linear spring–damper: tension T = k (ℓ − ℓ₀) + c dℓ/dt along the line between its two end
 /// points (T > 0 pulls them together), optionally tension-only (a slack mooring line).
@@ -62,6 +90,37 @@ fn end(bodies: &[Body], e: Option<usize>, s: DVec3) -> (DVec3, DVec3, DVec3) {
 }
 
 impl Constraints {
+    /// The stiffest explicit spring or damper (None without any): each `[[spring]]` with
+    /// w = Σ_ends (1/m + |s|²/I), an upper bound of the inverse effective mass along the line
+    /// for any orientation, and each hinge's rotational spring with w = Σ 1/I (the hinge's
+    /// damper is implicit and sets no limit).
+    pub fn stiffest(&self, bodies: &[Body]) -> Option<SpringRate> {
+        let mut best: Option<SpringRate> = None;
+        let mut consider = |rate: f64, key: &'static str, name: &str, hinge: bool| {
+            if rate > 0.0 && best.as_ref().is_none_or(|b| rate > b.rate) {
+                best = Some(SpringRate { rate, key, name: name.to_string(), hinge });
+            }
+        };
+        for s in &self.springs {
+            let w: f64 = [(s.a, s.s_a), (s.b, s.s_b)]
+                .iter()
+                .map(|&(e, arm)| {
+                    let (im, ii) = inverse(bodies, e);
+                    im + arm.length_squared() * ii
+                })
+                .sum();
+            consider((s.stiffness * w).sqrt(), "stiffness", &s.name, false);
+            consider(s.damping * w, "damping", &s.name, false);
+        }
+        for j in &self.joints {
+            if let Some(d) = j.damper {
+                let w = inverse(bodies, j.a).1 + inverse(bodies, j.b).1;
+                consider((d.stiffness * w).sqrt(), "stiffness", &j.name, true);
+            }
+        }
+        best
+    }
+
     /// Add every spring's force F = ±T n and torque arm × F (z only) to the bodies' `force` and
     /// `torque` (call after the fluid forces are gathered, before [`Constraints::solve_kick`]).
     /// Evaluated at the bodies' current (mid-step) positions and velocities.

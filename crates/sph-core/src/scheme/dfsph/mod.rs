@@ -412,7 +412,7 @@ impl<D: Dim> Scheme<D> for Dfsph<D> {
             dt = dt_visc;
             limit = DtLimit::Viscous;
         }
-        (dt, limit)
+        w.spring_limit(dt, limit)
     }
 
     fn step(&mut self, w: &mut World<D>, dt: f64) -> Result<(), StepError> {
