@@ -97,7 +97,7 @@ impl Constraints {
     pub fn stiffest(&self, bodies: &[Body]) -> Option<SpringRate> {
         let mut best: Option<SpringRate> = None;
         let mut consider = |rate: f64, key: &'static str, name: &str, hinge: bool| {
-            if rate > 0.0 && best.as_ref().is_none_or(|b| rate > b.rate) {
+            if rate > 0.0 && !matches!(&best, Some(b) if b.rate >= rate) {
                 best = Some(SpringRate { rate, key, name: name.to_string(), hinge });
             }
         };
