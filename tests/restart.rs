@@ -175,6 +175,12 @@ fn swimmer_bodies_and_joints_resume_bit_for_bit() {
     resumes_bit_for_bit("swimmer_2d", &["simulation.dx=0.02", "simulation.end_time=0.4", "simulation.checkpoint_interval=0.07"], 0.6);
 }
 
+/// The raft's hinge spring–damper: its last power and torque (joints.csv) come from the checkpoint.
+#[test]
+fn raft_hinge_damper_resumes_bit_for_bit() {
+    resumes_bit_for_bit("raft_2d", &["simulation.dx=0.025", "simulation.end_time=0.3", "simulation.checkpoint_interval=0.07", "joint[0].stiffness=20.0"], 0.6);
+}
+
 #[test]
 fn dfsph_dam_break_resumes_bit_for_bit() {
     resumes_bit_for_bit(
