@@ -39,6 +39,11 @@ fn slow_mode() -> (f64, f64) {
 /// The compound pendulum of `cases/compound_pendulum_2d.toml`, started hanging straight with
 /// angular velocities `w1`, `w2` (and the consistent centre velocities), fixed step `dt`.
 fn pendulum(dt: f64, w1: f64, w2: f64) -> Simulation {
+    pendulum_with(dt, w1, w2, "")
+}
+
+/// [`pendulum`] with `knee` (TOML lines) added to the knee joint's table.
+fn pendulum_with(dt: f64, w1: f64, w2: f64, knee: &str) -> Simulation {
     let (c, i) = (0.5 * L, inertia());
     let text = format!(
         r#"
@@ -77,6 +82,7 @@ name = "knee"
 type = "hinge"
 bodies = ["upper", "lower"]
 anchor = [0.0, -{L}]
+{knee}
 "#,
         hw = 0.5 * W,
         L2 = 2.0 * L,
@@ -154,6 +160,49 @@ fn compound_pendulum_energy_error_is_second_order_and_hinges_hold() {
     assert!(e1 / e2 >= 3.0, "energy error {e1:e} -> {e2:e} not second order");
 }
 
+/// The compound pendulum with a rotational spring–damper on the knee (c [N m s/rad], k [N m/rad]),
+/// run for `t_end` at step `dt`: (E₀, the damper's Σ P dt, max |E₀ − E − Σ P dt|), E the bars'
+/// kinetic and potential energy plus the spring's ½ k θ².
+fn damped_knee(dt: f64, t_end: f64, c: f64, k: f64) -> (f64, f64, f64) {
+    let mut sim = pendulum_with(dt, 3.0, -1.0, &format!("damping = {c}\nstiffness = {k}"));
+    let e = |sim: &Simulation| energy(sim) + 0.5 * k * sim.joints().0[1].angle.powi(2);
+    let e0 = e(&sim);
+    let (mut absorbed, mut worst) = (0.0, 0.0f64);
+    while sim.time() < t_end - 0.5 * dt {
+        let t = sim.time() + dt;
+        sim.step_toward(t).unwrap();
+        let knee = &sim.joints().0[1];
+        assert!(knee.damper_power >= 0.0, "{knee:?}");
+        absorbed += knee.damper_power * dt;
+        worst = worst.max((e0 - e(&sim) - absorbed).abs());
+    }
+    (e0, absorbed, worst)
+}
+
+/// No fluid: the energy the bars lose is the damper's Σ P dt. The damper is a soft row of the
+/// implicit midpoint kick, so each kick takes exactly P dt of kinetic energy; what is left,
+/// E₀ − E − Σ P dt, is the integrator's error (the spring's mid-step torque, the projection),
+/// second order in dt.
+#[test]
+fn damped_hinge_absorbs_what_the_bars_lose_to_second_order() {
+    let (c, k) = (0.2, 2.0);
+    let (e0, w1, err1) = damped_knee(2e-3, 2.0, c, k);
+    let (_, w2, err2) = damped_knee(1e-3, 2.0, c, k);
+    // The energy above the bars hanging at rest (centres L/2 and 3L/2 below the pivot).
+    let e0 = e0 + 2.0 * M * G * L;
+    println!(
+        "damped knee (c = {c} N m s/rad, k = {k} N m/rad, 2 s): E0 = {e0:.6} J above rest, damper took {w2:.6} J ({:.1}% of E0); \
+         max |E0 − E − ∫P dt| = {err1:.3e} J at dt = 2e-3, {err2:.3e} J at dt = 1e-3 (ratio {:.2}; {:.2e} of ∫P dt)",
+        100.0 * w2 / e0,
+        err1 / err2,
+        err2 / w2
+    );
+    assert!(w2 > 0.1 * e0, "the damper took only {w2} of {e0}");
+    assert!((w1 / w2 - 1.0).abs() < 1e-3, "∫P dt {w1} against {w2}");
+    assert!(err2 < 1e-4 * w2, "energy balance off by {err2:e} J");
+    assert!(err1 / err2 >= 3.0, "balance error {err1:e} -> {err2:e} not second order");
+}
+
 #[test]
 fn case_runs_and_check_lists_the_joints() {
     let mut sim = case("compound_pendulum_2d", &["simulation.end_time=0.1"]);
@@ -186,7 +235,17 @@ fn bad_joints_name_their_key() {
         ("[[spring]]\nbodies = [\"lower\"]\npoints = [[0.0, -1.0]]\nstiffness = 10.0\n", "spring[0].points", "needs 2 points"),
         ("[[body]]\nname = \"held\"\nbox = { min = [1.0, 0.0], max = [1.2, 0.2] }\nmass = 1.0\nfixed_until = 0.5\n[[joint]]\ntype = \"hinge\"\nbodies = [\"held\"]\nanchor = [1.0, 0.0]\n", "joint[2].bodies", "neither end can move"),
     ];
-    for (extra, key, msg) in cases {
+    // Spring–damper keys go on the knee, the last table of the case.
+    let knee = [
+        ("damping = -1.0", "joint[1].damping", "must be ≥ 0"),
+        ("stiffness = nan", "joint[1].stiffness", "must be ≥ 0"),
+        ("rest_angle = 0.1", "joint[1].rest_angle", "needs stiffness"),
+        ("damping = 1.0\ngait = { type = \"sinusoid\", amplitude = 0.1, period = 1.0 }", "joint[1].damping", "the gait prescribes"),
+    ];
+    let weld = "[[body]]\nname = \"tip\"\nbox = { min = [-0.02, -1.2], max = [0.02, -1.0] }\nmass = 1.0\n\
+                [[joint]]\ntype = \"weld\"\nbodies = [\"lower\", \"tip\"]\nanchor = [0.0, -1.0]\ndamping = 1.0\n";
+    let weld = [(weld, "joint[2].damping", "a weld has none")];
+    for (extra, key, msg) in cases.into_iter().chain(knee).chain(weld) {
         let e = scene_error(&with(extra));
         assert!(e.contains(key) && e.contains(msg) && e.contains("s.toml:"), "{extra}\n→ {e}");
     }
@@ -385,4 +444,228 @@ fn slider_weld_and_spring_scenes_follow_their_mechanics() {
     let measured = (crossings[crossings.len() - 1] - crossings[0]) / (crossings.len() - 1) as f64;
     println!("spring: period {measured:.6} s against 2π√(m/k) = {period:.6} s");
     assert!((measured / period - 1.0).abs() < 1e-3, "{measured} {period}");
+}
+
+/// Kinetic + potential energy of the free bodies [J per metre]: ½ m v² + ½ I ω² + m g y, I of a
+/// `w` × `h` box.
+fn box_energy(sim: &Simulation, w: f64, h: f64) -> f64 {
+    sim.bodies()
+        .iter()
+        .filter(|b| b.motion == "free")
+        .map(|b| {
+            let v2: f64 = b.velocity.iter().map(|x| x * x).sum();
+            0.5 * b.mass * v2 + 0.5 * b.mass * (w * w + h * h) / 12.0 * b.angular_velocity[2].powi(2) + b.mass * G * b.position[1]
+        })
+        .sum()
+}
+
+/// An energy budget over a run [J per metre]: the work the piston did on the fluid, the changes
+/// of the fluid's energy (kinetic + potential + Tait internal, diagnostics) and of the bodies',
+/// and the energy the hinge damper absorbed, Σ P dt. `scheme` is what is left: the scheme's own
+/// dissipation (artificial viscosity, density diffusion, viscosity, walls).
+#[derive(Debug, Default, Clone, Copy)]
+struct Budget {
+    piston: f64,
+    fluid: f64,
+    bodies: f64,
+    damper: f64,
+}
+
+impl Budget {
+    fn scheme(&self) -> f64 {
+        self.piston - self.fluid - self.bodies - self.damper
+    }
+}
+
+/// Run `sim` (a raft of two `w` × `h` boxes, bodies 1 and 2; body 0 a piston moving as
+/// (S/2) sin ωt, or at rest if `stroke` is 0) to `t_end`, sampling the hinge angle every 0.02 s
+/// into `angles` (time, angle); returns the energy budget.
+fn raft_budget(sim: &mut Simulation, t_end: f64, stroke: f64, omega: f64, w: f64, h: f64, angles: &mut Vec<(f64, f64)>) -> Budget {
+    let (f0, b0) = (sim.diagnostics().total, box_energy(sim, w, h));
+    let mut out = Budget::default();
+    let mut k = 0;
+    while sim.time() < t_end - 1e-9 {
+        k += 1;
+        let t_sample = (0.02 * k as f64).min(t_end);
+        while sim.time() < t_sample * (1.0 - 1e-12) {
+            let t0 = sim.time();
+            sim.step_toward(t_sample).unwrap_or_else(|e| panic!("{e}"));
+            let dt = sim.time() - t0;
+            // The piston's force on the fluid is minus the fluid's on it; its velocity at mid-step.
+            let piston_v = 0.5 * stroke * omega * (omega * (t0 + 0.5 * dt)).cos();
+            out.piston -= sim.bodies()[0].force[0] * piston_v * dt;
+            out.damper += sim.joints().0[0].damper_power * dt;
+        }
+        angles.push((sim.time(), sim.joints().0[0].angle));
+    }
+    out.fluid = sim.diagnostics().total - f0;
+    out.bodies = box_energy(sim, w, h) - b0;
+    out
+}
+
+/// `cases/raft_2d.toml`: two floating boxes hinged with a damper (c = 1 N m s/rad) in the piston
+/// flume (H = 0.0465 m by Biesel, wavelength λ = 1.30 m, kℓ = 1.45 for each 0.3 m half). A raft
+/// whose halves lie along the surface pitches against itself by Δθ = (η(x₂) − 2η(x₁) + η(x₀))/ℓ,
+/// amplitude 2a(1 − cos kℓ)/ℓ = 0.137 rad (a = H/2). Over t = 2-4 s (waves at the raft, before
+/// the far wall's reflection returns) the hinge angle's first harmonic at the wave frequency is
+/// measured, and the energy budget closed: the piston's work = Δ(fluid) + Δ(bodies) + damper +
+/// the scheme's dissipation, which must be positive and below the measured share (below).
+#[test]
+fn raft_follows_the_waves_and_its_damper_takes_a_share_of_the_piston_work() {
+    let (stroke, period, depth, l, h) = (0.04, 1.0, 0.25, 0.3, 0.1);
+    let omega = std::f64::consts::TAU / period;
+    let mut kw = omega * omega / G;
+    for _ in 0..50 {
+        kw -= (G * kw * (kw * depth).tanh() - omega * omega) / (G * ((kw * depth).tanh() + kw * depth / (kw * depth).cosh().powi(2)));
+    }
+    let kd = kw * depth;
+    let height = stroke * 2.0 * ((2.0 * kd).cosh() - 1.0) / ((2.0 * kd).sinh() + 2.0 * kd);
+    let follow = height * (1.0 - (kw * l).cos()) / l;
+    let mut sim = case("raft_2d", &[]);
+    let mut angles = Vec::new();
+    let early = raft_budget(&mut sim, 2.0, stroke, omega, l, h, &mut angles);
+    let late = raft_budget(&mut sim, 4.0, stroke, omega, l, h, &mut angles);
+    let window: Vec<(f64, f64)> = angles.iter().copied().filter(|(t, _)| *t > 2.0 + 1e-9).collect();
+    let n = window.len() as f64;
+    let mean = window.iter().map(|x| x.1).sum::<f64>() / n;
+    let (c1, s1) = window.iter().fold((0.0, 0.0), |(c, s), (t, a)| (c + (a - mean) * (omega * t).cos(), s + (a - mean) * (omega * t).sin()));
+    let amp = 2.0 * c1.hypot(s1) / n;
+    let rms = (window.iter().map(|x| (x.1 - mean).powi(2)).sum::<f64>() / n).sqrt();
+    let share = amp / (std::f64::consts::SQRT_2 * rms);
+    let total = Budget { piston: early.piston + late.piston, fluid: early.fluid + late.fluid, bodies: early.bodies + late.bodies, damper: early.damper + late.damper };
+    let cg = 0.5 * omega / kw * (1.0 + 2.0 * kd / (2.0 * kd).sinh());
+    let flux = 0.125 * 1000.0 * G * height * height * cg;
+    println!(
+        "raft: hinge angle first harmonic {amp:.4} rad at T = {period} s ({:.0}% of the wave-following {follow:.4} rad; {:.0}% of the rms as that harmonic), mean {mean:+.4} rad; \
+         damper mean power over t = 2-4 s {:.4} W/m ({:.0}% of the Biesel incident flux {flux:.3} W/m)",
+        100.0 * amp / follow,
+        100.0 * share,
+        late.damper / 2.0,
+        100.0 * late.damper / 2.0 / flux
+    );
+    for (name, b) in [("0-2 s", early), ("2-4 s", late), ("0-4 s", total)] {
+        println!(
+            "raft budget {name}: piston work {:.4} J = fluid {:+.4} + bodies {:+.4} + damper {:.4} + scheme dissipation {:.4} ({:.1}% of the piston work; damper {:.1}%)",
+            b.piston,
+            b.fluid,
+            b.bodies,
+            b.damper,
+            b.scheme(),
+            100.0 * b.scheme() / b.piston,
+            100.0 * b.damper / b.piston
+        );
+    }
+    assert!(amp > 0.5 * follow, "the raft does not follow the waves: {amp} rad against {follow} rad");
+    assert!(share > 0.9, "the hinge angle is not at the wave period: {share}");
+    assert!(late.damper > 0.0 && total.damper > 0.0);
+    assert!(total.scheme() > 0.0 && total.scheme() < 0.5 * total.piston, "{total:?}");
+}
+
+/// The raft of `cases/raft_2d.toml` in still water (the piston at rest, a 1.5 m tank round the
+/// raft with `adami2012` walls, no artificial viscosity, density diffusion kept), driven from rest
+/// by a rotational spring at the hinge (k = 50 N m/rad, rest angle 0.2 rad: ½ k θ₀² = 1 J), with
+/// damper `c` [N m s/rad] (0: none), for `t_end`. Returns, over the run, the change of the total
+/// energy E = fluid (kinetic + potential + Tait internal) + bodies (kinetic + potential) + the
+/// spring's ½ k (θ − θ₀)², its largest |E − E₀| on the way, and the damper's Σ P dt.
+fn raft_release(c: f64, t_end: f64) -> (f64, f64, f64) {
+    let (k, rest) = (50.0, 0.2);
+    let c = format!("joint[0].damping={c}");
+    let o = [
+        "body[0].motion.amplitude=[0.0, 0.0]",
+        "fill[0].box.min=[0.75, 0.0]",
+        "fill[0].box.max=[2.25, 0.25]",
+        "boundary[0].box.min=[0.75, 0.0]",
+        "boundary[0].box.max=[2.25, 0.6]",
+        "boundary[0].open=[\"top\"]",
+        "boundary[0].model=adami2012",
+        "simulation.artificial_viscosity=0.0",
+        "joint[0].stiffness=50.0",
+        "joint[0].rest_angle=0.2",
+        c.as_str(),
+    ];
+    let mut sim = case("raft_2d", &o);
+    let energy = |sim: &Simulation| sim.diagnostics().total + box_energy(sim, 0.3, 0.1) + 0.5 * k * (sim.joints().0[0].angle - rest).powi(2);
+    let e0 = energy(&sim);
+    let (mut absorbed, mut worst) = (0.0, 0.0f64);
+    let mut n = 0;
+    while sim.time() < t_end - 1e-9 {
+        let t0 = sim.time();
+        sim.step_toward(t_end).unwrap_or_else(|e| panic!("{e}"));
+        absorbed += sim.joints().0[0].damper_power * (sim.time() - t0);
+        n += 1;
+        if n % 20 == 0 {
+            worst = worst.max((energy(&sim) - e0).abs());
+        }
+    }
+    (energy(&sim) - e0, worst, absorbed)
+}
+
+/// Energy conservation between fluid, bodies and damper without artificial viscosity: the raft
+/// released by its hinge spring in still water, with and without the damper. Without it the total
+/// energy changes only by the scheme's error (density diffusion, walls, time stepping); with it,
+/// by that error minus the damper's Σ P dt.
+#[test]
+fn raft_released_in_still_water_loses_what_its_damper_absorbs() {
+    let t_end = 1.0;
+    let (free, free_worst, none) = raft_release(0.0, t_end);
+    let (damped, damped_worst, absorbed) = raft_release(5.0, t_end);
+    let spring = 0.5 * 50.0 * 0.2f64.powi(2);
+    println!(
+        "raft release (spring energy {spring:.3} J at t = 0, {t_end} s): no damper: ΔE = {free:+.4e} J (largest |ΔE| {free_worst:.3e} J); \
+         c = 5: ΔE = {damped:+.4e} J (largest {damped_worst:.3e} J), damper absorbed {absorbed:.4e} J ({:.0}% of the spring's energy); \
+         −ΔE − damper = {:+.3e} J ({:.1}% of the damper's)",
+        100.0 * absorbed / spring,
+        -damped - absorbed,
+        100.0 * (-damped - absorbed) / absorbed
+    );
+    assert!(none == 0.0);
+    assert!(absorbed > 0.5 * spring, "the damper took {absorbed} of {spring} J");
+    // The scheme's own error is what the undamped run shows: the balance must hold within twice
+    // its largest excursion (measured: 0.13 J of the 1 J, against 0.12 J here at t = 1.5 s from
+    // the frames), and that bound must be tight enough to see a damper power off by a third.
+    let tol = 2.0 * free_worst;
+    assert!(tol < absorbed / 3.0, "the scheme's error {free_worst} J is too large to check the damper's {absorbed} J");
+    assert!((-damped - absorbed).abs() < tol, "lost {} J, the damper absorbed {absorbed} J (tolerance {tol} J)", -damped);
+}
+
+/// Issue 14 item 7, stiff springs: an explicit spring is stable only for ω dt < 2 (ω² = k w, w
+/// the ends' inverse effective mass; dampers of `[[spring]]`: c w dt < 2). A fixed step past that
+/// is refused at assembly naming the spring (or hinge) and the quantity; an adaptive step keeps
+/// a quarter of it (`DtLimit::Spring`), so a very stiff hinge spring in water stays stable.
+#[test]
+fn too_stiff_springs_are_refused_or_limit_the_step() {
+    let block = "[[body]]\nname = \"block\"\nbox = { min = [-0.1, -0.05], max = [0.1, 0.05] }\nmass = 2.0\n";
+    let text = |dt: f64, tables: &str| format!("[simulation]\ndimension = 2\ndx = 0.02\nend_time = 0.1\ndt = {dt}\ngravity = [0.0, 0.0]\ndomain = {{ min = [-3.0, -3.0], max = [3.0, 3.0] }}\n{block}{tables}");
+    // ω ≤ √(k (1/m + |arm|²/I)) = √(1e7 × 1.7) = 4123 1/s: unstable at dt = 1e-3, refused.
+    let spring = "[[spring]]\nname = \"stiff\"\nbodies = [\"block\"]\npoints = [[0.1, 0.0], [1.0, 0.0]]\nstiffness = 1.0e7\n";
+    let e = scene_error(&text(1e-3, spring));
+    assert!(e.contains("s.toml:") && e.contains("spring[0].stiffness") && e.contains("`stiff` is too stiff"), "{e}");
+    // Its damper alone: c w = 1e4 × 1.7 1/s.
+    let e = scene_error(&text(1e-3, &spring.replace("stiffness = 1.0e7", "stiffness = 1.0\ndamping = 1.0e4")));
+    assert!(e.contains("spring[0].damping"), "{e}");
+    // A hinge's rotational spring to the world: ω = √(k/I).
+    let hinge = "[[joint]]\nname = \"pin\"\ntype = \"hinge\"\nbodies = [\"block\"]\nanchor = [0.0, 0.0]\nstiffness = 1.0e5\n";
+    let e = scene_error(&text(1e-3, hinge));
+    assert!(e.contains("joint[0].stiffness") && e.contains("`pin` is too stiff"), "{e}");
+    // Below the limit it runs, and the spring oscillates at ω: 2 kg on k = 1e5 N/m through its
+    // centre line (no arm: ω = 223.6 1/s), dt = 1e-3 (ω dt = 0.22).
+    let soft = spring.replace("stiffness = 1.0e7", "stiffness = 1.0e5\nrest_length = 0.91");
+    let mut sim = scene(&text(1e-3, &soft), &[]);
+    advance(&mut sim, 0.1);
+    assert!(sim.joints().1[0].extension.abs() < 0.011, "{:?}", sim.joints().1);
+    // Adaptive, in water: the raft's hinge with k = 1e7 N m/rad (ω = √(k (1/I_a + 1/I_b)) = 12650
+    // 1/s, i.e. ω dt = 4.5 at the acoustic step 3.6e-4 s of dx = 0.025): the step drops to
+    // ½/ω = 4.0e-5 s and the hinge stays stable (its spring energy bounded).
+    let mut sim = case("raft_2d", &["simulation.dx=0.025", "simulation.end_time=0.05", "joint[0].stiffness=1.0e7", "joint[0].damping=0.0"]);
+    let inertia: f64 = 15.0 * (0.09 + 0.01) / 12.0;
+    let omega = (1.0e7 * 2.0 / inertia).sqrt();
+    let mut worst = 0.0f64;
+    while sim.time() < 0.05 - 1e-12 {
+        sim.step_toward(0.05).unwrap_or_else(|e| panic!("{e}"));
+        let dt = sim.diagnostics().dt;
+        assert!(dt <= 0.5 / omega * (1.0 + 1e-9), "dt {dt} above the spring limit {}", 0.5 / omega);
+        worst = worst.max(sim.joints().0[0].angle.abs());
+    }
+    println!("stiff hinge spring in water: ω = {omega:.0} 1/s, dt = {:.3e} s (ω dt = {:.3}), largest |angle| {worst:.2e} rad over 0.05 s", 0.5 / omega, 0.5);
+    assert!(worst < 1e-3, "the stiff hinge moved {worst} rad");
 }
