@@ -162,3 +162,63 @@ fn bad_open_boundaries_are_refused_naming_the_key() {
     refused("segment = [[3.0, 0.0], [3.0, 1.0]]", "segment = [[-0.1, 0.0], [-0.1, 1.0]]", "outlet[0]");
     refused("output_interval = 0.25", "output_interval = 0.25\ndomain = { min = [-0.1, -0.5], max = [5.0, 1.5] }", "inlet[0]");
 }
+
+/// The Re 20 cylinder (cases/cylinder_re20_2d.toml) with the cylinder as a held rigid body instead
+/// of a wall: the same lattice points carry the extrapolated pressure (a body's solid particles
+/// reach the kernel's depth, here the whole disc, as the wall's 5 layers do), so the body feels
+/// the force the wall's gauge reads: mean drag over t = 0.5-1 s within 1% (measured: equal to
+/// all printed digits, 1.19840e-2 N/m both, Cd 5.992 at this dx, still developing at t = 1 s).
+#[test]
+fn a_held_body_in_the_channel_feels_the_force_of_the_wall_cylinder() {
+    let path = root().join("cases/cylinder_re20_2d.toml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let wall = "[[boundary]]                    # the cylinder: wall particles inside the circle\ncircle = { center = [0.2, 0.2], radius = 0.05 }\nlayers = 5                      # radius/dx: solid to the centre (no fill particles left in a core)\n";
+    assert!(text.contains(wall));
+    let gauge = "[[gauge]]\ntype = \"force\"\nname = \"cylinder\"\nboundary = 1\n";
+    assert!(text.contains(gauge));
+    let body = "[[body]]\nname = \"cylinder\"\ncircle = { center = [0.2, 0.2], radius = 0.05 }\ndensity = 1.0\nfixed_until = 1e9\n";
+    let as_body = text.replace(wall, body).replace(gauge, "");
+    let o = vec!["simulation.end_time=1.0".to_string()];
+    let mut a = sph_core::Simulation::from_toml_str(&text, path.to_str().unwrap(), &o).unwrap_or_else(|e| panic!("{e}"));
+    let mut b = sph_core::Simulation::from_toml_str(&as_body, path.to_str().unwrap(), &o).unwrap_or_else(|e| panic!("{e}"));
+    let (mut fa, mut fb, mut n) = (0.0, 0.0, 0);
+    for k in 1..=20 {
+        let t = 0.05 * k as f64;
+        advance(&mut a, t);
+        advance(&mut b, t);
+        if t > 0.5 + 1e-9 {
+            fa += a.sample_gauges()[0][0];
+            fb += b.bodies()[0].force[0];
+            n += 1;
+        }
+    }
+    let (fa, fb) = (fa / n as f64, fb / n as f64);
+    let cd = |f: f64| 2.0 * f / (1.0 * 0.2 * 0.2 * 0.1);
+    println!("drag over t = 0.5-1 s: wall {fa:.5e} N/m (Cd {:.3}), held body {fb:.5e} N/m (Cd {:.3}), {:+.3}%", cd(fa), cd(fb), 100.0 * (fb / fa - 1.0));
+    assert!(fa > 0.0 && (fb / fa - 1.0).abs() < 0.01, "wall {fa} vs body {fb}");
+    assert_eq!(b.bodies()[0].position, [0.2, 0.2, 0.0], "the held body moved");
+}
+
+/// A free disc of the water's density released on the centreline of the channel
+/// (cases/channel_inlet_2d.toml) is carried downstream by the flow: between t = 0.5 and 1 s it
+/// moves at 0.6-1.1 × the centreline speed 1.5 m/s (a disc of a third of the width lags the
+/// centreline: the flow it blocks is slower on average, by Faxén's correction) and stays on the
+/// centreline (|y − 0.5| < dx); the inlet keeps feeding and the outlet keeps removing particles.
+/// Measured: 1.483 m/s (0.989 ×), y = 0.5000 m.
+#[test]
+fn a_free_body_is_carried_through_the_channel() {
+    let path = root().join("cases/channel_inlet_2d.toml");
+    let text = std::fs::read_to_string(&path).unwrap() + "\n[[body]]\nname = \"disc\"\ncircle = { center = [0.6, 0.5], radius = 0.15 }\ndensity = 1000.0\n";
+    let o = vec!["simulation.end_time=1.0".to_string()];
+    let mut sim = sph_core::Simulation::from_toml_str(&text, path.to_str().unwrap(), &o).unwrap_or_else(|e| panic!("{e}"));
+    advance(&mut sim, 0.5);
+    let x0 = sim.bodies()[0].position[0];
+    advance(&mut sim, 1.0);
+    let b = sim.bodies().remove(0);
+    let u = (b.position[0] - x0) / 0.5;
+    let (created, removed) = totals(&sim);
+    println!("disc: x {:.3} -> {:.3} m, mean speed {u:.3} m/s = {:.3} × 1.5 m/s, y {:.4} m; created {created}, removed {removed}", x0, b.position[0], u / 1.5, b.position[1]);
+    assert!(u > 0.6 * 1.5 && u < 1.1 * 1.5, "disc speed {u} m/s");
+    assert!((b.position[1] - 0.5).abs() < 0.05, "disc left the centreline: y = {}", b.position[1]);
+    assert!(created > 0.0 && removed > 0.0);
+}

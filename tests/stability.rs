@@ -548,3 +548,31 @@ fn disorder_with_shifting_or_longer_relaxation() {
         }
     }
 }
+
+/// The walls issue's long run: `cases/still_tank_2d.toml` (adami2012 walls, built at rest, no
+/// damping, no relaxation) for 100,000 steps. Criteria as tests/walls.rs: at every sample (0.5 s)
+/// rms speed < 0.1% and max speed < 1% of √(gH) (from t = 0.3 s; the first frames settle the top
+/// corners of the water), floor pressure within 1% of ρg(H − y_probe).
+#[test]
+#[ignore = "long: validation/stability/run.sh"]
+fn still_tank_100k_steps_without_relaxation_stays_at_rest() {
+    let mut sim = case("still_tank_2d", &["simulation.end_time=1e9"]);
+    let (depth, scale) = (0.5, (9.81f64 * 0.5).sqrt());
+    let (mut worst_rms, mut worst_max, mut worst_p) = (0.0f64, 0.0f64, 0.0f64);
+    let mut t = 0.0;
+    while sim.steps() < 100_000 {
+        t += 0.5;
+        advance(&mut sim, t);
+        let f = sim.frame();
+        let v: Vec<f64> = (0..f.len()).filter(|&i| f.kind[i] == 0).map(|i| f.velocity[2 * i].hypot(f.velocity[2 * i + 1])).collect();
+        let rms = (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt() / scale;
+        let max = v.iter().cloned().fold(0.0, f64::max) / scale;
+        let p = sim.sample_probes()[0].pressure.unwrap() / (1000.0 * 9.81 * (depth - 0.01)) - 1.0;
+        worst_rms = worst_rms.max(rms);
+        worst_max = worst_max.max(max);
+        worst_p = worst_p.max(p.abs());
+        println!("still-100k t = {t:.1} s, step {}: rms {:.4}%, max {:.4}% of √(gH), floor p {:+.3}%", sim.steps(), 100.0 * rms, 100.0 * max, 100.0 * p);
+    }
+    println!("still-100k: {} steps to t = {t:.1} s: worst rms {:.4}%, max {:.4}% of √(gH), floor p within {:.3}%", sim.steps(), 100.0 * worst_rms, 100.0 * worst_max, 100.0 * worst_p);
+    assert!(worst_rms < 1e-3 && worst_max < 1e-2 && worst_p < 1e-2, "the still tank did not stay at rest over 100,000 steps");
+}

@@ -90,9 +90,6 @@ pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, dx: f64, support: f64, eos:
     if scene.simulation.scheme != SchemeKind::Wcsph {
         return Err(cx.err("simulation.scheme", format!("{why} with scheme = \"wcsph\" only so far ({first})")));
     }
-    if !scene.body.is_empty() {
-        return Err(cx.err("body", format!("{why} without [[body]] so far ({first})")));
-    }
     if scene.fluid.len() > 1 {
         return Err(cx.err("fluid", format!("{why} with one [[fluid]] only so far ({first})")));
     }
