@@ -567,7 +567,10 @@ fn still_tank_100k_steps_without_relaxation_stays_at_rest() {
         let v: Vec<f64> = (0..f.len()).filter(|&i| f.kind[i] == 0).map(|i| f.velocity[2 * i].hypot(f.velocity[2 * i + 1])).collect();
         let rms = (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt() / scale;
         let max = v.iter().cloned().fold(0.0, f64::max) / scale;
-        let p = sim.sample_probes()[0].pressure.unwrap() / (1000.0 * 9.81 * (depth - 0.01)) - 1.0;
+        // Floor pressure as tests/walls.rs measures it: the hydrostatic line through the
+        // particles' pressures away from the walls, at y = 0 (the probe half a dx above the floor
+        // reads 1.4-2% low: its kernel sum is cut by the wall).
+        let p = hydrostatic_fit(&f, (0.2, 0.8), (0.05, 0.4)).0 / (1000.0 * 9.81 * depth) - 1.0;
         worst_rms = worst_rms.max(rms);
         worst_max = worst_max.max(max);
         worst_p = worst_p.max(p.abs());

@@ -2,16 +2,16 @@
 //! boundaries laid out in particle sets (each fluid, each boundary, each body), materials, the
 //! assembled [`Physics`], and the scheme. Every rejection names its TOML key and line.
 
-use super::geometry::{boundary_points, region, Region};
+use super::geometry::{region, Region};
 use super::validate::{memory_budget_particles, positive, vector, Ctx};
-use super::{BoundaryModel, Scene, SchemeKind};
+use super::{Scene, SchemeKind};
 use crate::boundary::geometry;
 use crate::dim::{Dim, D2, D3};
 use crate::equations::eos::Tait;
 use crate::error::SceneError;
 use crate::model::{AnyWorld, Model};
 use crate::particles::{ParticleSet, Particles, SetKind};
-use crate::physics::{ArtificialViscosity, BoundaryGroup, DensityDiffusion, Material, Physics, Viscosity};
+use crate::physics::{ArtificialViscosity, DensityDiffusion, Material, Physics, Viscosity};
 use crate::gauge::Gauge;
 use crate::probe::Probe;
 use crate::scheme::dfsph::Dfsph;
@@ -115,24 +115,9 @@ pub(super) fn force_setup<D: Dim>(cx: &Ctx, key: &str, stiffness: Option<f64>, b
 
 fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>, gauges: &mut Vec<Gauge>) -> Result<Model<D>, SceneError> {
     let s = &scene.simulation;
-    positive(cx, "simulation.dx", s.dx)?;
-    positive(cx, "simulation.end_time", s.end_time)?;
-    if let Some(o) = s.output_interval {
-        positive(cx, "simulation.output_interval", o)?;
-    }
-    if let Some(c) = s.checkpoint_interval {
-        positive(cx, "simulation.checkpoint_interval", c)?;
-    }
-    if !(0.8..=3.0).contains(&s.h_over_dx) {
-        return Err(cx.err("simulation.h_over_dx", format!("must lie in [0.8, 3.0], got {}", s.h_over_dx)));
-    }
-    if !(s.cfl > 0.0 && s.cfl <= 1.0) {
-        return Err(cx.err("simulation.cfl", format!("must lie in (0, 1], got {}", s.cfl)));
-    }
-    if let Some(dt) = s.dt {
-        positive(cx, "simulation.dt", dt)?;
-    }
-    positive(cx, "simulation.max_density_error", s.max_density_error)?;
+    // Bodies alone (no [[fill]]: e.g. linked bodies in air) need no fluid.
+    let no_fluid = scene.fill.is_empty() && !scene.body.is_empty();
+    super::validate::tables(scene, cx, no_fluid)?;
     let gravity = match &s.gravity {
         Some(g) => vector::<D>(cx, "simulation.gravity", g)?,
         None => D::Vector::default(),
@@ -142,33 +127,6 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>, gaug
     let h = s.h_over_dx * dx;
     let support = s.kernel.support_over_h() * h;
     let vol = dx.powi(D::N as i32);
-
-    // Bodies alone (no [[fill]]: e.g. linked bodies in air) need no fluid; see `no_fluid` below.
-    let no_fluid = scene.fill.is_empty() && !scene.body.is_empty();
-    if scene.fluid.is_empty() && !no_fluid {
-        return Err(cx.err("fluid", "the scene has no [[fluid]]: add one with name and density"));
-    }
-    for (i, f) in scene.fluid.iter().enumerate() {
-        positive(cx, &format!("fluid[{i}].density"), f.density)?;
-        if !(f.viscosity >= 0.0 && f.viscosity.is_finite()) {
-            return Err(cx.err(&format!("fluid[{i}].viscosity"), format!("must be ≥ 0, got {}", f.viscosity)));
-        }
-        positive(cx, &format!("fluid[{i}].gamma"), f.gamma)?;
-        if scene.fluid[..i].iter().any(|o| o.name == f.name) {
-            return Err(cx.err(&format!("fluid[{i}].name"), format!("fluid `{}` is defined twice", f.name)));
-        }
-    }
-    if scene.fill.is_empty() && !no_fluid {
-        return Err(cx.err("fill", "the scene has no [[fill]]: no fluid particles (and no [[body]])"));
-    }
-    if no_fluid {
-        if !scene.boundary.is_empty() {
-            return Err(cx.err("boundary", "a scene without fluid (no [[fill]]) takes no [[boundary]]: walls are built on the fluid's lattice"));
-        }
-        if s.dt.is_none() {
-            return Err(cx.err("simulation.dt", "a scene without fluid (no [[fill]]) needs a fixed simulation.dt: no sound speed sets the step"));
-        }
-    }
 
     // Fluid particles from the fills, later fills replacing earlier ones where they overlap.
     struct Seed {
@@ -302,40 +260,8 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>, gaug
     let rho0 = materials.first().map_or(1000.0, |m| m.eos.rho0);
     let surface = seeds.iter().map(|sd| height(&sd.x)).fold(f64::MIN, f64::max) + 0.5 * dx;
     let env = ForceEnv { g_mag, up: up.clone(), surface, fluid_depth, c0_max: materials.iter().map(|m| m.eos.c0).fold(0.0, f64::max), dx, h, support };
-    let mut groups = Vec::new();
-    let mut bounds_lo: Vec<f64> = vec![f64::MAX; D::N];
-    let mut bounds_hi: Vec<f64> = vec![f64::MIN; D::N];
-    let mut boundary_sets = Vec::new();
-    for (i, b) in scene.boundary.iter().enumerate() {
-        let key = format!("boundary[{i}]");
-        let default_offset = b.model() == BoundaryModel::ForceParticles && (b.box_.is_some() || b.circle.is_some());
-        let fp = force_setup::<D>(cx, &key, b.stiffness, b.beta, b.offset, default_offset.then_some(fluid_depth), &env)?;
-        let (k, strength) = (fp.k, fp.strength);
-        let offset = if b.model().is_layered() { 0.0 } else { fp.offset };
-        let fluid_points: Vec<[f64; 3]> = seeds.iter().map(|sd| sd.x).collect();
-        let pts = boundary_points::<D>(cx, &key, b, dx, support, offset, &fluid_points, &regions[0].lo)?;
-        if pts.is_empty() {
-            return Err(cx.err(&key, "places no boundary particle"));
-        }
-        for p in &pts {
-            for a in 0..D::N {
-                bounds_lo[a] = bounds_lo[a].min(p[a]);
-                bounds_hi[a] = bounds_hi[a].max(p[a]);
-            }
-        }
-        if b.slip && b.model() != BoundaryModel::Adami2012 {
-            return Err(cx.err(&format!("{key}.slip"), "free slip needs model = \"adami2012\" (wall particles with extrapolated pressure)"));
-        }
-        match b.model() {
-            BoundaryModel::ForceParticles => {
-                let gi = groups.len() as u16;
-                groups.push(BoundaryGroup { name: key.clone(), k, beta: b.beta, strength, offset, free_body: false });
-                boundary_sets.push((key.clone(), pts, SetKind::BoundaryForce { group: gi as usize }));
-            }
-            BoundaryModel::DynamicParticles => boundary_sets.push((key.clone(), pts, SetKind::Wall { fluid: 0 })),
-            BoundaryModel::Adami2012 => boundary_sets.push((key.clone(), pts, SetKind::SolidWall { fluid: 0, slip: b.slip })),
-        }
-    }
+    let fluid_points: Vec<[f64; 3]> = seeds.iter().map(|sd| sd.x).collect();
+    let super::walls::Walls { sets: boundary_sets, mut groups, lo: mut bounds_lo, hi: mut bounds_hi } = super::walls::build::<D>(scene, cx, &env, &fluid_points, regions.first().map_or(&[][..], |r| &r.lo))?;
 
     // Fill particles that sit among a layered wall's particles (a fill reaching into the wall) are
     // removed, with a warning naming the fill and the boundary.

@@ -16,6 +16,7 @@ mod tracers;
 mod surface_tension;
 mod validate;
 mod value;
+mod walls;
 
 pub use assemble::{build, Built};
 pub use load::{blame_override, load_file, load_str, locate};

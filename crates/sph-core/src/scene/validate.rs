@@ -37,7 +37,6 @@ pub(super) fn vector<D: Dim>(cx: &Ctx, key: &str, v: &[f64]) -> Result<D::Vector
     Ok(D::from_slice(v))
 }
 
-/// Region of one fill: an inside test and a bounding box.
 /// How many particles fit in the available memory at ~400 B each (build transients included);
 /// 1e9 when /proc/meminfo is unreadable.
 pub(super) fn memory_budget_particles() -> f64 {
@@ -47,3 +46,52 @@ pub(super) fn memory_budget_particles() -> f64 {
     kb.map(|kb| kb * 1024.0 / 400.0).unwrap_or(1e9)
 }
 
+/// The `[simulation]` numbers and the presence and values of the `[[fluid]]` and `[[fill]]`
+/// tables (`no_fluid`: a scene of bodies alone, which needs a fixed dt and no walls).
+pub(super) fn tables(scene: &super::Scene, cx: &Ctx, no_fluid: bool) -> Result<(), SceneError> {
+    let s = &scene.simulation;
+    positive(cx, "simulation.dx", s.dx)?;
+    positive(cx, "simulation.end_time", s.end_time)?;
+    if let Some(o) = s.output_interval {
+        positive(cx, "simulation.output_interval", o)?;
+    }
+    if let Some(c) = s.checkpoint_interval {
+        positive(cx, "simulation.checkpoint_interval", c)?;
+    }
+    if !(0.8..=3.0).contains(&s.h_over_dx) {
+        return Err(cx.err("simulation.h_over_dx", format!("must lie in [0.8, 3.0], got {}", s.h_over_dx)));
+    }
+    if !(s.cfl > 0.0 && s.cfl <= 1.0) {
+        return Err(cx.err("simulation.cfl", format!("must lie in (0, 1], got {}", s.cfl)));
+    }
+    if let Some(dt) = s.dt {
+        positive(cx, "simulation.dt", dt)?;
+    }
+    positive(cx, "simulation.max_density_error", s.max_density_error)?;
+    if scene.fluid.is_empty() && !no_fluid {
+        return Err(cx.err("fluid", "the scene has no [[fluid]]: add one with name and density"));
+    }
+    for (i, f) in scene.fluid.iter().enumerate() {
+        positive(cx, &format!("fluid[{i}].density"), f.density)?;
+        if !(f.viscosity >= 0.0 && f.viscosity.is_finite()) {
+            return Err(cx.err(&format!("fluid[{i}].viscosity"), format!("must be ≥ 0, got {}", f.viscosity)));
+        }
+        positive(cx, &format!("fluid[{i}].gamma"), f.gamma)?;
+        if scene.fluid[..i].iter().any(|o| o.name == f.name) {
+            return Err(cx.err(&format!("fluid[{i}].name"), format!("fluid `{}` is defined twice", f.name)));
+        }
+    }
+    if scene.fill.is_empty() && !no_fluid {
+        return Err(cx.err("fill", "the scene has no [[fill]]: no fluid particles (and no [[body]])"));
+    }
+    if no_fluid {
+        if !scene.boundary.is_empty() {
+            return Err(cx.err("boundary", "a scene without fluid (no [[fill]]) takes no [[boundary]]: walls are built on the fluid's lattice"));
+        }
+        if s.dt.is_none() {
+            return Err(cx.err("simulation.dt", "a scene without fluid (no [[fill]]) needs a fixed simulation.dt: no sound speed sets the step"));
+        }
+    }
+
+    Ok(())
+}
