@@ -16,6 +16,17 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::Instant;
 
+/// `println!` that ends the program quietly when stdout is closed (`sph check … | head`): Rust
+/// ignores SIGPIPE, and `println!` would panic on the broken pipe.
+macro_rules! out {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        if writeln!(std::io::stdout(), $($arg)*).is_err() {
+            std::process::exit(0);
+        }
+    }};
+}
+
 mod study;
 
 /// Weakly compressible SPH after Monaghan: run TOML scenes, check them, and render their output.
@@ -157,9 +168,9 @@ fn check(scene: &Path, set: &[String]) -> ExitCode {
         Ok(s) => s,
         Err(c) => return c,
     };
-    println!("scene: {}", scene.display());
-    println!("dimension: {}", sim.dimension());
-    println!(
+    out!("scene: {}", scene.display());
+    out!("dimension: {}", sim.dimension());
+    out!(
         "particles: {} ({} fluid, {} boundary force, {} wall, {} body)",
         sim.n_particles(),
         sim.count(Kind::Fluid),
@@ -168,7 +179,7 @@ fn check(scene: &Path, set: &[String]) -> ExitCode {
         sim.count(Kind::Body) + sim.count(Kind::Solid)
     );
     for b in sim.bodies() {
-        println!(
+        out!(
             "body {}: {}, mass {:.6e} kg, centre of mass {:?} m",
             b.name,
             b.motion,
@@ -178,18 +189,18 @@ fn check(scene: &Path, set: &[String]) -> ExitCode {
     }
     sph_core::with_world!(&sim.world, |w| {
         let p = &w.physics;
-        println!("h: {:.6e} m (dx {:.6e} m, h/dx {})", p.h, sim.scene.simulation.dx, sim.scene.simulation.h_over_dx);
+        out!("h: {:.6e} m (dx {:.6e} m, h/dx {})", p.h, sim.scene.simulation.dx, sim.scene.simulation.h_over_dx);
         for m in &p.materials {
-            println!("fluid {}: rho0 {} kg/m3, c0 {:.4} m/s, nu {:e} m2/s", m.name, m.eos.rho0, m.eos.c0, m.nu);
+            out!("fluid {}: rho0 {} kg/m3, c0 {:.4} m/s, nu {:e} m2/s", m.name, m.eos.rho0, m.eos.c0, m.nu);
         }
         let (dt, limit) = w.next_dt();
-        println!("first dt: {dt:.6e} s ({limit:?} limit)");
-        println!("end time: {} s, output every {} s", sim.end_time(), sim.output_interval);
+        out!("first dt: {dt:.6e} s ({limit:?} limit)");
+        out!("end time: {} s, output every {} s", sim.end_time(), sim.output_interval);
     });
-    println!("kernel: {}", sim.scene.simulation.kernel.name());
-    println!("pipeline:");
+    out!("kernel: {}", sim.scene.simulation.kernel.name());
+    out!("pipeline:");
     for line in sim.pipeline() {
-        println!("  {line}");
+        out!("  {line}");
     }
     ExitCode::SUCCESS
 }
@@ -414,7 +425,7 @@ fn export_cmd(outdir: &Path, format: &str, frame: Option<usize>, all: bool, dest
     match sph_core::io::export::export(&reader, format, &frames, &dest) {
         Ok(paths) => {
             for p in paths {
-                println!("{}", p.display());
+                out!("{}", p.display());
             }
             ExitCode::SUCCESS
         }
@@ -440,7 +451,7 @@ fn render_cmd(outdir: &Path, frame: Option<usize>, all: bool, field: &str, width
     for i in frames {
         let path = outdir.join(format!("{}_{:06}.png", field.name(), i));
         match reader.frame(i).and_then(|f| render::render(&f, &field, &path, width)) {
-            Ok(()) => println!("{}", path.display()),
+            Ok(()) => out!("{}", path.display()),
             Err(e) => {
                 eprintln!("error: frame {i}: {e}");
                 return ExitCode::from(1);

@@ -98,7 +98,7 @@ pub fn run(a: Args) -> ExitCode {
             o.observed.map(|p| format!("{p:.2}")).unwrap_or("–".into())
         );
     }
-    println!("{}", dir.join("study.md").display());
+    out!("{}", dir.join("study.md").display());
     if result.rows.iter().all(|r| r.status != "completed") {
         eprintln!("error: every run failed");
         return ExitCode::from(3);

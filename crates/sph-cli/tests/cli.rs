@@ -343,3 +343,16 @@ fn resume_after_sigint_equals_an_uninterrupted_run_and_other_scenes_exit_2() {
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("no checkpoint"), "{err}");
 }
+
+/// `sph check SCENE | head -1`: the output pipe closes early; sph ends quietly (exit 0, no panic
+/// message), as command-line tools do.
+#[test]
+fn check_into_a_closed_pipe_ends_quietly() {
+    use std::process::Stdio;
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../cases/cad_tank_3d.toml");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_sph")).args(["check", scene.to_str().unwrap()]).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap();
+    drop(child.stdout.take()); // the reader goes away before sph writes
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success() && !err.contains("panicked"), "status {:?}: {err}", out.status);
+}
