@@ -287,7 +287,7 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>, gaug
     }
     // Fill particles inside a closed-mesh obstacle (deeper than its wall layers) are left out too.
     let fluid_points: Vec<[f64; 3]> = seeds.iter().map(|sd| sd.x).collect();
-    for (name, solid) in super::geometry::mesh_obstacles::<D>(scene, &cx, &fluid_points, support)? {
+    for (name, solid) in super::geometry::mesh_obstacles::<D>(scene, cx, &fluid_points, support)? {
         let before = seeds.len();
         seeds.retain(|sd| !solid.inside(sd.x));
         if seeds.len() < before {

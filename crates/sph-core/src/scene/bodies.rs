@@ -65,7 +65,7 @@ fn shape<D: Dim>(cx: &Ctx, key: &str, b: &BodyCfg, dx: f64) -> Result<Shape, Sce
     }
     if let Some(m) = &b.mesh {
         need("mesh", 3)?;
-        let mut solid = super::geometry::solid_mesh::<D>(cx, &format!("{key}.mesh"), m)?;
+        let mut solid = super::geometry::solid_mesh(cx, &format!("{key}.mesh"), m)?;
         // Distance queries reach the solid-particle depth (about the kernel support).
         let (lo, hi) = solid.bounds();
         solid.set_reach(((0..3).map(|a| hi[a] - lo[a]).fold(0.0, f64::max) / 8.0).min(4.0 * dx));

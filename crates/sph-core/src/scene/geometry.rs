@@ -26,7 +26,7 @@ pub(super) fn region<D: Dim>(cx: &Ctx, key: &str, f: &FillCfg) -> Result<Region,
         if D::N != 3 {
             return Err(cx.err(&format!("{key}.mesh"), "a mesh fill needs dimension 3"));
         }
-        let solid = solid_mesh::<D>(cx, &format!("{key}.mesh"), m)?;
+        let solid = solid_mesh(cx, &format!("{key}.mesh"), m)?;
         let (lo, hi) = solid.bounds();
         return Ok(Region { lo: lo.to_vec(), hi: hi.to_vec(), inside: Box::new(move |p| solid.inside([p[0], p[1], p[2]])) });
     }
@@ -71,7 +71,7 @@ pub(super) fn region<D: Dim>(cx: &Ctx, key: &str, f: &FillCfg) -> Result<Region,
 
 /// The triangles of a `mesh` table: read from its file (relative to the scene file), scaled,
 /// rotated and offset.
-pub(super) fn mesh_triangles<D: Dim>(cx: &Ctx, key: &str, m: &MeshCfg) -> Result<Vec<Triangle>, SceneError> {
+pub(super) fn mesh_triangles(cx: &Ctx, key: &str, m: &MeshCfg) -> Result<Vec<Triangle>, SceneError> {
     let base = std::path::Path::new(cx.file).parent().unwrap_or(std::path::Path::new("."));
     let tris = crate::io::mesh::read(&base.join(&m.file)).map_err(|e| cx.err(&format!("{key}.file"), e))?;
     let scale = m.scale.unwrap_or(1.0);
@@ -90,8 +90,8 @@ pub(super) fn mesh_triangles<D: Dim>(cx: &Ctx, key: &str, m: &MeshCfg) -> Result
 
 /// A `mesh` table as a closed solid (fills, bodies, wall-particle layers); an open mesh is refused
 /// naming the edge.
-pub(super) fn solid_mesh<D: Dim>(cx: &Ctx, key: &str, m: &MeshCfg) -> Result<SolidMesh, SceneError> {
-    let tris = mesh_triangles::<D>(cx, key, m)?;
+pub(super) fn solid_mesh(cx: &Ctx, key: &str, m: &MeshCfg) -> Result<SolidMesh, SceneError> {
+    let tris = mesh_triangles(cx, key, m)?;
     SolidMesh::new(&tris).map_err(|e| cx.err(&format!("{key}.file"), format!("{}: {e}", m.file)))
 }
 
@@ -137,7 +137,7 @@ pub(super) fn mesh_obstacles<D: Dim>(scene: &super::Scene, cx: &Ctx, fluid: &[[f
     for (i, b) in scene.boundary.iter().enumerate() {
         if let (3, Some(m)) = (D::N, &b.mesh) {
             let key = format!("boundary[{i}].mesh");
-            if let Ok(mut solid) = SolidMesh::new(&mesh_triangles::<D>(cx, &key, m)?) {
+            if let Ok(mut solid) = SolidMesh::new(&mesh_triangles(cx, &key, m)?) {
                 solid.set_reach(depth);
                 if !fluid_inside(&solid, fluid, depth) {
                     out.push((format!("boundary[{i}]"), solid));
@@ -211,7 +211,7 @@ pub(super) fn boundary_points<D: Dim>(cx: &Ctx, key: &str, b: &BoundaryCfg, dx: 
             if D::N != 3 {
                 return Err(cx.err(&format!("{key}.mesh"), "a mesh boundary needs dimension 3"));
             }
-            let solid = solid_mesh::<D>(cx, &format!("{key}.mesh"), m).map_err(|e| SceneError {
+            let solid = solid_mesh(cx, &format!("{key}.mesh"), m).map_err(|e| SceneError {
                 message: format!("{} (wall-particle layers need a closed mesh; model = \"force_particles\" takes an open one)", e.message),
                 ..e
             })?;
@@ -289,7 +289,7 @@ pub(super) fn boundary_points<D: Dim>(cx: &Ctx, key: &str, b: &BoundaryCfg, dx: 
         if D::N != 3 {
             return Err(cx.err(&format!("{key}.mesh"), "a mesh boundary needs dimension 3"));
         }
-        let tris = mesh_triangles::<D>(cx, &format!("{key}.mesh"), m)?;
+        let tris = mesh_triangles(cx, &format!("{key}.mesh"), m)?;
         tris.iter().flat_map(|t| geometry::triangle(&t[0], &t[1], &t[2], ds)).collect()
     };
     Ok(geometry::dedup(pts, 1e-3 * ds))
