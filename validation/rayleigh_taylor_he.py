@@ -89,14 +89,13 @@ def reference():
 
 
 def errors(m, ref, col_b=1, col_s=2, tmax=3.0):
-    """Per reference point with t* <= tmax: (t*, bubble error, spike error), both relative to the
-    reference displacement from 2H, the model interpolated linearly to the reference time."""
+    """Per frame with 0 < t* <= tmax: (t*, bubble error, spike error), both relative to the
+    data's displacement from 2H, the data interpolated linearly to the frame's t* (its points are
+    at most 0.35 apart in t*)."""
     out = []
-    for ts, yb, ysp in ref[ref[:, 0] <= tmax + 1e-9]:
-        if ts > m[-1, 0]:
-            break
-        b = np.interp(ts, m[:, 0], m[:, col_b]); s = np.interp(ts, m[:, 0], m[:, col_s])
-        out.append((ts, (b - yb) / (yb - 2 * H), (s - ysp) / (ysp - 2 * H)))
+    for row in m[(m[:, 0] > 0) & (m[:, 0] <= tmax + 1e-6)]:
+        yb, ysp = np.interp(row[0], ref[:, 0], ref[:, 1]), np.interp(row[0], ref[:, 0], ref[:, 2])
+        out.append((row[0], (row[col_b] - yb) / (yb - 2 * H), (row[col_s] - ysp) / (ysp - 2 * H)))
     return np.array(out)
 
 
@@ -104,6 +103,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--out", default=os.path.join(ROOT, "validation", "work", "rt_he"))
     ap.add_argument("--n", default="32", help="resolutions H/dx, comma-separated")
+    ap.add_argument("--tmax", type=float, default=3.0, help="end of the runs in t* (the criteria: t* <= 3; the data go to 5)")
     a = ap.parse_args()
     ref = reference()
     md = ["# Rayleigh-Taylor instability, Atwood 0.5, Re 256, against He et al. 1999\n",
@@ -124,7 +124,7 @@ def main():
     for n in [int(v) for v in a.n.split(",")]:
         dx = H / n
         out = os.path.join(a.out, f"n{n}")
-        run(out, [f"simulation.dx={dx}"] if n != 32 else [])
+        run(out, ([f"simulation.dx={dx}"] if n != 32 else []) + [f"simulation.end_time={a.tmax * T0 + 1e-3:.4f}"])
         m = measure(out, dx)
         e = errors(m, ref)
         ex = errors(m, ref, 3, 4)
@@ -133,15 +133,14 @@ def main():
         md.append(f"## H/dx = {n} (dx = {dx:.6g} m, {4 * n * n} fluid particles)\n")
         md.append(f"Run: {j.get('status', '?')}, {j.get('steps', '?')} steps, wall time {j.get('wall_time_s', j.get('elapsed_s', '?'))} s.\n")
         md.append("| t* | bubble y | data | error | spike y | data | error | bubble (particles) | spike (particles) |\n|---|---|---|---|---|---|---|---|---|")
-        for ts, yb, ysp in ref[ref[:, 0] <= 5.0]:
-            if ts > m[-1, 0]:
-                break
-            b, s = np.interp(ts, m[:, 0], m[:, 1]), np.interp(ts, m[:, 0], m[:, 2])
-            pb, ps = np.interp(ts, m[:, 0], m[:, 3]), np.interp(ts, m[:, 0], m[:, 4])
-            md.append(f"| {ts:.3f} | {b:.4f} | {yb:.4f} | {100 * (b - yb) / (yb - 2 * H):+.1f}% | {s:.4f} | {ysp:.4f} | {100 * (s - ysp) / (ysp - 2 * H):+.1f}% | {pb:.4f} | {ps:.4f} |")
-        late = e[:, 0] >= 0.9
+        for row in m[2::2]:
+            ts = row[0]
+            yb, ysp = np.interp(ts, ref[:, 0], ref[:, 1]), np.interp(ts, ref[:, 0], ref[:, 2])
+            b, s, pb, ps = row[1:5]
+            md.append(f"| {ts:.1f} | {b:.4f} | {yb:.4f} | {100 * (b - yb) / (yb - 2 * H):+.1f}% | {s:.4f} | {ysp:.4f} | {100 * (s - ysp) / (ysp - 2 * H):+.1f}% | {pb:.4f} | {ps:.4f} |")
+        late = e[:, 0] >= 1 - 1e-6
         md.append(f"\nOver t* ≤ 3 (colour fronts): largest bubble error {100 * np.abs(e[:, 1]).max():.1f}% (criterion 5%), largest spike error {100 * np.abs(e[:, 2]).max():.1f}% (criterion 10%); "
-                  f"over 0.9 ≤ t* ≤ 3: bubble {100 * np.abs(e[late, 1]).max():.1f}%, spike {100 * np.abs(e[late, 2]).max():.1f}%. "
+                  f"over 1 ≤ t* ≤ 3: bubble {100 * np.abs(e[late, 1]).max():.1f}%, spike {100 * np.abs(e[late, 2]).max():.1f}%. "
                   f"Particle extremes: bubble {100 * np.abs(ex[:, 1]).max():.1f}%, spike {100 * np.abs(ex[:, 2]).max():.1f}%.\n")
         ax.plot(m[:, 0], m[:, 1], "o", ms=3, label=f"SPH H/dx = {n}, bubble"); ax.plot(m[:, 0], m[:, 2], "s", ms=3, label=f"SPH H/dx = {n}, spike")
         pics = []
@@ -163,6 +162,19 @@ def main():
             name = f"rayleigh_taylor_he_fluids_n{n}.png"
             f2.savefig(os.path.join(ROOT, "validation", name), dpi=110)
             md.append(f"![fluids at t* = 1, 2, 3]({name})\n")
+    variants = [("n32_eps0_c30", "H/dx = 32, `simulation.interface_repulsion = 0` (no repulsion between the fluids)"),
+                ("n32_c44_partial", "H/dx = 32, the derived sound speeds (heavy 44.3 m/s, light 76.7 m/s), stopped at t* = 1.4")]
+    if any(os.path.exists(os.path.join(a.out, v, "particles.h5")) for v, _ in variants):
+        md.append("## Sensitivity (H/dx = 32)\n")
+        md.append("Runs made with `--set` beside the case as written (their folders under the work folder; not re-run by this script).\n")
+        md.append("| run | last t* | bubble error at t* = 1 | at the last t* ≤ 3 | largest | spike error at t* = 1 | at the last t* ≤ 3 | largest |\n|---|---|---|---|---|---|---|---|")
+        rows_ = [("as written (H/dx = 32)", results[32][0])] if 32 in results else []
+        rows_ += [(label, measure(os.path.join(a.out, v), H / 32)) for v, label in variants if os.path.exists(os.path.join(a.out, v, "particles.h5"))]
+        for label, m in rows_:
+            e = errors(m, ref)
+            k1 = int(np.argmin(np.abs(e[:, 0] - 1.0)))
+            md.append(f"| {label} | {e[-1, 0]:.1f} | {100 * e[k1, 1]:+.1f}% | {100 * e[-1, 1]:+.1f}% | {100 * np.abs(e[:, 1]).max():.1f}% | {100 * e[k1, 2]:+.1f}% | {100 * e[-1, 2]:+.1f}% | {100 * np.abs(e[:, 2]).max():.1f}% |")
+        md.append("")
     ax.axvline(3.0, color="grey", lw=0.5)
     ax.set_xlabel("t* = t √(g/H)"); ax.set_ylabel("y [m]"); ax.legend(fontsize=7); fig.tight_layout()
     fig.savefig(os.path.join(ROOT, "validation", "rayleigh_taylor_he.png"), dpi=110)
