@@ -13,8 +13,8 @@ Wendland C2 of support 2 dx, sampled up the vertical lines x = 0 (the bubble's a
 (the spike's), and the lowest height where C reaches 1/2 on each. The particle extremes (highest
 light particle + dx/2, lowest heavy particle - dx/2) are printed beside it as a cross-check.
 Errors: (y - y_ref)/(y_ref - 2H), relative to the reference displacement from the mean interface
-2H, i.e. to the growth of the instability; relative to y (about 0.5 m) or to H they would be 2-20
-times smaller and say little about the instability.
+2H, i.e. to the growth of the instability; relative to y (0.27-0.64 m) they would read 1-20 times
+smaller and say little about the instability early on; the misses over H are printed beside them.
 """
 import argparse, json, math, os, subprocess
 import numpy as np, h5py
@@ -83,6 +83,21 @@ def measure(out, dx):
     return np.array(rows)
 
 
+K, NU = 2 * math.pi / H, H * math.sqrt(G * H) / 256
+SIGMA = (math.sqrt(0.5 * G * K + NU ** 2 * K ** 4) - NU * K * K) * T0
+
+
+def absmiss(m, ref, col, tmax=3.0):
+    sel = (m[:, 0] > 0) & (m[:, 0] <= tmax + 1e-6)
+    return np.abs(m[sel, col] - np.interp(m[sel, 0], ref[:, 0], ref[:, col])).max() / H
+
+
+def sigma_early(m):
+    k = int(np.argmin(np.abs(m[:, 0] - 0.5)))
+    a0, a = 0.5 * (m[0, 1] - m[0, 2]), 0.5 * (m[k, 1] - m[k, 2])
+    return math.acosh(a / a0) / m[k, 0]
+
+
 def reference():
     lines = [l for l in open(os.path.join(REF, "rayleigh_taylor_he1999.csv")) if l[0].isdigit()]
     return np.array([[float(v) for v in l.split(",")] for l in lines])
@@ -115,7 +130,8 @@ def main():
           "(Wendland C2, support 2 dx) up the lines x = 0 (bubble axis) and x = H/2 (spike axis), and the lowest height where C reaches ½. "
           "A particle sits dx/2 inside its fluid, so the extreme particles ± dx/2 are the cross-check (columns 'particles'); they also catch a tip that has left the axis.\n",
           "**Errors** are (y − y_ref)/(y_ref − 2H): relative to the reference displacement of the front from the mean interface 2H, the growth "
-          "of the instability. Relative to y itself (≈ 0.5 m) the same misses would read 2-20 times smaller and would pass even a flat interface at early t*. "
+          "of the instability. Relative to y itself (0.27-0.64 m) the same misses would read 1-20 times smaller (most for the bubble and early t*, where the criterion would say nothing about the growth); "
+          "the absolute misses relative to H are given beside them. "
           "Note the data's own first point (t* = 0.006) is 2.6 mm (10% of the 25 mm amplitude) below the set-up's bubble and 1.5 mm (6%) below its spike: "
           "the digitised curve carries errors of that size in displacement terms near t* = 0.\n"]
     fig, ax = plt.subplots(figsize=(6.5, 4.5))
@@ -138,10 +154,13 @@ def main():
             yb, ysp = np.interp(ts, ref[:, 0], ref[:, 1]), np.interp(ts, ref[:, 0], ref[:, 2])
             b, s, pb, ps = row[1:5]
             md.append(f"| {ts:.1f} | {b:.4f} | {yb:.4f} | {100 * (b - yb) / (yb - 2 * H):+.1f}% | {s:.4f} | {ysp:.4f} | {100 * (s - ysp) / (ysp - 2 * H):+.1f}% | {pb:.4f} | {ps:.4f} |")
-        late = e[:, 0] >= 1 - 1e-6
+        late = e[:, 0] >= 1 - 1e-3
         md.append(f"\nOver t* ≤ 3 (colour fronts): largest bubble error {100 * np.abs(e[:, 1]).max():.1f}% (criterion 5%), largest spike error {100 * np.abs(e[:, 2]).max():.1f}% (criterion 10%); "
                   f"over 1 ≤ t* ≤ 3: bubble {100 * np.abs(e[late, 1]).max():.1f}%, spike {100 * np.abs(e[late, 2]).max():.1f}%. "
-                  f"Particle extremes: bubble {100 * np.abs(ex[:, 1]).max():.1f}%, spike {100 * np.abs(ex[:, 2]).max():.1f}%.\n")
+                  f"Particle extremes: bubble {100 * np.abs(ex[:, 1]).max():.1f}%, spike {100 * np.abs(ex[:, 2]).max():.1f}%. "
+                  f"Absolute misses over H (t* ≤ 3): bubble up to {100 * absmiss(m, ref, 1):.1f}% of H, spike up to {100 * absmiss(m, ref, 2):.1f}% of H. "
+                  f"Early growth of the mode (bubble − spike)/2 over t* ≤ 0.5: σ = {sigma_early(m):.3f} per unit t*, against the viscous linear rate "
+                  f"√(A g k + ν²k⁴) − νk² = {SIGMA:.3f} (a₀ cosh σt from the measured initial amplitude).\n")
         ax.plot(m[:, 0], m[:, 1], "o", ms=3, label=f"SPH H/dx = {n}, bubble"); ax.plot(m[:, 0], m[:, 2], "s", ms=3, label=f"SPH H/dx = {n}, spike")
         pics = []
         for ts in (1, 2, 3):
