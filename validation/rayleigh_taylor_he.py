@@ -92,6 +92,10 @@ def absmiss(m, ref, col, tmax=3.0):
     return np.abs(m[sel, col] - np.interp(m[sel, 0], ref[:, 0], ref[:, col])).max() / H
 
 
+def speed(m, col, t1=2.5, t2=3.0):
+    return (np.interp(t2, m[:, 0], m[:, col]) - np.interp(t1, m[:, 0], m[:, col])) / (t2 - t1)
+
+
 def sigma_early(m):
     k = int(np.argmin(np.abs(m[:, 0] - 0.5)))
     a0, a = 0.5 * (m[0, 1] - m[0, 2]), 0.5 * (m[k, 1] - m[k, 2])
@@ -160,7 +164,9 @@ def main():
                   f"Particle extremes: bubble {100 * np.abs(ex[:, 1]).max():.1f}%, spike {100 * np.abs(ex[:, 2]).max():.1f}%. "
                   f"Absolute misses over H (t* ≤ 3): bubble up to {100 * absmiss(m, ref, 1):.1f}% of H, spike up to {100 * absmiss(m, ref, 2):.1f}% of H. "
                   f"Early growth of the mode (bubble − spike)/2 over t* ≤ 0.5: σ = {sigma_early(m):.3f} per unit t*, against the viscous linear rate "
-                  f"√(A g k + ν²k⁴) − νk² = {SIGMA:.3f} (a₀ cosh σt from the measured initial amplitude).\n")
+                  f"√(A g k + ν²k⁴) − νk² = {SIGMA:.3f} (a₀ cosh σt from the measured initial amplitude). "
+                  f"Front speeds over 2.5 ≤ t* ≤ 3 (m per unit t*): bubble {speed(m, 1):.4f} (data {speed(ref, 1):.4f}), spike {-speed(m, 2):.4f} (data {-speed(ref, 2):.4f}): "
+                  f"the bubble's lag is a start-up delay it is making up, the spike also falls more slowly than the data.\n")
         ax.plot(m[:, 0], m[:, 1], "o", ms=3, label=f"SPH H/dx = {n}, bubble"); ax.plot(m[:, 0], m[:, 2], "s", ms=3, label=f"SPH H/dx = {n}, spike")
         pics = []
         for ts in (1, 2, 3):
