@@ -151,7 +151,8 @@ def main():
         results[n] = (m, e, ex)
         j = json.load(open(os.path.join(out, "run.json"))) if os.path.exists(os.path.join(out, "run.json")) else {}
         md.append(f"## H/dx = {n} (dx = {dx:.6g} m, {4 * n * n} fluid particles)\n")
-        md.append(f"Run: {j.get('status', '?')}, {j.get('steps', '?')} steps, wall time {j.get('wall_time_s', j.get('elapsed_s', '?'))} s.\n")
+        md.append(f"Run: {j.get('status', '?')}, {j.get('steps', '?')} steps, {j.get('wall_seconds', float('nan')):.0f} s wall on one thread (2 cores shared with other jobs), "
+                  f"largest density error {100 * j.get('max_density_error', float('nan')):.2f}%.\n")
         md.append("| t* | bubble y | data | error | spike y | data | error | bubble (particles) | spike (particles) |\n|---|---|---|---|---|---|---|---|---|")
         for row in m[2::2]:
             ts = row[0]
