@@ -288,7 +288,8 @@ fn colour_front(f: &Frame, dx: f64, width: f64, x0: f64) -> f64 {
 /// bubble by up to 18.4% (t* = 0.8) of its displacement, falling to 6.2% at t* = 3; the spike by
 /// up to 28.1% (t* = 1.5), still 22.7% at t* = 3. The early growth is slow (σ ≈ 1.34 against
 /// the viscous linear rate 1.63 per unit t* over t* ≤ 0.5). With `interface_repulsion = 0` the lag
-/// is smaller (bubble 7% and spike 17% at t* = 2.8) but still outside the criteria. What is held
+/// is smaller (spike at most 20.1%, bubble 17.5%) but still outside the criteria; at H/dx = 64 the
+/// lag shrinks slowly (bubble at most 15.7%, 6.6% at t* = 3; spike at most 23.2%, 18.2% at t* = 3). What is held
 /// here is what is met: both fronts lag (never lead) the data from t* = 0.3, the bubble within 20% throughout
 /// and within 8% at t* = 3 (its lag shrinking after t* = 1), the spike within 30%.
 #[test]

@@ -204,7 +204,7 @@ def main():
     ax.axvline(3.0, color="grey", lw=0.5)
     ax.set_xlabel("t* = t √(g/H)"); ax.set_ylabel("y [m]"); ax.legend(fontsize=7); fig.tight_layout()
     fig.savefig(os.path.join(ROOT, "validation", "rayleigh_taylor_he.png"), dpi=110)
-    md.insert(5, "![fronts against t*](rayleigh_taylor_he.png)\n")
+    md.insert(4, "![fronts against t*](rayleigh_taylor_he.png)\n")
     open(os.path.join(ROOT, "validation", "rayleigh_taylor_he.md"), "w").write("\n".join(md) + "\n")
     print("\n".join(md))
 
