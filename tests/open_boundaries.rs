@@ -162,3 +162,26 @@ fn bad_open_boundaries_are_refused_naming_the_key() {
     refused("segment = [[3.0, 0.0], [3.0, 1.0]]", "segment = [[-0.1, 0.0], [-0.1, 1.0]]", "outlet[0]");
     refused("output_interval = 0.25", "output_interval = 0.25\ndomain = { min = [-0.1, -0.5], max = [5.0, 1.5] }", "inlet[0]");
 }
+
+/// Run test of `cases/cylinder_re100_2d.toml` (Schaefer & Turek 2D-2, Re 100; the benchmark itself
+/// is `validation/cylinder_re100.py`, minutes of CPU): the case builds with its background
+/// pressure, outlet pressure and δ-SPH, runs 0.05 s of the impulsive start, the gauge's drag is
+/// finite and downstream, and no fluid is lost (the cavity that opened behind the cylinder without
+/// the background pressure shows as a falling fluid count, though only after ~0.5 s).
+#[test]
+fn cylinder_re100_case_builds_and_starts() {
+    let mut sim = case("cylinder_re100_2d", &[]);
+    let n0 = sim.frame().kind.iter().filter(|&&k| k == 0).count();
+    let mut cd = Vec::new();
+    for i in 1..=5 {
+        advance(&mut sim, 0.01 * i as f64);
+        let g = sim.sample_gauges();
+        cd.push(2.0 * g[0][0] / (1.0 * 1.0 * 1.0 * 0.1));
+    }
+    let n1 = sim.frame().kind.iter().filter(|&&k| k == 0).count();
+    let mean = cd.iter().sum::<f64>() / cd.len() as f64;
+    println!("fluid {n0} -> {n1}; Cd samples {cd:?}, mean {mean:.3}");
+    assert!(cd.iter().all(|c| c.is_finite()), "{cd:?}");
+    assert!(mean > 0.5 && mean < 10.0, "mean Cd {mean} over t in [0.01, 0.05] s");
+    assert!(n1 as f64 > 0.99 * n0 as f64, "fluid count {n0} -> {n1}");
+}
