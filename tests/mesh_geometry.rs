@@ -84,7 +84,7 @@ fn a_mesh_body_moves_as_the_same_box_body() {
 /// held-body tests reach 0.6% at finer resolution, tests/bodies.rs), and once let go floats at
 /// that draft and stays upright: within 0.2 dx of it for 0.3 s (measured 0.16 dx: the 2.5% deficit
 /// puts the discrete equilibrium 0.1 dx higher and the release oscillates about it) and tilted
-/// less than 2° (measured 0.05°).
+/// less than 2° (measured 0.05°); the elevation gauge (3D) reads the still water level.
 #[test]
 fn the_cad_tank_holds_the_buoy_at_its_draft() {
     let mut sim = variant(&[], &["simulation.end_time=0.6"]);
@@ -116,6 +116,9 @@ fn the_cad_tank_holds_the_buoy_at_its_draft() {
     assert!((held / archimedes - 1.0).abs() < 0.05, "held force {held} N vs {archimedes} N");
     assert!(dz < 0.2 * DX, "the cube left its draft by {dz} m");
     assert!(tilt < 2.0, "the cube tilted by {tilt}°");
+    // The 3D wave gauge between cube and column reads the still-water level, 0.3 m, within dx/4
+    // (measured 0.3015 m).
+    assert!((elev - 0.3).abs() < 0.25 * DX, "elevation gauge {elev} m vs 0.3 m");
 }
 
 /// A mesh with a hole cannot be a fill or a body (exit 2 from `sph`, naming the key and the edge);
