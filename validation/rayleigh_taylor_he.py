@@ -39,13 +39,8 @@ def run(out, sets=()):
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
 
 
-def frames(out):
-    f = h5py.File(os.path.join(out, "particles.h5"), "r")
-    for k in sorted(f["frames"].keys()):
-        d = f["frames"][k]
-        kind = d["kind"][:]
-        yield {"t": float(d.attrs["time"]), "kind": kind, "mat": d["material"][:], "x": d["position"][:].reshape(len(kind), -1),
-               "m": d["mass"][:], "rho": d["density"][:]}
+# The frame reader of the multi-fluid validation (same HDF5 layout).
+from multi_fluid import frames  # noqa: E402
 
 
 def colour_front(fr, x0, dx):

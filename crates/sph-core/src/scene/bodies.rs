@@ -297,9 +297,8 @@ pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, shapes: &[Shape], origins: 
         }
         let members: Vec<u64> = (first..ps.len() as u64).collect();
         sets.push(ParticleSet { name: format!("body {name}"), kind: SetKind::Body { body: bodies.len(), group: group as usize, solid }, range: first as usize..ps.len(), measured: false });
-        let free = matches!(dynamics, Dynamics::Free { .. });
         let mut body = Body::new(name, dynamics, group, members, &points, center, D::N == 2);
-        if let (Shape::Mesh(m), true) = (shape, free) {
+        if let (Shape::Mesh(m), true) = (shape, free_body) {
             // The principal moments are about the mesh's principal axes: they are the body frame.
             body.set_frame(m.mass().axes);
         }
