@@ -60,6 +60,22 @@ pub struct Hood<V> {
     pub moment: Vec<f64>,
     /// Σ_all V_j ∇W_ij: a_i = −κ_i · this − Σ_fluid ratio κ_j V_j ∇W_ij.
     pub g_all: Vec<V>,
+    /// The fluid neighbours again, by fluid index (position in `idx`): the two solves iterate over
+    /// these only (a wall particle enters them through `g_all`), on dense per-fluid arrays.
+    pub fluid_first: Vec<u32>,
+    pub fluid: Vec<FluidNb<V>>,
+    /// Rest density of each fluid particle (by fluid index) and whether all are equal.
+    pub rest: Vec<f64>,
+    pub uniform: bool,
+}
+
+/// A fluid neighbour of a fluid particle, by fluid index.
+#[derive(Clone, Copy, Debug)]
+pub struct FluidNb<V> {
+    /// Fluid index of the neighbour.
+    pub k: u32,
+    /// V_j ∇_i W_ij.
+    pub vgw: V,
 }
 
 impl<V> Hood<V> {
@@ -71,6 +87,11 @@ impl<V> Hood<V> {
     /// Number of fluid particles.
     pub fn len(&self) -> usize {
         self.idx.len()
+    }
+    /// Fluid neighbours of fluid particle k.
+    #[inline]
+    pub fn fluid_of(&self, k: usize) -> &[FluidNb<V>] {
+        &self.fluid[self.fluid_first[k] as usize..self.fluid_first[k + 1] as usize]
     }
 }
 
@@ -153,6 +174,24 @@ pub fn build<D: Dim, K: Kernel, const PERIODIC: bool>(k: &K, w: &World<D>, walls
             hood.g_all.extend(vecs);
         }
     }
+    // The fluid-only lists by fluid index.
+    let mut pos = vec![u32::MAX; w.len()];
+    for (k, &i) in hood.idx.iter().enumerate() {
+        pos[i] = k as u32;
+    }
+    hood.fluid_first = Vec::with_capacity(hood.len() + 1);
+    hood.fluid_first.push(0);
+    hood.fluid.reserve(hood.list.len());
+    for k in 0..hood.len() {
+        for nb in &hood.list[hood.first[k]..hood.first[k + 1]] {
+            if nb.ratio > 0.0 {
+                hood.fluid.push(FluidNb { k: pos[nb.j as usize], vgw: nb.vgw });
+            }
+        }
+        hood.fluid_first.push(hood.fluid.len() as u32);
+    }
+    hood.rest = hood.idx.iter().map(|&i| rho0[i]).collect();
+    hood.uniform = hood.rest.windows(2).all(|p| p[0] == p[1]);
     hood
 }
 
@@ -170,20 +209,29 @@ pub fn density_rate<D: Dim>(hood: &Hood<D::Vector>, v: &[D::Vector]) -> Vec<f64>
 
 /// Pressure acceleration of every fluid particle (one per fluid particle) from κ (storage-wide).
 pub fn pressure_accel<D: Dim>(hood: &Hood<D::Vector>, kappa: &[f64]) -> Vec<D::Vector> {
-    (0..hood.len())
-        .into_par_iter()
-        .with_min_len(256)
-        .map(|k| {
-            let i = hood.idx[k];
-            let mut a = hood.g_all[k] * (-kappa[i]);
-            for nb in hood.of(k) {
-                if nb.ratio > 0.0 {
-                    a -= nb.vgw * (nb.ratio * kappa[nb.j as usize]);
-                }
+    let dense: Vec<f64> = hood.idx.iter().map(|&i| kappa[i]).collect();
+    let mut a = vec![D::Vector::default(); hood.len()];
+    accel_dense::<D>(hood, &dense, &mut a);
+    a
+}
+
+/// a_k = −κ_k Σ_all V_j ∇W_kj − Σ_fluid (ρ₀ⱼ/ρ₀ₖ) κ_j V_j ∇W_kj, κ and a by fluid index.
+fn accel_dense<D: Dim>(hood: &Hood<D::Vector>, kappa: &[f64], a: &mut [D::Vector]) {
+    a.par_iter_mut().enumerate().with_min_len(256).for_each(|(k, a)| {
+        let mut s = hood.g_all[k] * (-kappa[k]);
+        if hood.uniform {
+            for nb in hood.fluid_of(k) {
+                s -= nb.vgw * kappa[nb.k as usize];
             }
-            a
-        })
-        .collect()
+        } else {
+            let r0 = hood.rest[k];
+            for nb in hood.fluid_of(k) {
+                let j = nb.k as usize;
+                s -= nb.vgw * ((hood.rest[j] / r0) * kappa[j]);
+            }
+        }
+        *a = s;
+    });
 }
 
 /// What one solve reached.
@@ -239,43 +287,38 @@ pub fn solve<D: Dim>(hood: &Hood<D::Vector>, sys: &System<'_>, kappa: &mut [f64]
         return out;
     }
     let (min_it, max_it) = sys.iterations;
-    let mut acc: Vec<D::Vector> = Vec::new();
-    let mut a_store = vec![D::Vector::default(); kappa.len()];
+    // Dense per-fluid copies: κ, the accelerations, the update and the residual error.
+    let mut kap: Vec<f64> = hood.idx.iter().map(|&i| kappa[i]).collect();
+    let mut next = vec![0.0; n];
+    let mut err = vec![0.0; n];
+    let mut acc = vec![D::Vector::default(); n];
     while out.iterations < max_it {
-        pressure_accel::<D>(hood, kappa).into_par_iter().collect_into_vec(&mut acc);
-        for (k, a) in acc.iter().enumerate() {
-            a_store[hood.idx[k]] = *a;
-        }
-        let updates: Vec<(f64, f64)> = (0..n)
-            .into_par_iter()
-            .with_min_len(256)
-            .map(|k| {
-                let i = hood.idx[k];
-                let ai = a_store[i];
-                let mut ap = D::dot(ai, hood.g_all[k]);
-                for nb in hood.of(k) {
-                    if nb.ratio > 0.0 {
-                        ap -= D::dot(a_store[nb.j as usize], nb.vgw);
-                    }
-                }
-                ap *= sys.delta;
-                let r = sys.source[k] - ap;
-                let new = (kappa[i] - sys.omega * r * hood.alpha[k] / sys.delta).max(0.0);
-                let skipped = sys.skip.is_some_and(|s| s[k]);
-                (new, if skipped { 0.0 } else { (-r).max(0.0) })
-            })
-            .collect();
-        let mut err = 0.0;
-        for (k, (new, e)) in updates.into_iter().enumerate() {
-            kappa[hood.idx[k]] = new;
-            err += e;
-        }
+        accel_dense::<D>(hood, &kap, &mut acc);
+        let (acc, kap_ref) = (&acc, &kap);
+        next.par_iter_mut().zip(err.par_iter_mut()).enumerate().with_min_len(256).for_each(|(k, (new, e))| {
+            let ai = acc[k];
+            let mut ap = D::dot(ai, hood.g_all[k]);
+            for nb in hood.fluid_of(k) {
+                ap -= D::dot(acc[nb.k as usize], nb.vgw);
+            }
+            ap *= sys.delta;
+            let r = sys.source[k] - ap;
+            *new = (kap_ref[k] - sys.omega * r * hood.alpha[k] / sys.delta).max(0.0);
+            let skipped = sys.skip.is_some_and(|s| s[k]);
+            *e = if skipped { 0.0 } else { (-r).max(0.0) };
+        });
+        std::mem::swap(&mut kap, &mut next);
+        // In index order: the same sum on any number of threads.
+        let total: f64 = err.iter().sum();
         out.iterations += 1;
-        out.error = err / n as f64;
+        out.error = total / n as f64;
         if out.error <= sys.tolerance && out.iterations >= min_it {
             out.converged = true;
             break;
         }
+    }
+    for (k, &i) in hood.idx.iter().enumerate() {
+        kappa[i] = kap[k];
     }
     out
 }
