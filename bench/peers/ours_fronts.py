@@ -1,6 +1,6 @@
 """Front of our run (OUT_DIR from `sph run`): writes OUT_DIR/fronts.json like the peers' drivers.
 
-    python ours_fronts.py OUT_DIR DX"""
+    python ours_fronts.py OUT_DIR DX [LABEL]"""
 import json
 import os
 import sys
@@ -17,6 +17,7 @@ with h5py.File(os.path.join(out, "particles.h5"), "r") as f:
         fl = x[kind == 0]
         ts.append(float(g.attrs["time"]))
         zs.append(float(fl[fl[:, 1] < 2 * dx, 0].max()))  # the wall is at x = 0, the floor at y = 0
-json.dump({"code": f"sph {run['version']} (this; Wendland C2, DKD, MK walls, δ-SPH)", "particles": run["n_fluid"] + run["n_boundary"] + run["n_wall"],
+label = sys.argv[3] if len(sys.argv) > 3 else "Wendland C2, DKD, MK walls, δ-SPH"
+json.dump({"code": f"sph {run['version']} (this; {label})", "peak_rss_bytes": run.get("peak_rss_bytes", 0), "particles": run["n_fluid"] + run["n_boundary"] + run["n_wall"],
            "fluid": run["n_fluid"], "steps": run["steps"], "solver_seconds": run["wall_seconds"], "times": ts, "fronts": zs},
           open(os.path.join(out, "fronts.json"), "w"))

@@ -20,12 +20,18 @@ fi
 py=$venv/bin/python
 cargo build --release -p sph-cli >/dev/null 2>&1
 dirs=()
-# ours
-./target/release/sph run bench/peer_dam_break_2d.toml --out "$work/sph" --quiet --threads "$THREADS" \
+mem() { /usr/bin/time -f %M -o "$1.rss" "${@:2}"; } # peak resident set [KiB] into RUN_DIR.rss
+# ours: the weakly compressible scheme as the scene has it (boundary force particles), then the
+# divergence-free scheme (dfsph needs pressure-carrying walls: adami2012 wall particles)
+mem "$work/sph" ./target/release/sph run bench/peer_dam_break_2d.toml --out "$work/sph" --quiet --threads "$THREADS" \
   --set simulation.dx=$DX --set simulation.end_time=$END --set simulation.output_interval=$EVERY \
   && "$py" bench/peers/ours_fronts.py "$work/sph" $DX && dirs+=("$work/sph")
+mem "$work/sph_dfsph" ./target/release/sph run bench/peer_dam_break_2d.toml --out "$work/sph_dfsph" --quiet --threads "$THREADS" \
+  --set simulation.dx=$DX --set simulation.end_time=$END --set simulation.output_interval=$EVERY \
+  --set simulation.scheme=dfsph --set 'boundary[0].model=adami2012' \
+  && "$py" bench/peers/ours_fronts.py "$work/sph_dfsph" $DX "DFSPH, Wendland C2, CFL 0.2, adami2012 walls" && dirs+=("$work/sph_dfsph")
 # PySPH (its first run compiles its kernels with Cython: excluded from its solver time)
-if OMP_NUM_THREADS=$THREADS "$py" bench/peers/pysph_dam_break.py $DX $END $EVERY "$work/pysph" > "$work/pysph.log" 2>&1; then
+if OMP_NUM_THREADS=$THREADS mem "$work/pysph" "$py" bench/peers/pysph_dam_break.py $DX $END $EVERY "$work/pysph" > "$work/pysph.log" 2>&1; then
   dirs+=("$work/pysph")
 else
   echo "PySPH failed:"; tail -5 "$work/pysph.log"
@@ -34,7 +40,7 @@ fi
 # the system libGLX at import); preloading the system libGLdispatch avoids it.
 gl=$(ls /lib/x86_64-linux-gnu/libGLdispatch.so.0 /usr/lib64/libGLdispatch.so.0 2>/dev/null | head -1)
 for m in ${SPLISH_METHODS:-dfsph wcsph}; do
-  if LD_PRELOAD=$gl OMP_NUM_THREADS=$THREADS "$py" bench/peers/splishsplash_dam_break.py $DX $END $EVERY "$work/splish_$m" $m > "$work/splish_$m.log" 2>&1; then
+  if LD_PRELOAD=$gl OMP_NUM_THREADS=$THREADS mem "$work/splish_$m" "$py" bench/peers/splishsplash_dam_break.py $DX $END $EVERY "$work/splish_$m" $m > "$work/splish_$m.log" 2>&1; then
     dirs+=("$work/splish_$m")
   else
     echo "SPlisHSPlasH $m failed:"; tail -5 "$work/splish_$m.log"

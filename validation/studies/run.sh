@@ -4,6 +4,7 @@
 # (STREAMS=1 for one). About 15-25 minutes on a 2-core machine. Not run by CI.
 #   bash validation/studies/run.sh            # all studies
 #   bash validation/studies/run.sh dam_break   # only the studies whose name starts with dam_break
+#   bash validation/studies/run.sh dam_break_scheme,hydrostatic_scheme   # several prefixes
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 if [[ -z "${SPH:-}" ]]; then
@@ -17,7 +18,11 @@ KERNELS=wendland_c2,wendland_c4,cubic_spline,quintic_spline,gaussian
 
 study() { # name scene args...
   local name=$1 scene=$2; shift 2
-  [[ -n "$ONLY" && "$name" != "$ONLY"* ]] && return 0
+  if [[ -n "$ONLY" ]]; then # a comma-separated list of name prefixes
+    local hit=0 pre
+    for pre in ${ONLY//,/ }; do [[ "$name" == "$pre"* ]] && hit=1; done
+    [[ $hit == 1 ]] || return 0
+  fi
   nice -n 10 "$SPH" study "cases/$scene.toml" --threads 1 --out "$OUT/$name" --title "Study: $name" "$@" \
     > "$OUT/$name.log" 2>&1 || { echo "study $name failed (see $OUT/$name.log)"; return 1; }
   echo "done: $name"
@@ -93,4 +98,32 @@ else
   presets_a & a=$!
   presets_b & b=$!
   wait $a; wait $b
+fi
+
+# The two schemes side by side (issue 15): weakly compressible (the cases' default) against
+# divergence-free SPH (`simulation.scheme = "dfsph"`) at the same dx levels, and dfsph's own step and
+# tolerance settings. Both cases use pressure-carrying walls (adami2012, dynamic_particles), which
+# dfsph needs; density diffusion is ignored by dfsph (a warning).
+schemes_a() {
+  study dam_break_scheme dam_break_2d "${DB[@]}" --vary simulation.scheme=wcsph,dfsph --vary simulation.dx=$DB_DX,0.0025809397513308846
+  study dam_break_dfsph_cfl dam_break_2d "${DB[@]}" --set simulation.scheme=dfsph --set simulation.dx=0.005161879502661769 \
+    --vary simulation.cfl=0.1,0.2,0.4,0.8
+  study dam_break_dfsph_tolerance dam_break_2d "${DB[@]}" --set simulation.scheme=dfsph --set simulation.dx=0.005161879502661769 \
+    --vary simulation.dfsph.max_density_error=1e-2,1e-3,1e-4,1e-5
+}
+schemes_b() {
+  study hydrostatic_scheme hydrostatic_2d "${HY[@]}" --vary simulation.scheme=wcsph,dfsph --vary simulation.dx=$HY_DX
+  study hydrostatic_dfsph_cfl hydrostatic_2d "${HY[@]}" --set simulation.scheme=dfsph --set simulation.dx=0.04 \
+    --vary simulation.cfl=0.1,0.2,0.4,0.8
+  study dam_break_wall_pressure dam_break_2d --set simulation.end_time=0.6 --metric self --quantity probe_pressure \
+    --vary simulation.scheme=wcsph,dfsph --vary simulation.dx=0.0073,0.005161879502661769,0.00365
+}
+if [[ "${SCHEMES:-1}" == 1 ]]; then
+  if [[ "$STREAMS" == 1 ]]; then
+    schemes_a; schemes_b
+  else
+    schemes_a & a=$!
+    schemes_b & b=$!
+    wait $a; wait $b
+  fi
 fi

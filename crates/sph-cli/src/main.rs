@@ -85,7 +85,7 @@ enum Command {
         /// Reference CSV (`time,<quantity>` header, SI units) for --metric reference.
         #[arg(long)]
         reference: Option<PathBuf>,
-        /// Quantity for --metric self: kinetic_energy (default), front or max_speed.
+        /// Quantity for --metric self: kinetic_energy (default), front, max_speed or probe_pressure (at the first probe).
         #[arg(long)]
         quantity: Option<String>,
         /// Override a scene key in every run (as for `run`).

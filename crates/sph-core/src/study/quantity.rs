@@ -12,6 +12,8 @@ pub enum Quantity {
     KineticEnergy,
     /// Largest fluid speed [m/s].
     MaxSpeed,
+    /// Pressure [Pa] at the scene's first `[[probe]]` (0 while no fluid is within reach of it).
+    ProbePressure,
 }
 
 impl std::str::FromStr for Quantity {
@@ -21,7 +23,8 @@ impl std::str::FromStr for Quantity {
             "front" => Ok(Quantity::Front),
             "kinetic_energy" => Ok(Quantity::KineticEnergy),
             "max_speed" => Ok(Quantity::MaxSpeed),
-            _ => Err(format!("unknown quantity `{s}` (front, kinetic_energy, max_speed)")),
+            "probe_pressure" => Ok(Quantity::ProbePressure),
+            _ => Err(format!("unknown quantity `{s}` (front, kinetic_energy, max_speed, probe_pressure)")),
         }
     }
 }
@@ -33,6 +36,7 @@ impl Quantity {
             Quantity::Front => "front",
             Quantity::KineticEnergy => "kinetic_energy",
             Quantity::MaxSpeed => "max_speed",
+            Quantity::ProbePressure => "probe_pressure",
         }
     }
 
@@ -50,6 +54,7 @@ impl Quantity {
             }
             Quantity::KineticEnergy => sim.diagnostics().kinetic,
             Quantity::MaxSpeed => sim.diagnostics().max_speed,
+            Quantity::ProbePressure => sim.sample_probes().first().and_then(|p| p.pressure).unwrap_or(0.0),
         }
     }
 }
