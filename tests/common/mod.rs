@@ -2,6 +2,8 @@
 //! times, read reference data from `../shared/reference` (or `validation/reference` as fallback).
 #![allow(dead_code)]
 
+pub mod guarded;
+
 use sph_core::{Frame, Simulation};
 use std::path::PathBuf;
 
