@@ -11,7 +11,8 @@
 //! 4. constant-density solve (Alg. 3, warm-started): κ with ρ̂* + dt Σ V_j (Δv_i − Δv_j)·∇W_ij ≈ 1,
 //!    then vⁿ⁺¹ = v* + dt a(κ);
 //! 5. xⁿ⁺¹ = xⁿ + dt vⁿ⁺¹ (symplectic Euler);
-//! 6. neighbours, summation density ρ̂ⁿ⁺¹ and factor αⁿ⁺¹ for the next step; guard.
+//! 6. guard (positions, before the grid is sized to them); neighbours, summation density ρ̂ⁿ⁺¹ and
+//!    factor αⁿ⁺¹ for the next step; guard.
 //!
 //! The time step comes from the particle speed, not a sound speed (SPlisHSPlasH's CFL):
 //! dt = min(cfl · dx / (|v|max + |g| dt_last), `simulation.dfsph.max_dt`, viscous limit), with
@@ -435,11 +436,14 @@ impl<D: Dim> Scheme<D> for Dfsph<D> {
             let ps = &mut w.particles;
             ps.x[r.clone()].par_iter_mut().zip(ps.v[r].par_iter()).with_min_len(1024).for_each(|(x, v)| *x += *v * dt);
         }
-        self.neighbourhood(w);
         w.time += dt;
         w.steps += 1;
         w.dt = dt;
         w.particle_steps += w.len() as u64;
+        // Positions first: a particle the solves flung far away must stop the run here, before the
+        // neighbour grid is sized to hold it (measured: an 84 GB allocation in a diverging run).
+        w.guard()?;
+        self.neighbourhood(w);
         w.guard()
     }
 
