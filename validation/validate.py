@@ -176,5 +176,9 @@ ax.set_title("Hydrostatic pressure")
 fig.savefig(OUT / "hydrostatic_pressure.png", dpi=110)
 lines += ["", "![pressure](hydrostatic_pressure.png)", ""]
 
+# keep the schemes comparison that validation/schemes.py writes between its markers
+old = (OUT / "RESULTS.md").read_text() if (OUT / "RESULTS.md").exists() else ""
+if "<!-- schemes -->" in old:
+    lines += [old[old.index("<!-- schemes -->"):old.index("<!-- /schemes -->") + len("<!-- /schemes -->")], ""]
 (OUT / "RESULTS.md").write_text("\n".join(lines) + "\n")
 print("\n".join(lines))
