@@ -50,6 +50,10 @@ pub struct DfsphCfg {
     /// Run the divergence-free solve (default true).
     #[serde(default = "d_true")]
     pub divergence_solver: bool,
+    /// Let the stiffness go negative and use the whole (signed) sources: for confined flows with no
+    /// free surface (default false: κ ≥ 0 and compression only, for free surfaces).
+    #[serde(default)]
+    pub negative_pressure: bool,
 }
 
 impl Default for DfsphCfg {
@@ -61,6 +65,7 @@ impl Default for DfsphCfg {
             min_iterations: d_df_min_iter(),
             max_dt: d_df_max_dt(),
             divergence_solver: true,
+            negative_pressure: false,
         }
     }
 }
@@ -99,9 +104,6 @@ pub(super) fn settings(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>) -> R
     if !scene.body.is_empty() {
         return Err(cx.err("body", "rigid bodies are not coupled to the DFSPH pressure solves yet: use simulation.scheme = \"wcsph\""));
     }
-    if s.shifting.is_some() {
-        return Err(cx.err("simulation.shifting", "particle shifting is not supported with simulation.scheme = \"dfsph\""));
-    }
     if s.density_diffusion.is_some() {
         warnings.push(
             "simulation.density_diffusion is ignored with simulation.scheme = \"dfsph\": the density is summed, not integrated".into(),
@@ -119,5 +121,6 @@ pub(super) fn settings(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>) -> R
         min_iterations: c.min_iterations,
         max_dt: c.max_dt,
         divergence_solver: c.divergence_solver,
+        negative_pressure: c.negative_pressure,
     })
 }

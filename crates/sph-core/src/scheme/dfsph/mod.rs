@@ -10,7 +10,8 @@
 //! 3. predicted velocity v* = vⁿ + dt a^np (with the optional initial damping);
 //! 4. constant-density solve (Alg. 3, warm-started): κ with ρ̂* + dt Σ V_j (Δv_i − Δv_j)·∇W_ij ≈ 1,
 //!    then vⁿ⁺¹ = v* + dt a(κ);
-//! 5. xⁿ⁺¹ = xⁿ + dt vⁿ⁺¹ (symplectic Euler);
+//! 5. xⁿ⁺¹ = xⁿ + dt vⁿ⁺¹ (symplectic Euler), then particle shifting if the scene names it
+//!    ([`confined`]);
 //! 6. neighbours, summation density ρ̂ⁿ⁺¹ and factor αⁿ⁺¹ for the next step; guard.
 //!
 //! The time step comes from the particle speed, not a sound speed (SPlisHSPlasH's CFL):
@@ -29,6 +30,7 @@
 //! initial lattice (the median over such particles), so resting fluid has ρ̂ = 1 exactly; masses
 //! m = ρ₀ V (the fill's hydrostatic initial density is discarded: the fluid is incompressible).
 
+mod confined;
 mod snapshot;
 mod solvers;
 
@@ -60,6 +62,8 @@ pub struct Settings {
     pub max_dt: f64,
     /// Run the divergence-free solve.
     pub divergence_solver: bool,
+    /// Signed stiffness and sources, for flows without a free surface (see [`confined`]).
+    pub negative_pressure: bool,
 }
 
 /// Warm start: this fraction of the last step's κ, only where the prediction compresses
@@ -70,6 +74,10 @@ pub struct Settings {
 /// ~600 Jacobi iterations to reach 0.01% (mean 603 with a cap of 1000, t ≤ 0.5 s), so it stops
 /// at the cap of 100 at 0.08% (tests/dfsph.rs).
 const WARM: f64 = 0.5;
+
+fn warm(signed: bool) -> f64 {
+    if signed { std::env::var("SPH_WARM").ok().and_then(|s| s.parse().ok()).unwrap_or(WARM) } else { WARM }
+}
 
 /// Warnings kept about unconverged solves (the first few, then a count).
 const MAX_WARNINGS: usize = 5;
@@ -133,9 +141,9 @@ impl<D: Dim> Dfsph<D> {
         }
     }
 
-    /// Neighbourhood, summation density and factor at the current positions; writes ρ.
-    fn neighbourhood(&mut self, w: &mut World<D>) {
-        // Sorting permutes the fluid sets: the warm-start values follow the particle ids.
+    /// Wrap and sort the particles into cells at the current positions; the warm-start values
+    /// follow the particle ids.
+    fn sort(&mut self, w: &mut World<D>) {
         let n = w.len();
         let max_id = w.particles.id.iter().copied().max().unwrap_or(0) as usize;
         let mut by_id = vec![(0.0, 0.0); max_id + 1];
@@ -151,6 +159,13 @@ impl<D: Dim> Dfsph<D> {
         for i in 0..n {
             (self.kappa[i], self.kappa_v[i]) = by_id[w.particles.id[i] as usize];
         }
+    }
+
+    /// Neighbourhood, summation density and factor at the current positions; writes ρ.
+    fn neighbourhood(&mut self, w: &mut World<D>) {
+        // Sorting permutes the fluid sets: the warm-start values follow the particle ids.
+        self.sort(w);
+        let n = w.len();
         if self.rho0.len() != n {
             self.rho0 = vec![w.physics.materials[0].eos.rho0; n];
             for s in &w.sets {
@@ -218,10 +233,14 @@ impl<D: Dim> Dfsph<D> {
         let few = if D::N == 2 { 7 } else { 20 };
         let skip: Vec<bool> = hood.count.iter().map(|&c| (c as usize) < few).collect();
         let rate = solvers::density_rate::<D>(hood, &w.particles.v);
-        let source: Vec<f64> = rate.iter().zip(&skip).map(|(&d, &s)| if s { 0.0 } else { -d.max(0.0) }).collect();
+        let signed = self.settings.negative_pressure;
+        let mut source: Vec<f64> = rate.iter().zip(&skip).map(|(&d, &s)| if s { 0.0 } else if signed { -d } else { -d.max(0.0) }).collect();
+        if self.singular() {
+            confined::remove_mean(&mut source);
+        }
         for (k, &i) in hood.idx.iter().enumerate() {
-            // Warm start: half the last κᵛ (stored as κᵛ·dt) where the fluid compresses.
-            self.kappa_v[i] = if source[k] < 0.0 { WARM * self.kappa_v[i] / dt } else { 0.0 };
+            // Warm start: half the last κᵛ (stored as κᵛ·dt) where the fluid compresses (signed: everywhere).
+            self.kappa_v[i] = if signed || source[k] < 0.0 { warm(signed) * self.kappa_v[i] / dt } else { 0.0 };
         }
         let sys = System {
             source: &source,
@@ -230,9 +249,13 @@ impl<D: Dim> Dfsph<D> {
             iterations: (1, self.settings.max_iterations),
             skip: Some(&skip),
             omega: solvers::omega(D::N),
+            signed,
         };
         let mut out = solvers::solve::<D>(hood, &sys, &mut self.kappa_v);
         out.error *= dt;
+        if self.singular() {
+            confined::remove_mean_at(&hood.idx, &mut self.kappa_v, 0.0);
+        }
         let acc = solvers::pressure_accel::<D>(hood, &self.kappa_v);
         for (k, &i) in hood.idx.iter().enumerate() {
             w.particles.v[i] += acc[k] * dt;
@@ -244,11 +267,14 @@ impl<D: Dim> Dfsph<D> {
     fn density_solve(&mut self, w: &mut World<D>, dt: f64) -> Solve {
         let hood = &self.hood;
         let rate = solvers::density_rate::<D>(hood, &w.particles.v);
-        let source: Vec<f64> = (0..hood.len()).map(|k| 1.0 - (hood.rho_hat[k] + dt * rate[k])).collect();
-        let dt2 = dt * dt;
+        let mut source: Vec<f64> = (0..hood.len()).map(|k| 1.0 - (hood.rho_hat[k] + dt * rate[k])).collect();
+        if self.singular() {
+            confined::remove_mean(&mut source);
+        }
+        let (dt2, signed) = (dt * dt, self.settings.negative_pressure);
         for (k, &i) in hood.idx.iter().enumerate() {
-            // Warm start: half the last κ (stored as κ·dt²) where the prediction is compressed.
-            self.kappa[i] = if source[k] < 0.0 { WARM * self.kappa[i] / dt2 } else { 0.0 };
+            // Warm start: half the last κ (stored as κ·dt²) where the prediction is compressed (signed: everywhere).
+            self.kappa[i] = if signed || source[k] < 0.0 { warm(signed) * self.kappa[i] / dt2 } else { 0.0 };
         }
         let sys = System {
             source: &source,
@@ -257,8 +283,12 @@ impl<D: Dim> Dfsph<D> {
             iterations: (self.settings.min_iterations, self.settings.max_iterations),
             skip: None,
             omega: solvers::omega(D::N),
+            signed,
         };
         let out = solvers::solve::<D>(hood, &sys, &mut self.kappa);
+        if self.singular() {
+            confined::remove_mean_at(&hood.idx, &mut self.kappa, confined::background());
+        }
         let acc = solvers::pressure_accel::<D>(hood, &self.kappa);
         for (k, &i) in hood.idx.iter().enumerate() {
             w.particles.v[i] += acc[k] * dt;
@@ -336,16 +366,20 @@ impl<D: Dim> Scheme<D> for Dfsph<D> {
             forces.push(format!("fluid: gravity {:?} m/s²", D::to_vec(g)));
         }
         let mut out = Vec::new();
+        let clamp = if s.negative_pressure { "signed κ (negative_pressure)" } else { "κ ≥ 0" };
         if s.divergence_solver {
-            out.push(st("divergence solve", vec![format!("fluid: Dρ/Dt → 0, relaxed Jacobi, warm-started; mean error ≤ {:.1e} per step, 1..{} iterations", s.max_divergence_error, s.max_iterations)]));
+            out.push(st("divergence solve", vec![format!("fluid: Dρ/Dt → 0, relaxed Jacobi, {clamp}, warm-started; mean error ≤ {:.1e} per step, 1..{} iterations", s.max_divergence_error, s.max_iterations)]));
         }
         out.push(st("non-pressure forces", forces));
         out.push(st("predict", vec![match w.physics.damping {
             Some((until, tau)) => format!("fluid: v* = v + dt a, damped with time scale {tau} s until t = {until} s"),
             None => "fluid: v* = v + dt a".into(),
         }]));
-        out.push(st("density solve", vec![format!("fluid: ρ* → ρ₀, relaxed Jacobi, warm-started; mean compression ≤ {:.1e}, {}..{} iterations", s.max_density_error, s.min_iterations, s.max_iterations)]));
+        out.push(st("density solve", vec![format!("fluid: ρ* → ρ₀, relaxed Jacobi, {clamp}, warm-started; mean compression ≤ {:.1e}, {}..{} iterations", s.max_density_error, s.min_iterations, s.max_iterations)]));
         out.push(st("advect", vec!["fluid: x += dt v".into()]));
+        if let Some(sh) = w.physics.shifting {
+            out.push(st("shifting", vec![format!("fluid: Lind 2012 / Skillen 2013, A = {}, after the advection", sh.coefficient)]));
+        }
         out.push(st("neighbours", vec![
             format!("cell lattice {:.4e} m (reach {}); fluid sets re-sorted each step", w.lattice.cell[0], w.lattice.reach),
             format!("fluid: summation density over fluid and walls [{}], rest volume dxᵈ/{:.5} (lattice sum), factor α; output p = {:.5} ρ₀ (κ + κᵛ)(ρ/ρ₀)²", walls.join(", "), self.lattice_sum, self.gradient_norm),
@@ -407,7 +441,7 @@ impl<D: Dim> Scheme<D> for Dfsph<D> {
         }
         let nu = w.physics.nu_max();
         let h = w.physics.h;
-        let dt_visc = crate::world::VISCOUS_DT * h * h / (2.0 * (D::N as f64 + 2.0) * nu);
+        let dt_visc = confined::viscous_dt() * h * h / (2.0 * (D::N as f64 + 2.0) * nu);
         if w.physics.viscosity.is_some() && nu > 0.0 && dt_visc < dt {
             dt = dt_visc;
             limit = DtLimit::Viscous;
@@ -435,6 +469,7 @@ impl<D: Dim> Scheme<D> for Dfsph<D> {
             let ps = &mut w.particles;
             ps.x[r.clone()].par_iter_mut().zip(ps.v[r].par_iter()).with_min_len(1024).for_each(|(x, v)| *x += *v * dt);
         }
+        self.shift(w, dt);
         self.neighbourhood(w);
         w.time += dt;
         w.steps += 1;

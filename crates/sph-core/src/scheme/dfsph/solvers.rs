@@ -15,6 +15,7 @@
 //! - the density rate Dρ̂_i/Dt = Σ_all V_j (v_i − v_j)·∇W_ij (wall particles with their velocity).
 //!
 //! Both solves are the relaxed Jacobi iteration κ_i ← max(κ_i − ω (s_i − (Aκ)_i) α_i/Δ, 0)
+//! (without the max, and with the error the mean |s_i − (Aκ)_i|, when the system is `signed`)
 //! (ω = ½ in 2D as SPlisHSPlasH, 0.3 in 3D: see [`omega`]) with
 //! (Aκ)_i = Δ [Σ_fluid V_j (a_i − a_j)·∇W_ij + Σ_wall V_b a_i·∇W_ib] the change the pressure
 //! accelerations make; Δ = dt for the divergence solve (source s_i = −(Dρ̂_i/Dt)⁺) and dt² for the
@@ -212,6 +213,9 @@ pub struct System<'a> {
     pub skip: Option<&'a [bool]>,
     /// Jacobi relaxation weight ω.
     pub omega: f64,
+    /// Signed κ (no clamp at 0) and the error as the mean |residual|, for flows without a free
+    /// surface (`simulation.dfsph.negative_pressure`).
+    pub signed: bool,
 }
 
 /// Jacobi relaxation weight ω per dimension: SPlisHSPlasH's 0.5 in 2D. In 3D (Wendland C2 at
@@ -260,9 +264,10 @@ pub fn solve<D: Dim>(hood: &Hood<D::Vector>, sys: &System<'_>, kappa: &mut [f64]
                 }
                 ap *= sys.delta;
                 let r = sys.source[k] - ap;
-                let new = (kappa[i] - sys.omega * r * hood.alpha[k] / sys.delta).max(0.0);
+                let new = kappa[i] - omega_env(sys.omega) * r * hood.alpha[k] / sys.delta;
                 let skipped = sys.skip.is_some_and(|s| s[k]);
-                (new, if skipped { 0.0 } else { (-r).max(0.0) })
+                let e = if skipped { 0.0 } else if sys.signed { r.abs() } else { (-r).max(0.0) };
+                (if sys.signed { new } else { new.max(0.0) }, e)
             })
             .collect();
         let mut err = 0.0;
@@ -272,10 +277,17 @@ pub fn solve<D: Dim>(hood: &Hood<D::Vector>, sys: &System<'_>, kappa: &mut [f64]
         }
         out.iterations += 1;
         out.error = err / n as f64;
+        if std::env::var("SPH_TRACE").is_ok() && (out.iterations < 5 || out.iterations % 20 == 0) {
+            eprintln!("  it {} err {:.3e} delta {:.2e}", out.iterations, out.error, sys.delta);
+        }
         if out.error <= sys.tolerance && out.iterations >= min_it {
             out.converged = true;
             break;
         }
     }
     out
+}
+
+fn omega_env(o: f64) -> f64 {
+    std::env::var("SPH_OMEGA").ok().and_then(|s| s.parse().ok()).unwrap_or(o)
 }
