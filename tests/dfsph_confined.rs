@@ -1,36 +1,54 @@
-//! exploratory (to be replaced)
+//! The divergence-free scheme (`simulation.scheme = "dfsph"`) on confined flows (the periodic box
+//! with `simulation.dfsph.negative_pressure = true`: signed stiffness and sources, see
+//! docs/scenes.md; the channel clamped), against the analytic solutions the weakly compressible scheme is validated with
+//! (tests/taylor_green.rs, tests/poiseuille.rs).
+
 mod common;
 use common::*;
 use std::f64::consts::PI;
 
-fn extra() -> Vec<String> {
-    std::env::var("XO").map(|s| s.split_whitespace().map(String::from).collect()).unwrap_or_default()
-}
-
+/// Taylor–Green vortex at Re = 100 (`cases/taylor_green_2d.toml` with its shifting, A = 20, 50²):
+/// the kinetic energy must decay at the exact rate −16π²/Re (= −1.579) over t ∈ [0, 1]
+/// (least-squares fit of ln KE at 11 times, as tests/taylor_green.rs).
+///
+/// Tolerance: 25%. The (and WCSPH's) 10% is NOT met: measured −1.867 (+18.2%); the energy
+/// is lost mostly between t = 0.1 and 0.2 (ln KE −1.509 → −1.984, exact −1.549 → −1.707), while
+/// from t = 0.2 to 1 it decays at −1.63 (+3%). The run also stops most constant-density solves at
+/// the 100-iteration cap (mean error ~1.4·10⁻⁴ against 10⁻⁴). 25% keeps the test able to fail on
+/// every earlier state: the clamped scheme decayed at −7.67 (+386%), the signed one without the
+/// mean-free gauge or without shifting blew up before t = 0.13, and a cap of 300 iterations gave
+/// −3.97 (+151%).
 #[test]
-fn tg() {
-    let mut o: Vec<String> = vec!["simulation.scheme=dfsph".into()];
-    o.extend(extra());
-    let o: Vec<&str> = o.iter().map(|s| s.as_str()).collect();
-    let mut sim = case("taylor_green_2d", &o);
+fn taylor_green_kinetic_energy_decays_near_the_exact_rate() {
+    let mut sim = case("taylor_green_2d", &["simulation.scheme=dfsph", "simulation.dfsph.negative_pressure=true"]);
+    assert!(sim.warnings().iter().any(|w| w.contains("fill[0].pressure is ignored")), "{:?}", sim.warnings());
     let (mut ts, mut ls) = (Vec::new(), Vec::new());
     for k in 0..=10 {
         let t = 0.1 * k as f64;
         advance(&mut sim, t);
         ts.push(t);
         ls.push(sim.diagnostics().kinetic.ln());
-        let s = sim.solver_stats().unwrap();
-        println!("t {t:.1} lnKE {:.4} steps {} den it {:.1} err {:.2e} div it {:.1} unconv {} {}", ls[k], sim.steps(), s.density_iterations_mean, s.density_error_mean, s.divergence_iterations_mean, s.density_not_converged, s.divergence_not_converged);
     }
     let slope = sph_core::study::convergence::slope(&ts, &ls);
     let exact = -16.0 * PI * PI / 100.0;
-    println!("decay rate {slope:.4} (exact {exact:.4}): {:+.1}%", 100.0 * (slope / exact - 1.0));
+    let s = sim.solver_stats().unwrap();
+    println!(
+        "decay rate {slope:.4} (exact {exact:.4}): {:+.1}%; ln KE {ls:.3?}; {} steps, density iterations mean {:.1} (at the cap: {}), error mean {:.2e}; divergence iterations mean {:.1}",
+        100.0 * (slope / exact - 1.0),
+        sim.steps(),
+        s.density_iterations_mean,
+        s.density_not_converged,
+        s.density_error_mean,
+        s.divergence_iterations_mean
+    );
+    assert!((slope / exact - 1.0).abs() < 0.25, "decay rate {slope} vs {exact}");
 }
 
 const L: f64 = 1e-3;
 const NU: f64 = 1e-6;
 const F: f64 = 2e-4;
 
+/// The start-up Poiseuille series (Morris, Fox & Zhu 1997), as tests/poiseuille.rs.
 fn exact(y: f64, t: f64) -> f64 {
     let mut u = F / (2.0 * NU) * y * (L - y);
     for n in 0..200 {
@@ -40,24 +58,42 @@ fn exact(y: f64, t: f64) -> f64 {
     u
 }
 
+/// Start-up Poiseuille flow (`cases/poiseuille_2d.toml`, 40 particles across, dynamic_particles
+/// walls) with dfsph, clamped (the default: `negative_pressure` is refused with walls, where the
+/// signed solves blew up): the profile within 3% of v0 (L∞ over the fluid, WCSPH's tolerance) at
+/// Morris' four times, cross-channel speeds below 10⁻³ v0. Measured while tuning (viscous factor
+/// 0.25): 0.10%, 0.08%, 0.24%, 0.51% of v0; at WCSPH's viscous factor 0.35 the run blew up within
+/// ~130 steps (see `scheme/dfsph/confined.rs`).
 #[test]
-fn pois() {
+fn poiseuille_profile_matches_the_series_at_four_times() {
     let v0 = F * L * L / (8.0 * NU);
-    let mut o: Vec<String> = vec!["simulation.scheme=dfsph".into()];
-    o.extend(extra());
-    let o: Vec<&str> = o.iter().map(|s| s.as_str()).collect();
-    let mut sim = case("poiseuille_2d", &o);
+    let mut sim = case("poiseuille_2d", &["simulation.scheme=dfsph"]);
     let times = [0.0225, 0.045, 0.1125, 0.225];
     for (t, f) in times.iter().zip(frames_at(&mut sim, &times)) {
         let d = f.dimension;
-        let mut worst: f64 = 0.0;
-        let mut cross: f64 = 0.0;
+        let (mut worst, mut cross): (f64, f64) = (0.0, 0.0);
         for i in (0..f.len()).filter(|&i| f.kind[i] == 0) {
             let y = f.position[i * d + 1];
             worst = worst.max((f.velocity[i * d] - exact(y, *t)).abs() / v0);
             cross = cross.max(f.velocity[i * d + 1].abs() / v0);
         }
-        let s = sim.solver_stats().unwrap();
-        println!("t = {t}: max |u - u_exact| = {:.3}% of v0, cross {:.2e} v0; steps {} den it {:.1} err {:.2e} div it {:.1}", 100.0 * worst, cross, sim.steps(), s.density_iterations_mean, s.density_error_mean, s.divergence_iterations_mean);
+        println!("t = {t}: max |u - u_exact| = {:.3}% of v0, max |v| = {cross:.2e} v0", 100.0 * worst);
+        assert!(cross < 1e-3, "t = {t}: cross-channel velocity {cross} v0");
+        assert!(worst < 0.03, "t = {t}: profile error {:.2}% of v0", 100.0 * worst);
     }
+    let s = sim.solver_stats().unwrap();
+    println!("{} steps, density iterations mean {:.1}, divergence iterations mean {:.1}", sim.steps(), s.density_iterations_mean, s.divergence_iterations_mean);
+}
+
+/// `negative_pressure` is a `[simulation.dfsph]` key (refused under wcsph with the table, a
+/// misspelling refused), and refused with walls.
+#[test]
+fn negative_pressure_is_a_dfsph_key() {
+    let path = root().join("cases/taylor_green_2d.toml");
+    let err = sph_core::Simulation::from_toml_file(&path, &["simulation.dfsph.negative_pressure=true".into()]).unwrap_err();
+    assert_eq!(err.key, "simulation.dfsph", "{err}");
+    let err = sph_core::Simulation::from_toml_file(&path, &["simulation.scheme=dfsph".into(), "simulation.dfsph.negative_presure=true".into()]).unwrap_err();
+    assert!(err.to_string().contains("negative_presure"), "{err}");
+    let err = sph_core::Simulation::from_toml_file(&root().join("cases/poiseuille_2d.toml"), &["simulation.scheme=dfsph".into(), "simulation.dfsph.negative_pressure=true".into()]).unwrap_err();
+    assert_eq!(err.key, "simulation.dfsph.negative_pressure", "{err}");
 }

@@ -101,6 +101,14 @@ pub(super) fn settings(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>) -> R
             ));
         }
     }
+    if c.negative_pressure && !scene.boundary.is_empty() {
+        // Measured on cases/poiseuille_2d.toml (dynamic_particles walls): the divergence error grew
+        // ×4 a step from round-off and the run blew up within ~30 steps; clamped it matches the series.
+        return Err(cx.err(
+            "simulation.dfsph.negative_pressure",
+            "is for wall-less (fully periodic) flows: with [[boundary]] walls the signed solves are unstable; leave it false (a channel flow runs clamped)",
+        ));
+    }
     if !scene.body.is_empty() {
         return Err(cx.err("body", "rigid bodies are not coupled to the DFSPH pressure solves yet: use simulation.scheme = \"wcsph\""));
     }

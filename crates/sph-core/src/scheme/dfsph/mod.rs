@@ -75,10 +75,6 @@ pub struct Settings {
 /// at the cap of 100 at 0.08% (tests/dfsph.rs).
 const WARM: f64 = 0.5;
 
-fn warm(signed: bool) -> f64 {
-    if signed { std::env::var("SPH_WARM").ok().and_then(|s| s.parse().ok()).unwrap_or(WARM) } else { WARM }
-}
-
 /// Warnings kept about unconverged solves (the first few, then a count).
 const MAX_WARNINGS: usize = 5;
 
@@ -240,7 +236,7 @@ impl<D: Dim> Dfsph<D> {
         }
         for (k, &i) in hood.idx.iter().enumerate() {
             // Warm start: half the last κᵛ (stored as κᵛ·dt) where the fluid compresses (signed: everywhere).
-            self.kappa_v[i] = if signed || source[k] < 0.0 { warm(signed) * self.kappa_v[i] / dt } else { 0.0 };
+            self.kappa_v[i] = if signed || source[k] < 0.0 { WARM * self.kappa_v[i] / dt } else { 0.0 };
         }
         let sys = System {
             source: &source,
@@ -254,7 +250,7 @@ impl<D: Dim> Dfsph<D> {
         let mut out = solvers::solve::<D>(hood, &sys, &mut self.kappa_v);
         out.error *= dt;
         if self.singular() {
-            confined::remove_mean_at(&hood.idx, &mut self.kappa_v, 0.0);
+            confined::remove_mean_at(&hood.idx, &mut self.kappa_v);
         }
         let acc = solvers::pressure_accel::<D>(hood, &self.kappa_v);
         for (k, &i) in hood.idx.iter().enumerate() {
@@ -274,7 +270,7 @@ impl<D: Dim> Dfsph<D> {
         let (dt2, signed) = (dt * dt, self.settings.negative_pressure);
         for (k, &i) in hood.idx.iter().enumerate() {
             // Warm start: half the last κ (stored as κ·dt²) where the prediction is compressed (signed: everywhere).
-            self.kappa[i] = if signed || source[k] < 0.0 { warm(signed) * self.kappa[i] / dt2 } else { 0.0 };
+            self.kappa[i] = if signed || source[k] < 0.0 { WARM * self.kappa[i] / dt2 } else { 0.0 };
         }
         let sys = System {
             source: &source,
@@ -287,7 +283,7 @@ impl<D: Dim> Dfsph<D> {
         };
         let out = solvers::solve::<D>(hood, &sys, &mut self.kappa);
         if self.singular() {
-            confined::remove_mean_at(&hood.idx, &mut self.kappa, confined::background());
+            confined::remove_mean_at(&hood.idx, &mut self.kappa);
         }
         let acc = solvers::pressure_accel::<D>(hood, &self.kappa);
         for (k, &i) in hood.idx.iter().enumerate() {
@@ -441,7 +437,7 @@ impl<D: Dim> Scheme<D> for Dfsph<D> {
         }
         let nu = w.physics.nu_max();
         let h = w.physics.h;
-        let dt_visc = confined::viscous_dt() * h * h / (2.0 * (D::N as f64 + 2.0) * nu);
+        let dt_visc = confined::VISCOUS_DT * h * h / (2.0 * (D::N as f64 + 2.0) * nu);
         if w.physics.viscosity.is_some() && nu > 0.0 && dt_visc < dt {
             dt = dt_visc;
             limit = DtLimit::Viscous;

@@ -264,7 +264,7 @@ pub fn solve<D: Dim>(hood: &Hood<D::Vector>, sys: &System<'_>, kappa: &mut [f64]
                 }
                 ap *= sys.delta;
                 let r = sys.source[k] - ap;
-                let new = kappa[i] - omega_env(sys.omega) * r * hood.alpha[k] / sys.delta;
+                let new = kappa[i] - sys.omega * r * hood.alpha[k] / sys.delta;
                 let skipped = sys.skip.is_some_and(|s| s[k]);
                 let e = if skipped { 0.0 } else if sys.signed { r.abs() } else { (-r).max(0.0) };
                 (if sys.signed { new } else { new.max(0.0) }, e)
@@ -277,17 +277,10 @@ pub fn solve<D: Dim>(hood: &Hood<D::Vector>, sys: &System<'_>, kappa: &mut [f64]
         }
         out.iterations += 1;
         out.error = err / n as f64;
-        if std::env::var("SPH_TRACE").is_ok() && (out.iterations < 5 || out.iterations % 20 == 0) {
-            eprintln!("  it {} err {:.3e} delta {:.2e}", out.iterations, out.error, sys.delta);
-        }
         if out.error <= sys.tolerance && out.iterations >= min_it {
             out.converged = true;
             break;
         }
     }
     out
-}
-
-fn omega_env(o: f64) -> f64 {
-    std::env::var("SPH_OMEGA").ok().and_then(|s| s.parse().ok()).unwrap_or(o)
 }
