@@ -7,20 +7,21 @@ mod common;
 use common::*;
 use std::f64::consts::PI;
 
-/// Taylor–Green vortex at Re = 100 (`cases/taylor_green_2d.toml` with its shifting, A = 20, 50²):
-/// the kinetic energy must decay at the exact rate −16π²/Re (= −1.579) over t ∈ [0, 1]
-/// (least-squares fit of ln KE at 11 times, as tests/taylor_green.rs).
+/// Taylor–Green vortex at Re = 100 (`cases/taylor_green_2d.toml`, 50², with its shifting at
+/// A = 40 instead of the case's 20): the kinetic energy must decay at the exact rate −16π²/Re
+/// (= −1.579) within 10% (WCSPH's tolerance) over t ∈ [0, 1] (least-squares fit of ln KE at 11
+/// times, as tests/taylor_green.rs).
 ///
-/// Tolerance: 25%. The (and WCSPH's) 10% is NOT met: measured −1.867 (+18.2%); the energy
-/// is lost mostly between t = 0.1 and 0.2 (ln KE −1.509 → −1.984, exact −1.549 → −1.707), while
-/// from t = 0.2 to 1 it decays at −1.63 (+3%). The run also stops most constant-density solves at
-/// the 100-iteration cap (mean error ~1.4·10⁻⁴ against 10⁻⁴). 25% keeps the test able to fail on
-/// every earlier state: the clamped scheme decayed at −7.67 (+386%), the signed one without the
-/// mean-free gauge or without shifting blew up before t = 0.13, and a cap of 300 iterations gave
-/// −3.97 (+151%).
+/// Measured: −1.554 (−1.6%). The rate depends on A: A = 20 (the WCSPH case's value) gives −1.867
+/// (+18.2%, the energy lost mostly between t = 0.1 and 0.2), A = 30 −1.658 (+5.0%), A = 10 blew
+/// up at t ≈ 0.1; A = 60 did not finish within 150 s (more shift sub-steps). Most
+/// constant-density solves stop at the 100-iteration cap (345 of 360, mean error 1.7·10⁻⁴ against 10⁻⁴; with
+/// a tolerance of 10⁻³ the solves converge in ~4 iterations and A = 20 gives +14.2%). Earlier
+/// states, for the record: the clamped scheme decayed at −7.67; signed without the zero-mean
+/// gauge, or without shifting, blew up before t = 0.13.
 #[test]
 fn taylor_green_kinetic_energy_decays_near_the_exact_rate() {
-    let mut sim = case("taylor_green_2d", &["simulation.scheme=dfsph", "simulation.dfsph.negative_pressure=true"]);
+    let mut sim = case("taylor_green_2d", &["simulation.scheme=dfsph", "simulation.dfsph.negative_pressure=true", "simulation.shifting.coefficient=40"]);
     assert!(sim.warnings().iter().any(|w| w.contains("fill[0].pressure is ignored")), "{:?}", sim.warnings());
     let (mut ts, mut ls) = (Vec::new(), Vec::new());
     for k in 0..=10 {
@@ -41,7 +42,7 @@ fn taylor_green_kinetic_energy_decays_near_the_exact_rate() {
         s.density_error_mean,
         s.divergence_iterations_mean
     );
-    assert!((slope / exact - 1.0).abs() < 0.25, "decay rate {slope} vs {exact}");
+    assert!((slope / exact - 1.0).abs() < 0.10, "decay rate {slope} vs {exact}");
 }
 
 const L: f64 = 1e-3;
