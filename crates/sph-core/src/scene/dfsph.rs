@@ -50,6 +50,10 @@ pub struct DfsphCfg {
     /// Run the divergence-free solve (default true).
     #[serde(default = "d_true")]
     pub divergence_solver: bool,
+    /// Let the stiffness go negative and use the whole (signed) sources: for confined flows with no
+    /// free surface (default false: κ ≥ 0 and compression only, for free surfaces).
+    #[serde(default)]
+    pub negative_pressure: bool,
 }
 
 impl Default for DfsphCfg {
@@ -61,6 +65,7 @@ impl Default for DfsphCfg {
             min_iterations: d_df_min_iter(),
             max_dt: d_df_max_dt(),
             divergence_solver: true,
+            negative_pressure: false,
         }
     }
 }
@@ -96,11 +101,16 @@ pub(super) fn settings(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>) -> R
             ));
         }
     }
+    if c.negative_pressure && !scene.boundary.is_empty() {
+        // Measured on cases/poiseuille_2d.toml (dynamic_particles walls): the divergence error grew
+        // ×4 a step from round-off and the run blew up within ~30 steps; clamped it matches the series.
+        return Err(cx.err(
+            "simulation.dfsph.negative_pressure",
+            "is for wall-less (fully periodic) flows: with [[boundary]] walls the signed solves are unstable; leave it false (a channel flow runs clamped)",
+        ));
+    }
     if !scene.body.is_empty() {
         return Err(cx.err("body", "rigid bodies are not coupled to the DFSPH pressure solves yet: use simulation.scheme = \"wcsph\""));
-    }
-    if s.shifting.is_some() {
-        return Err(cx.err("simulation.shifting", "particle shifting is not supported with simulation.scheme = \"dfsph\""));
     }
     if s.density_diffusion.is_some() {
         warnings.push(
@@ -119,5 +129,6 @@ pub(super) fn settings(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>) -> R
         min_iterations: c.min_iterations,
         max_dt: c.max_dt,
         divergence_solver: c.divergence_solver,
+        negative_pressure: c.negative_pressure,
     })
 }

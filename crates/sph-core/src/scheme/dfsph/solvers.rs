@@ -15,6 +15,7 @@
 //! - the density rate Dρ̂_i/Dt = Σ_all V_j (v_i − v_j)·∇W_ij (wall particles with their velocity).
 //!
 //! Both solves are the relaxed Jacobi iteration κ_i ← max(κ_i − ω (s_i − (Aκ)_i) α_i/Δ, 0)
+//! (without the max, and with the error the mean |s_i − (Aκ)_i|, when the system is `signed`)
 //! (ω = ½ in 2D as SPlisHSPlasH, 0.3 in 3D: see [`omega`]) with
 //! (Aκ)_i = Δ [Σ_fluid V_j (a_i − a_j)·∇W_ij + Σ_wall V_b a_i·∇W_ib] the change the pressure
 //! accelerations make; Δ = dt for the divergence solve (source s_i = −(Dρ̂_i/Dt)⁺) and dt² for the
@@ -260,6 +261,9 @@ pub struct System<'a> {
     pub skip: Option<&'a [bool]>,
     /// Jacobi relaxation weight ω.
     pub omega: f64,
+    /// Signed κ (no clamp at 0) and the error as the mean |residual|, for flows without a free
+    /// surface (`simulation.dfsph.negative_pressure`).
+    pub signed: bool,
 }
 
 /// Jacobi relaxation weight ω per dimension: SPlisHSPlasH's 0.5 in 2D. In 3D (Wendland C2 at
@@ -303,9 +307,10 @@ pub fn solve<D: Dim>(hood: &Hood<D::Vector>, sys: &System<'_>, kappa: &mut [f64]
             }
             ap *= sys.delta;
             let r = sys.source[k] - ap;
-            *new = (kap_ref[k] - sys.omega * r * hood.alpha[k] / sys.delta).max(0.0);
+            let raw = kap_ref[k] - sys.omega * r * hood.alpha[k] / sys.delta;
+            *new = if sys.signed { raw } else { raw.max(0.0) };
             let skipped = sys.skip.is_some_and(|s| s[k]);
-            *e = if skipped { 0.0 } else { (-r).max(0.0) };
+            *e = if skipped { 0.0 } else if sys.signed { r.abs() } else { (-r).max(0.0) };
         });
         std::mem::swap(&mut kap, &mut next);
         // In index order: the same sum on any number of threads.
