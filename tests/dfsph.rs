@@ -119,15 +119,20 @@ fn dam_break_front_follows_experiments() {
     assert!(worst < 0.15, "front deviates {:.1}% from the experiments:\n{report}", 100.0 * worst);
 }
 
-/// What dfsph cannot see is refused with the key named: boundary force particles carry no pressure.
+/// What dfsph cannot see is refused with the key named: boundary force particles (walls, or a
+/// body's `coupling = "boundary_force"`) carry no pressure; joints are not validated with it.
 #[test]
 fn force_particle_walls_and_bodies_are_refused() {
     let path = root().join("cases/dam_break_2d.toml");
     let err = sph_core::Simulation::from_toml_file(&path, &["simulation.scheme=dfsph".into(), "boundary[0].model=\"force_particles\"".into()]).unwrap_err();
     assert_eq!(err.key, "boundary[0].model", "{err}");
-    let err = sph_core::Simulation::from_toml_file(&root().join("cases/buoyant_cylinder_2d.toml"), &["simulation.scheme=dfsph".into(), "boundary[0].model=adami2012".into()]);
-    let msg = err.map(|_| String::new()).unwrap_or_else(|e| format!("{} {}", e.key, e.message));
-    assert!(msg.starts_with("body") || msg.starts_with("boundary"), "{msg}");
+    let cylinder = root().join("cases/buoyant_cylinder_2d.toml");
+    let over = |extra: &str| vec!["simulation.scheme=dfsph".to_string(), "boundary[0].model=adami2012".into(), extra.into()];
+    let err = sph_core::Simulation::from_toml_file(&cylinder, &over("body[0].coupling=\"boundary_force\"")).unwrap_err();
+    assert_eq!(err.key, "body[0].coupling", "{err}");
+    assert!(err.message.contains("coupling = \"pressure\""), "{err}");
+    // The default (pressure) coupling is accepted.
+    assert!(sph_core::Simulation::from_toml_file(&cylinder, &over("simulation.dx=0.02")).is_ok());
     let err = sph_core::Simulation::from_toml_file(&path, &["simulation.dfsph.max_iterations=10".into()]).unwrap_err();
     assert_eq!(err.key, "simulation.dfsph", "{err}");
 }
@@ -166,4 +171,131 @@ fn solver_statistics_reach_diagnostics_and_run_json() {
     let mut wc = case("dam_break_2d", &["simulation.dx=0.0146", "simulation.end_time=0.01"]);
     assert!(wc.solver_stats().is_none() && wc.diagnostics().csv_header() == sph_core::diagnostics::Diagnostics::CSV_HEADER);
     advance(&mut wc, 0.001);
+}
+
+// ---- Rigid bodies (Akinci et al. 2012 coupling; scheme/dfsph/bodies.rs) ----
+
+/// The first body's state.
+fn body(sim: &sph_core::Simulation) -> sph_core::simulation::BodyState {
+    sim.bodies().remove(0)
+}
+
+/// Free-surface height away from the body (as tests/bodies.rs): median over columns with
+/// |x − x_body| > `clear` of the highest fluid particle, plus dx/2.
+fn water_level(sim: &sph_core::Simulation, x_body: f64, clear: f64, dx: f64) -> f64 {
+    let f = sim.frame();
+    let mut tops: std::collections::BTreeMap<i64, f64> = Default::default();
+    for p in fluid_positions(&f) {
+        if (p[0] - x_body).abs() > clear && p[0] > 2.0 * dx {
+            let t = tops.entry((p[0] / dx).floor() as i64).or_insert(f64::MIN);
+            *t = t.max(p[1]);
+        }
+    }
+    let mut v: Vec<f64> = tops.values().cloned().collect();
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2] + 0.5 * dx
+}
+
+/// Archimedes with dfsph: `cases/floating_box_2d.toml` (a 0.4 m × 0.2 m box of density ratio 0.5,
+/// held until 0.3 s, relaxation until 1 s) at dx = 0.02 m; the mean draft over t = 1.5…2 s must be
+/// within 3% of 0.1 m (the criterion of the WCSPH test in tests/bodies.rs).
+#[test]
+fn floating_box_settles_to_the_archimedes_draft() {
+    let dx = 0.02;
+    let mut sim = case("floating_box_2d", &["simulation.dx=0.02", "simulation.scheme=dfsph", &std::env::var("ZZ").unwrap_or("simulation.cfl=0.2".into())]);
+    let times = [1.5, 1.6, 1.7, 1.8, 1.9, 2.0];
+    let mut sum = 0.0;
+    for &t in &times {
+        advance(&mut sim, t);
+        let b = body(&sim);
+        let level = water_level(&sim, b.position[0], 0.3, dx);
+        let draft = level - (b.position[1] - 0.1);
+        println!("t = {t}: level {level:.4} m, centre {:.4} m, draft {draft:.4} m, angle {:.4}, v {:?}", b.position[1], b.angle, b.velocity);
+        sum += draft;
+    }
+    let draft = sum / times.len() as f64;
+    let err = draft / 0.1 - 1.0;
+    let s = sim.solver_stats().unwrap();
+    println!("box: mean draft {draft:.4} m vs 0.1 m: {:+.2}%; {} steps, density iterations mean {:.1}", 100.0 * err, sim.steps(), s.density_iterations_mean);
+    assert!(err.abs() < 0.03, "draft error {:.2}%", 100.0 * err);
+}
+
+/// A tank of still water, `width` × `depth`, dynamic_particles walls, one `[[body]]` (tests/bodies.rs's
+/// tank), with dfsph at h = 1.3 dx.
+fn tank(width: f64, depth: f64, dx: f64, body: &str, extra: &str) -> String {
+    format!(
+        r#"
+[simulation]
+dimension = 2
+scheme = "dfsph"
+dx = {dx}
+h_over_dx = 1.3
+end_time = 10.0
+gravity = [0.0, -9.81]
+artificial_viscosity = 0.05
+{extra}
+
+[[fluid]]
+name = "water"
+density = 1000.0
+
+[[fill]]
+box = {{ min = [0.0, 0.0], max = [{width}, {depth}] }}
+
+[[boundary]]
+model = "dynamic_particles"
+box = {{ min = [0.0, 0.0], max = [{width}, {top}] }}
+open = ["top"]
+
+[[body]]
+name = "b"
+{body}
+"#,
+        top = depth + 0.4
+    )
+}
+
+/// Buoyancy of a held, fully submerged cylinder (R = 0.12 m = 6 dx, centre 0.72 m deep in a
+/// 1.92 m × 1.44 m tank, tests/bodies.rs's) in still water with dfsph.
+#[test]
+fn held_cylinder_feels_archimedes() {
+    let cylinder = "circle = { center = [0.6, 0.3], radius = 0.12 }\ndensity = 500.0\nfixed_until = 100.0";
+    let mut sim = scene(&tank(1.2, 0.6, 0.02, cylinder, "damping = { until = 0.5, time_scale = 0.1 }"), &[&std::env::var("ZZ").unwrap_or("simulation.cfl=0.2".into())]);
+    let rho_g_a = 1000.0 * 9.81 * std::f64::consts::PI * 0.12 * 0.12;
+    advance(&mut sim, 0.6);
+    // The step's force is noisy (the clamped pressure of the few particles under the body jumps
+    // from step to step): its time average over 0.6…1 s is compared.
+    let (mut impulse, mut horizontal, t0) = (0.0, 0.0, sim.time());
+    while sim.time() < 1.0 - 1e-12 {
+        let before = sim.time();
+        sim.step_toward(1.0).unwrap();
+        let b = body(&sim);
+        impulse += b.force[1] * (sim.time() - before);
+        horizontal += b.force[0] * (sim.time() - before);
+    }
+    let f = impulse / (sim.time() - t0) / rho_g_a;
+    let fx = horizontal / (sim.time() - t0) / rho_g_a;
+    println!("mean horizontal force {fx:.2e} ρgA; {} steps", sim.steps());
+    println!("held buoyancy {f:.4} ρgA");
+    assert!((f - 1.0).abs() < 0.03, "buoyancy {f:.4} ρ g A");
+}
+
+#[test]
+#[ignore]
+fn zz_debug_box() {
+    let extra: Vec<String> = std::env::var("ZZ").unwrap_or("simulation.cfl=0.2".into()).split(' ').map(String::from).collect();
+    let mut o = vec!["simulation.dx=0.02", "simulation.scheme=dfsph"];
+    o.extend(extra.iter().map(|s| s.as_str()));
+    let mut sim = case("floating_box_2d", &o);
+    for k in 1..=40 {
+        advance(&mut sim, 0.05 * k as f64);
+        let b = body(&sim);
+        let level = water_level(&sim, b.position[0], 0.3, 0.02);
+        let s = sim.solver_stats().unwrap();
+        println!("t {:.2}: y {:.5} v {:+.4} F/Mg {:.4} level {level:.4} draft {:.4} it {:.1} err {:.2e}", sim.time(), b.position[1], b.velocity[1], b.force[1] / (b.mass * 9.81), level - b.position[1] + 0.1, s.density_iterations_mean, s.density_error_mean);
+    }
+}
+
+fn body_dummy() -> sph_core::simulation::BodyState {
+    sph_core::simulation::BodyState { name: String::new(), motion: "free", mass: 0.0, position: [0.0; 3], velocity: [0.0; 3], angle: 0.0, orientation: [1.0, 0.0, 0.0, 0.0], angular_velocity: [0.0; 3], force: [0.0; 3], torque: [0.0; 3] }
 }

@@ -4,7 +4,7 @@
 
 use super::validate::{positive, Ctx};
 use serde::{Deserialize, Serialize};
-use super::{BoundaryModel, Scene, SchemeKind};
+use super::{BoundaryModel, Coupling, Scene, SchemeKind};
 use crate::error::SceneError;
 use crate::scheme::dfsph::Settings;
 
@@ -96,8 +96,22 @@ pub(super) fn settings(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>) -> R
             ));
         }
     }
-    if !scene.body.is_empty() {
-        return Err(cx.err("body", "rigid bodies are not coupled to the DFSPH pressure solves yet: use simulation.scheme = \"wcsph\""));
+    for (i, b) in scene.body.iter().enumerate() {
+        if b.coupling == Coupling::BoundaryForce {
+            return Err(cx.err(
+                &format!("body[{i}].coupling"),
+                "boundary force particles carry no pressure and no volume, so the DFSPH pressure solves cannot see the body: \
+                 use coupling = \"pressure\" (the default) with simulation.scheme = \"dfsph\"",
+            ));
+        }
+    }
+    // The joint solver's midpoint velocity rule is written for wcsph's drift-kick-drift step;
+    // with dfsph's symplectic Euler it is not validated.
+    if !scene.joint.is_empty() {
+        return Err(cx.err("joint", "joints are not validated with simulation.scheme = \"dfsph\" (its bodies step with symplectic Euler): use simulation.scheme = \"wcsph\""));
+    }
+    if !scene.spring.is_empty() {
+        return Err(cx.err("spring", "springs are not validated with simulation.scheme = \"dfsph\" (its bodies step with symplectic Euler): use simulation.scheme = \"wcsph\""));
     }
     if s.shifting.is_some() {
         return Err(cx.err("simulation.shifting", "particle shifting is not supported with simulation.scheme = \"dfsph\""));

@@ -10,6 +10,7 @@
 //! 3. predicted velocity v* = vⁿ + dt a^np (with the optional initial damping);
 //! 4. constant-density solve (Alg. 3, warm-started): κ with ρ̂* + dt Σ V_j (Δv_i − Δv_j)·∇W_ij ≈ 1,
 //!    then vⁿ⁺¹ = v* + dt a(κ);
+//!    bodies: the reaction of both solves and the non-pressure terms, kick and move ([`bodies`]);
 //! 5. xⁿ⁺¹ = xⁿ + dt vⁿ⁺¹ (symplectic Euler);
 //! 6. neighbours, summation density ρ̂ⁿ⁺¹ and factor αⁿ⁺¹ for the next step; guard.
 //!
@@ -29,6 +30,7 @@
 //! initial lattice (the median over such particles), so resting fluid has ρ̂ = 1 exactly; masses
 //! m = ρ₀ V (the fill's hydrostatic initial density is discarded: the fluid is incompressible).
 
+mod bodies;
 mod snapshot;
 mod solvers;
 
@@ -107,10 +109,10 @@ impl<D: Dim> Dfsph<D> {
     pub fn new(w: &World<D>, settings: Settings) -> Self {
         // The non-pressure forces: the registry's terms without the core (pressure) term.
         let forces = Pass::build(&w.sets, |d, s| {
-            let (_, terms) = force_terms(&w.physics, &w.sets, d, s);
-            if w.sets[d].is_fluid() { (None, terms) } else { (None, Vec::new()) }
+            let (core, terms) = force_terms(&w.physics, &w.sets, d, s);
+            if w.sets[d].is_fluid() { (None, terms) } else if bodies::is_solid_body(w.sets[d].kind) { bodies::reaction_terms(core, terms) } else { (None, Vec::new()) }
         });
-        let walls: Vec<usize> = (0..w.sets.len()).filter(|&s| matches!(w.sets[s].kind, SetKind::Wall { .. } | SetKind::SolidWall { .. })).collect();
+        let walls: Vec<usize> = (0..w.sets.len()).filter(|&s| matches!(w.sets[s].kind, SetKind::Wall { .. } | SetKind::SolidWall { .. }) || bodies::is_solid_body(w.sets[s].kind)).collect();
         Dfsph {
             settings,
             forces,
@@ -200,11 +202,9 @@ impl<D: Dim> Dfsph<D> {
         let g = w.physics.gravity.unwrap_or_default();
         for (k, set) in w.sets.iter().enumerate() {
             let r = set.range.clone();
-            if !set.is_fluid() {
-                a[r].fill(D::Vector::default());
-            } else if !self.forces.writes(k) {
-                a[r].fill(g);
-            } else {
+            if !self.forces.writes(k) {
+                a[r].fill(if set.is_fluid() { g } else { D::Vector::default() });
+            } else if set.is_fluid() {
                 a[r].par_iter_mut().with_min_len(1024).for_each(|a| *a += g);
             }
         }
@@ -345,6 +345,7 @@ impl<D: Dim> Scheme<D> for Dfsph<D> {
             None => "fluid: v* = v + dt a".into(),
         }]));
         out.push(st("density solve", vec![format!("fluid: ρ* → ρ₀, relaxed Jacobi, warm-started; mean compression ≤ {:.1e}, {}..{} iterations", s.max_density_error, s.min_iterations, s.max_iterations)]));
+        out.extend(bodies::stage(w));
         out.push(st("advect", vec!["fluid: x += dt v".into()]));
         out.push(st("neighbours", vec![
             format!("cell lattice {:.4e} m (reach {}); fluid sets re-sorted each step", w.lattice.cell[0], w.lattice.reach),
@@ -355,6 +356,8 @@ impl<D: Dim> Scheme<D> for Dfsph<D> {
     }
 
     fn initialise(&mut self, w: &mut World<D>) {
+        // Body particles take their rigid velocity (seen by the density rate).
+        w.place_bodies();
         if !self.initialised {
             // Incompressible: every fluid particle starts at rest density. The rest volume is
             // calibrated so that a particle with a full support on the initial lattice has ρ̂ = 1
@@ -365,6 +368,7 @@ impl<D: Dim> Scheme<D> for Dfsph<D> {
                 let r = w.sets[s].range.clone();
                 let rho0 = match w.sets[s].kind {
                     SetKind::Fluid { fluid } | SetKind::Wall { fluid } | SetKind::SolidWall { fluid, .. } => w.physics.materials[fluid].eos.rho0,
+                    k if bodies::is_solid_body(k) => w.physics.materials[0].eos.rho0,
                     _ => continue,
                 };
                 for i in r {
@@ -382,7 +386,7 @@ impl<D: Dim> Scheme<D> for Dfsph<D> {
             // After the volume calibration below the moment scales by 1/lattice_sum too.
             self.gradient_norm = moments.get(moments.len() / 2).copied().unwrap_or(1.0) / self.lattice_sum;
             for s in 0..w.sets.len() {
-                if matches!(w.sets[s].kind, SetKind::Fluid { .. } | SetKind::Wall { .. } | SetKind::SolidWall { .. }) {
+                if matches!(w.sets[s].kind, SetKind::Fluid { .. } | SetKind::Wall { .. } | SetKind::SolidWall { .. }) || bodies::is_solid_body(w.sets[s].kind) {
                     let r = w.sets[s].range.clone();
                     w.particles.m[r].iter_mut().for_each(|m| *m /= self.lattice_sum);
                 }
@@ -428,6 +432,7 @@ impl<D: Dim> Scheme<D> for Dfsph<D> {
             ps.v[r.clone()].par_iter_mut().zip(ps.a[r].par_iter()).with_min_len(1024).for_each(|(v, a)| *v = (*v + *a * dt) * damp);
         }
         let den = self.density_solve(w, dt);
+        bodies::advance(w, &self.hood, &self.kappa, &self.kappa_v, dt, damp)?;
         self.record(w, div, den);
         self.write_pressure(w, dt);
         for f in w.fluid_sets().collect::<Vec<_>>() {

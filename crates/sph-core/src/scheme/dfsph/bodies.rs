@@ -1,0 +1,107 @@
+//! Rigid bodies in the divergence-free scheme: the two-way coupling of Akinci et al. 2012
+//! ("Versatile rigid-fluid coupling for incompressible SPH", ACM TOG 31(4), §4) as SPlisHSPlasH's
+//! DFSPH uses it.
+//!
+//! A pressure-coupled body's solid particles are boundary particles of the pressure solves (they
+//! are in the scheme's wall list): each has the rest volume V_k = dxᵈ/S of the fluid's lattice
+//! (S the lattice sum, as wall particles), enters the summation density ρ̂_i (Akinci eq. 4 with
+//! the volume of eq. 5 replaced by the lattice one: the body's particles continue the fluid's
+//! lattice, so a particle next to a body at rest has ρ̂ = 1), the density rate with its rigid
+//! velocity v_k = V + Ω × (r_k − R), and the pressure acceleration as −V_k κ_i ∇W_ik.
+//!
+//! The body feels the exact opposite of that pressure force (Akinci eq. 10–11): per body
+//! particle F_k = Σ_i m_i (κ_i + κᵛ_i) V_k ∇_i W_ik over its fluid neighbours i (κᵛ of the
+//! divergence solve, κ of the constant-density solve: both impulses dt·a went into the fluid's
+//! velocity), plus the reactions of the non-pressure pair terms (viscosity, contact with walls
+//! and other bodies), so fluid + body momentum is conserved. The body is then stepped with the
+//! fluid's symplectic Euler: V, L += dt (F/M + g, T), then R, Q move by dt with the new V, Ω
+//! (prescribed bodies take their motion law's state at t + dt), and its particles are placed at
+//! the new pose before the neighbourhood.
+
+use super::solvers::Hood;
+use crate::dim::Dim;
+use crate::error::StepError;
+use crate::particles::SetKind;
+use crate::scheme::Stage;
+use crate::terms::{ForceCore, PairTerm};
+use crate::world::World;
+
+/// The non-pressure terms a body particle feels from set `src` in the DFSPH force pass: the
+/// registry's terms without its pressure core (the pressure reaction comes from the solves), but
+/// with the contact core against walls and other bodies.
+pub(super) fn reaction_terms<D: Dim>(core: Option<ForceCore>, terms: Vec<Box<dyn PairTerm<D, D::Vector>>>) -> (Option<ForceCore>, Vec<Box<dyn PairTerm<D, D::Vector>>>) {
+    match core {
+        Some(c @ ForceCore::BoundaryForce(_)) => (Some(c), terms),
+        _ => (None, terms),
+    }
+}
+
+/// True for a set the pressure solves see as a moving boundary: a pressure-coupled body.
+pub(super) fn is_solid_body(kind: SetKind) -> bool {
+    matches!(kind, SetKind::Body { solid: true, .. })
+}
+
+/// Storage-wide pressure reaction F_k = Σ_i m_i (κ_i + κᵛ_i) V_k ∇_i W_ik on every wall and body
+/// particle (zero elsewhere), with κ, κᵛ as applied in this step. Summed serially over the fluid
+/// particles in neighbourhood order, so the result does not depend on the thread count.
+pub(super) fn pressure_reaction<D: Dim>(hood: &Hood<D::Vector>, kappa: &[f64], kappa_v: &[f64], m: &[f64]) -> Vec<D::Vector> {
+    let mut f = vec![D::Vector::default(); m.len()];
+    for (k, &i) in hood.idx.iter().enumerate() {
+        let s = m[i] * (kappa[i] + kappa_v[i]);
+        if s == 0.0 {
+            continue;
+        }
+        for nb in hood.of(k) {
+            if nb.ratio == 0.0 {
+                f[nb.j as usize] += nb.vgw * s;
+            }
+        }
+    }
+    f
+}
+
+/// After the constant-density solve: add the pressure reaction to the body particles' non-pressure
+/// reactions (in `a`, per unit particle mass), gather force and torque, kick the bodies through
+/// the constraint hook (`damp` the optional initial relaxation), move them by dt and place their
+/// particles (position, rigid velocity) at the new pose.
+pub(super) fn advance<D: Dim>(w: &mut World<D>, hood: &Hood<D::Vector>, kappa: &[f64], kappa_v: &[f64], dt: f64, damp: f64) -> Result<(), StepError> {
+    if w.bodies.is_empty() {
+        return Ok(());
+    }
+    let f = pressure_reaction::<D>(hood, kappa, kappa_v, &w.particles.m);
+    for set in w.sets.iter().filter(|s| is_solid_body(s.kind)) {
+        for k in set.range.clone() {
+            let ps = &mut w.particles;
+            ps.a[k] += f[k] * (1.0 / ps.m[k]);
+        }
+    }
+    w.gather_bodies();
+    let (g, t0, t1) = (w.gravity3(), w.time, w.time + dt);
+    if let Err(msg) = w.constraints.kick(&mut w.bodies, dt, g, damp, t0) {
+        return Err(w.fail(w.bodies[0].particles.start, "constraint", msg));
+    }
+    for b in &mut w.bodies {
+        b.drift(dt, t1);
+    }
+    if let Err(msg) = w.constraints.after_drift(&mut w.bodies, t1) {
+        return Err(w.fail(w.bodies[0].particles.start, "constraint", msg));
+    }
+    w.place_bodies();
+    Ok(())
+}
+
+/// The `sph check` stage of the body dynamics (None without bodies).
+pub(super) fn stage<D: Dim>(w: &World<D>) -> Option<Stage> {
+    if w.bodies.is_empty() {
+        return None;
+    }
+    let mut lines = vec![
+        format!(
+            "{} bodies: pressure reaction F_k = Σ_i m_i (κ_i + κᵛ_i) V_k ∇W_ik (Akinci et al. 2012) + non-pressure reactions → gather → {} → x += dt v (symplectic Euler) → place",
+            w.bodies.len(),
+            w.constraints.describe().lines().next().unwrap_or_default()
+        ),
+    ];
+    lines.push(format!("body particles: rest volume dxᵈ/lattice sum, in the density sum, density rate (rigid velocity) and pressure term; {} body particles", w.bodies.iter().map(|b| b.particles.len()).sum::<usize>()));
+    Some(Stage { name: "body dynamics".into(), lines })
+}
