@@ -202,7 +202,7 @@ fn water_level(sim: &sph_core::Simulation, x_body: f64, clear: f64, dx: f64) -> 
 #[test]
 fn floating_box_settles_to_the_archimedes_draft() {
     let dx = 0.02;
-    let mut sim = case("floating_box_2d", &["simulation.dx=0.02", "simulation.scheme=dfsph", &std::env::var("ZZ").unwrap_or("simulation.cfl=0.2".into())]);
+    let mut sim = case("floating_box_2d", &["simulation.dx=0.02", "simulation.scheme=dfsph", "simulation.h_over_dx=1.3", "simulation.dfsph.max_dt=1e-3"]);
     let times = [1.5, 1.6, 1.7, 1.8, 1.9, 2.0];
     let mut sum = 0.0;
     for &t in &times {

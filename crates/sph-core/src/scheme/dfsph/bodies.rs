@@ -60,6 +60,27 @@ pub(super) fn pressure_reaction<D: Dim>(hood: &Hood<D::Vector>, kappa: &[f64], k
     f
 }
 
+/// Before the constant-density solve: give the body particles their predicted rigid velocity
+/// v*_k = V* + Ω* × (r_k − R), with V*, Ω* after a kick by gravity and the non-pressure reactions
+/// (in `a`) alone (a prescribed body: its velocity at t + dt), as the fluid's v* = v + dt a^np. The
+/// solve then sees the body's fall under gravity within the step; with vⁿ it saw it a step late,
+/// and a light floating body chattered on the fluid (F from 0 to 3 M g from step to step).
+pub(super) fn predict<D: Dim>(w: &mut World<D>, dt: f64, damp: f64) {
+    let (g, t0) = (w.gravity3(), w.time);
+    for b in &w.bodies {
+        let mut p = b.clone();
+        p.gather(&w.particles);
+        match p.dynamics {
+            crate::body::Dynamics::Free { .. } => p.kick(dt, g, damp, t0),
+            crate::body::Dynamics::Prescribed { .. } => p.drift(0.0, t0 + dt),
+        }
+        for (i, s) in b.particles.clone().zip(&b.local) {
+            let arm = b.orientation * *s;
+            w.particles.v[i] = crate::body::from3::<D>(p.velocity + p.omega.cross(arm));
+        }
+    }
+}
+
 /// After the constant-density solve: add the pressure reaction to the body particles' non-pressure
 /// reactions (in `a`, per unit particle mass), gather force and torque, kick the bodies through
 /// the constraint hook (`damp` the optional initial relaxation), move them by dt and place their

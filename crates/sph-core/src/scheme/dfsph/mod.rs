@@ -431,6 +431,7 @@ impl<D: Dim> Scheme<D> for Dfsph<D> {
             let ps = &mut w.particles;
             ps.v[r.clone()].par_iter_mut().zip(ps.a[r].par_iter()).with_min_len(1024).for_each(|(v, a)| *v = (*v + *a * dt) * damp);
         }
+        bodies::predict(w, dt, damp);
         let den = self.density_solve(w, dt);
         bodies::advance(w, &self.hood, &self.kappa, &self.kappa_v, dt, damp)?;
         self.record(w, div, den);
