@@ -3,7 +3,7 @@
 //! bit), identical diagnostics (sums are taken in a fixed order, `sph_core::reduce`) and identical
 //! body states. Cases: the dam break (boundary force walls, every optional term of the case),
 //! the floating box (a pressure-coupled body, dynamic-particle walls), the swimmer (three bodies
-//! linked by driven hinges).
+//! linked by driven hinges), and the floating box with dfsph.
 
 mod common;
 use common::*;
@@ -45,4 +45,11 @@ fn floating_body_frames_are_identical_on_1_and_2_threads() {
 fn linked_swimmer_frames_are_identical_on_1_and_2_threads() {
     // Joints with gaits (the Lagrange-multiplier solve is serial) between pressure-coupled bodies.
     same_on_1_and_2_threads("swimmer_2d", &[], 0.05);
+}
+
+#[test]
+fn dfsph_floating_body_frames_are_identical_on_1_and_2_threads() {
+    // The body's pressure reaction is summed serially over the fluid (scheme/dfsph/bodies.rs); past
+    // fixed_until (0.3 s) the box moves.
+    same_on_1_and_2_threads("floating_box_2d", &["simulation.dx=0.02", "simulation.scheme=dfsph", "simulation.h_over_dx=1.3", "simulation.dfsph.max_dt=1e-3"], 0.4);
 }

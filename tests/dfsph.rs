@@ -198,7 +198,13 @@ fn water_level(sim: &sph_core::Simulation, x_body: f64, clear: f64, dx: f64) -> 
 
 /// Archimedes with dfsph: `cases/floating_box_2d.toml` (a 0.4 m × 0.2 m box of density ratio 0.5,
 /// held until 0.3 s, relaxation until 1 s) at dx = 0.02 m; the mean draft over t = 1.5…2 s must be
-/// within 3% of 0.1 m (the criterion of the WCSPH test in tests/bodies.rs).
+/// within 3% of 0.1 m (the criterion of the WCSPH test in tests/bodies.rs). Run at h = 1.3 dx (the
+/// case's h = 2 dx blows up with dfsph in the first steps, body or not: a bottom-corner particle is
+/// driven into the wall) and max_dt = 1e-3 s (at the default 5e-3 the density solve stops at its
+/// cap of 100 every step, the held box feels 0.89 M g instead of 0.954 M g and the free box
+/// rattles at a draft 4.75% short). Measured: mean draft 0.0972 m, −2.76% (a 0.24% margin: the
+/// level away from the body sinks ~0.4 dx in 2 s as the surface rows compact), 2000 steps, 17.6
+/// density iterations a step, 18 s.
 #[test]
 fn floating_box_settles_to_the_archimedes_draft() {
     let dx = 0.02;
@@ -255,12 +261,16 @@ name = "b"
     )
 }
 
-/// Buoyancy of a held, fully submerged cylinder (R = 0.12 m = 6 dx, centre 0.72 m deep in a
-/// 1.92 m × 1.44 m tank, tests/bodies.rs's) in still water with dfsph.
+/// Buoyancy of a held, fully submerged cylinder (R = 0.12 m = 6 dx, centre 0.3 m deep in a
+/// 1.2 m × 0.6 m tank) in still water with dfsph: the time-averaged vertical force within 3% of
+/// ρ g πR² (the WCSPH test's criterion). Measured 0.9944 ρgA (the lattice volume is 0.990 πR²,
+/// so +0.4% of ρ g V_lattice), horizontal force 3·10⁻¹⁴ ρgA; with 300 iterations 0.9939. In the
+/// deeper tank of tests/bodies.rs (1.92 m × 1.44 m, centre 0.72 m deep) the cap of 100 iterations
+/// left the deep water unconverged and the force was 1.045 ρgA (400 iterations: 1.009).
 #[test]
 fn held_cylinder_feels_archimedes() {
     let cylinder = "circle = { center = [0.6, 0.3], radius = 0.12 }\ndensity = 500.0\nfixed_until = 100.0";
-    let mut sim = scene(&tank(1.2, 0.6, 0.02, cylinder, "damping = { until = 0.5, time_scale = 0.1 }"), &[&std::env::var("ZZ").unwrap_or("simulation.cfl=0.2".into())]);
+    let mut sim = scene(&tank(1.2, 0.6, 0.02, cylinder, "damping = { until = 0.5, time_scale = 0.1 }"), &[]);
     let rho_g_a = 1000.0 * 9.81 * std::f64::consts::PI * 0.12 * 0.12;
     advance(&mut sim, 0.6);
     // The step's force is noisy (the clamped pressure of the few particles under the body jumps
@@ -280,22 +290,56 @@ fn held_cylinder_feels_archimedes() {
     assert!((f - 1.0).abs() < 0.03, "buoyancy {f:.4} ρ g A");
 }
 
+/// Fluid + body linear momentum is conserved with dfsph (tests/bodies.rs's case: a gravity-free
+/// periodic box whose uniform stream pushes a free cylinder of density 800): every pressure impulse
+/// of both solves on a fluid particle next to the body is returned to the body (Akinci et al. 2012,
+/// eq. 10), so the change is round-off.
 #[test]
-#[ignore]
-fn zz_debug_box() {
-    let extra: Vec<String> = std::env::var("ZZ").unwrap_or("simulation.cfl=0.2".into()).split(' ').map(String::from).collect();
-    let mut o = vec!["simulation.dx=0.02", "simulation.scheme=dfsph"];
-    o.extend(extra.iter().map(|s| s.as_str()));
-    let mut sim = case("floating_box_2d", &o);
-    for k in 1..=40 {
-        advance(&mut sim, 0.05 * k as f64);
-        let b = body(&sim);
-        let level = water_level(&sim, b.position[0], 0.3, 0.02);
-        let s = sim.solver_stats().unwrap();
-        println!("t {:.2}: y {:.5} v {:+.4} F/Mg {:.4} level {level:.4} draft {:.4} it {:.1} err {:.2e}", sim.time(), b.position[1], b.velocity[1], b.force[1] / (b.mass * 9.81), level - b.position[1] + 0.1, s.density_iterations_mean, s.density_error_mean);
-    }
-}
+fn fluid_and_body_momentum_is_conserved() {
+    let text = r#"
+[simulation]
+dimension = 2
+scheme = "dfsph"
+dx = 0.02
+end_time = 1.0
+dt = 0.002
+periodic = [true, true]
+domain = { min = [0.0, 0.0], max = [0.6, 0.6] }
 
-fn body_dummy() -> sph_core::simulation::BodyState {
-    sph_core::simulation::BodyState { name: String::new(), motion: "free", mass: 0.0, position: [0.0; 3], velocity: [0.0; 3], angle: 0.0, orientation: [1.0, 0.0, 0.0, 0.0], angular_velocity: [0.0; 3], force: [0.0; 3], torque: [0.0; 3] }
+[[fluid]]
+name = "water"
+density = 1000.0
+sound_speed = 10.0  # unused by dfsph (no equation of state), required by the scene
+
+[[fill]]
+box = { min = [0.0, 0.0], max = [0.6, 0.6] }
+velocity = [0.5, 0.1]
+
+[[body]]
+name = "c"
+circle = { center = [0.3, 0.3], radius = 0.08 }
+density = 800.0
+"#;
+    let mut sim = scene(text, &[]);
+    let momentum = |sim: &sph_core::Simulation| -> [f64; 2] {
+        let f = sim.frame();
+        let b = body(sim);
+        let mut p = [b.mass * b.velocity[0], b.mass * b.velocity[1]];
+        for i in (0..f.len()).filter(|&i| f.kind[i] == 0) {
+            p[0] += f.mass[i] * f.velocity[2 * i];
+            p[1] += f.mass[i] * f.velocity[2 * i + 1];
+        }
+        p
+    };
+    let p0 = momentum(&sim);
+    let scale = (p0[0].powi(2) + p0[1].powi(2)).sqrt();
+    for _ in 0..200 {
+        sim.step_toward(1.0).unwrap();
+    }
+    let p1 = momentum(&sim);
+    let v = body(&sim).velocity;
+    let rel = ((p1[0] - p0[0]).powi(2) + (p1[1] - p0[1]).powi(2)).sqrt() / scale;
+    println!("body velocity {v:?}; momentum change {rel:.3e} of |P|");
+    assert!(v[0] > 0.05, "the stream did not push the body");
+    assert!(rel < 1e-8, "momentum drift {rel:.3e}");
 }

@@ -138,7 +138,9 @@ impl Simulation {
             ));
         }
         let h_over_dx = self.scene.simulation.h_over_dx;
-        if h_over_dx < 2.0 && !self.scene.fill.is_empty() && self.scene.body.iter().any(|b| b.coupling == crate::scene::Coupling::Pressure) {
+        // The 2 dx advice is wcsph's (its solid pressure is extrapolated); dfsph's pressure solves see
+        // body particles as boundary particles, and its walls blew up at h = 2 dx (docs/scenes.md).
+        if h_over_dx < 2.0 && self.scene.simulation.scheme == crate::scene::SchemeKind::Wcsph && !self.scene.fill.is_empty() && self.scene.body.iter().any(|b| b.coupling == crate::scene::Coupling::Pressure) {
             w.push(format!(
                 "simulation.h_over_dx = {h_over_dx} with pressure-coupled bodies: below 2 a held body's buoyancy was 3-6% \
                  off, a neutral one wandered 2-6% of its size and a piston's waves came out 14-20% low \

@@ -123,6 +123,7 @@ pub(super) fn stage<D: Dim>(w: &World<D>) -> Option<Stage> {
             w.constraints.describe().lines().next().unwrap_or_default()
         ),
     ];
+    lines.insert(0, "before the density solve: body particles take the predicted rigid velocity V* + Ω* × r (gravity and non-pressure reactions)".into());
     lines.push(format!("body particles: rest volume dxᵈ/lattice sum, in the density sum, density rate (rigid velocity) and pressure term; {} body particles", w.bodies.iter().map(|b| b.particles.len()).sum::<usize>()));
     Some(Stage { name: "body dynamics".into(), lines })
 }
