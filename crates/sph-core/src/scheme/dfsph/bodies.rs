@@ -18,7 +18,9 @@
 //! (prescribed bodies take their motion law's state at t + dt), and its particles are placed at
 //! the new pose before the neighbourhood.
 
-use super::solvers::Hood;
+use super::solvers::{self, Hood, Solve, System};
+use crate::body::{from3, to3, Dynamics};
+use glam::{DQuat, DVec3};
 use crate::dim::Dim;
 use crate::error::StepError;
 use crate::particles::SetKind;
@@ -58,6 +60,86 @@ pub(super) fn pressure_reaction<D: Dim>(hood: &Hood<D::Vector>, kappa: &[f64], k
         }
     }
     f
+}
+
+/// A free body's rigid response inside a solve.
+struct Rigid {
+    /// Its particles' storage indices and their arms Q s_k.
+    range: std::ops::Range<usize>,
+    arms: Vec<DVec3>,
+    mass: f64,
+    inertia: DVec3,
+    orientation: DQuat,
+    planar: bool,
+}
+
+impl Rigid {
+    /// Linear and angular acceleration from force `f` and torque `t`.
+    fn accelerations(&self, mut f: DVec3, t: DVec3) -> (DVec3, DVec3) {
+        if self.planar {
+            f.z = 0.0;
+            return (f / self.mass, DVec3::new(0.0, 0.0, t.z / self.inertia.z));
+        }
+        let q = self.orientation;
+        (f / self.mass, q * ((q.inverse() * t) / self.inertia))
+    }
+}
+
+/// A pressure solve in which the free bodies give way (the rigid response of Gissler et al. 2019,
+/// "Interlinked SPH pressure solvers for strong fluid-rigid coupling", ACM TOG 38(1), in its
+/// simplest form): each iteration the pressure force of the current κ on each free body,
+/// F = Σ_i m_i κ_i V_k ∇W_ik, gives it the accelerations F/M and I⁻¹T, and its particles'
+/// a_k = A + α × (r_k − R) enter (Aκ)_i like a fluid neighbour's. Without it the solve saw the body
+/// as infinitely heavy and a light body chattered. Bodies held (`fixed_until`) or prescribed do
+/// not respond. The sums run serially in neighbourhood order (thread-count independent).
+pub(super) fn solve<D: Dim>(w: &World<D>, hood: &Hood<D::Vector>, sys: &System<'_>, kappa: &mut [f64]) -> Solve {
+    let rigid: Vec<Rigid> = w
+        .bodies
+        .iter()
+        .filter_map(|b| match b.dynamics {
+            Dynamics::Free { mass, inertia, fixed_until } if w.time >= fixed_until => Some(Rigid {
+                range: b.particles.clone(),
+                arms: b.local.iter().map(|s| b.orientation * *s).collect(),
+                mass,
+                inertia: DVec3::from_array(inertia),
+                orientation: b.orientation,
+                planar: b.planar,
+            }),
+            _ => None,
+        })
+        .collect();
+    if rigid.is_empty() {
+        return solvers::solve::<D>(hood, sys, kappa);
+    }
+    let mut owner = vec![u32::MAX; w.len()];
+    for (r, b) in rigid.iter().enumerate() {
+        owner[b.range.clone()].fill(r as u32);
+    }
+    // (fluid particle, body particle, m_i V_k ∇W_ik) of every fluid–free-body pair.
+    let mut pairs = Vec::new();
+    for (k, &i) in hood.idx.iter().enumerate() {
+        for nb in hood.of(k) {
+            if nb.ratio == 0.0 && owner[nb.j as usize] != u32::MAX {
+                pairs.push((i, nb.j as usize, to3::<D>(nb.vgw * w.particles.m[i])));
+            }
+        }
+    }
+    let response = |kappa: &[f64], a: &mut [D::Vector]| {
+        let mut ft = vec![(DVec3::ZERO, DVec3::ZERO); rigid.len()];
+        for &(i, j, mv) in &pairs {
+            let r = owner[j] as usize;
+            let fk = mv * kappa[i];
+            ft[r].0 += fk;
+            ft[r].1 += rigid[r].arms[j - rigid[r].range.start].cross(fk);
+        }
+        for (b, &(f, t)) in rigid.iter().zip(&ft) {
+            let (lin, ang) = b.accelerations(f, t);
+            for (j, arm) in b.range.clone().zip(&b.arms) {
+                a[j] = from3::<D>(lin + ang.cross(*arm));
+            }
+        }
+    };
+    solvers::solve_with::<D>(hood, sys, kappa, Some(&response))
 }
 
 /// Before the constant-density solve: give the body particles their predicted rigid velocity

@@ -231,7 +231,7 @@ impl<D: Dim> Dfsph<D> {
             skip: Some(&skip),
             omega: solvers::omega(D::N),
         };
-        let mut out = solvers::solve::<D>(hood, &sys, &mut self.kappa_v);
+        let mut out = bodies::solve::<D>(w, hood, &sys, &mut self.kappa_v);
         out.error *= dt;
         let acc = solvers::pressure_accel::<D>(hood, &self.kappa_v);
         for (k, &i) in hood.idx.iter().enumerate() {
@@ -258,7 +258,7 @@ impl<D: Dim> Dfsph<D> {
             skip: None,
             omega: solvers::omega(D::N),
         };
-        let out = solvers::solve::<D>(hood, &sys, &mut self.kappa);
+        let out = bodies::solve::<D>(w, hood, &sys, &mut self.kappa);
         let acc = solvers::pressure_accel::<D>(hood, &self.kappa);
         for (k, &i) in hood.idx.iter().enumerate() {
             w.particles.v[i] += acc[k] * dt;

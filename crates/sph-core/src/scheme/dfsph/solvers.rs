@@ -232,6 +232,16 @@ pub fn omega(dimension: usize) -> f64 {
 /// mean error is within the tolerance (and the fewest iterations are done) or the cap is reached;
 /// returns what was reached and leaves κ in `kappa`.
 pub fn solve<D: Dim>(hood: &Hood<D::Vector>, sys: &System<'_>, kappa: &mut [f64]) -> Solve {
+    solve_with::<D>(hood, sys, kappa, None)
+}
+
+/// The accelerations that moving boundary particles (free rigid bodies) take from κ within a
+/// solve, written at their storage indices (the others are left at zero).
+pub type Response<'a, V> = &'a dyn Fn(&[f64], &mut [V]);
+
+/// [`solve`] with boundary particles that respond to κ: (Aκ)_i then also holds
+/// −Δ Σ_wall V_b a_b(κ)·∇W_ib, so the solve sees a body give way under the pressure it feels.
+pub fn solve_with<D: Dim>(hood: &Hood<D::Vector>, sys: &System<'_>, kappa: &mut [f64], response: Option<Response<'_, D::Vector>>) -> Solve {
     let n = hood.len();
     let mut out = Solve::default();
     if n == 0 {
@@ -241,10 +251,14 @@ pub fn solve<D: Dim>(hood: &Hood<D::Vector>, sys: &System<'_>, kappa: &mut [f64]
     let (min_it, max_it) = sys.iterations;
     let mut acc: Vec<D::Vector> = Vec::new();
     let mut a_store = vec![D::Vector::default(); kappa.len()];
+    let moving = response.is_some();
     while out.iterations < max_it {
         pressure_accel::<D>(hood, kappa).into_par_iter().collect_into_vec(&mut acc);
         for (k, a) in acc.iter().enumerate() {
             a_store[hood.idx[k]] = *a;
+        }
+        if let Some(r) = response {
+            r(kappa, &mut a_store);
         }
         let updates: Vec<(f64, f64)> = (0..n)
             .into_par_iter()
@@ -254,7 +268,7 @@ pub fn solve<D: Dim>(hood: &Hood<D::Vector>, sys: &System<'_>, kappa: &mut [f64]
                 let ai = a_store[i];
                 let mut ap = D::dot(ai, hood.g_all[k]);
                 for nb in hood.of(k) {
-                    if nb.ratio > 0.0 {
+                    if nb.ratio > 0.0 || moving {
                         ap -= D::dot(a_store[nb.j as usize], nb.vgw);
                     }
                 }
