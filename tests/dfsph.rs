@@ -201,10 +201,11 @@ fn water_level(sim: &sph_core::Simulation, x_body: f64, clear: f64, dx: f64) -> 
 /// within 3% of 0.1 m (the criterion of the WCSPH test in tests/bodies.rs). Run at h = 1.3 dx (the
 /// case's h = 2 dx blows up with dfsph in the first steps, body or not: a bottom-corner particle is
 /// driven into the wall) and max_dt = 1e-3 s (at the default 5e-3 the density solve stops at its
-/// cap of 100 every step, the held box feels 0.89 M g instead of 0.954 M g and the free box
-/// rattles at a draft 4.75% short). Measured: mean draft 0.0972 m, −2.76% (a 0.24% margin: the
-/// level away from the body sinks ~0.4 dx in 2 s as the surface rows compact), 2000 steps, 17.6
-/// density iterations a step, 18 s.
+/// cap of 100 every step and the held box feels 0.89 M g instead of 0.954 M g). Measured: mean
+/// draft 0.0973 m, −2.67% (a 0.33% margin: the level away from the body sinks ~0.4 dx in 2 s as
+/// the surface rows compact), 2000 steps, 17.4 density iterations a step, 19 s. (Before the body
+/// responded inside the solves: −2.76% at this max_dt, and at 5e-3 the box rattled, its force
+/// jumping between 0 and 3 M g, at a draft 4.75% short.)
 #[test]
 fn floating_box_settles_to_the_archimedes_draft() {
     let dx = 0.02;
@@ -288,6 +289,32 @@ fn held_cylinder_feels_archimedes() {
     println!("mean horizontal force {fx:.2e} ρgA; {} steps", sim.steps());
     println!("held buoyancy {f:.4} ρgA");
     assert!((f - 1.0).abs() < 0.03, "buoyancy {f:.4} ρ g A");
+}
+
+/// A cylinder of the water's density (mass = density × its lattice volume, the fluid it displaces),
+/// released at 0.6 s from the held test's position, stays put: drift below 1% of its diameter over
+/// 1 s free (the WCSPH test's criterion in tests/bodies.rs) and no chatter (every sampled speed
+/// below 1 cm/s). Measured: drift 0.26, 0.33, 0.07, 0.75% of D at 0.85…1.6 s, speeds ≤ 7.6 mm/s.
+/// Before the body responded inside the solves (scheme/dfsph/bodies.rs, `solve`) it stayed
+/// within 0.7% of D but rattled at up to 0.15 m/s.
+#[test]
+fn neutral_cylinder_stays_put() {
+    let cylinder = "circle = { center = [0.6, 0.3], radius = 0.12 }\ndensity = 1000.0\nfixed_until = 0.6";
+    let mut sim = scene(&tank(1.2, 0.6, 0.02, cylinder, "damping = { until = 0.5, time_scale = 0.1 }"), &[]);
+    advance(&mut sim, 0.6);
+    let start = body(&sim).position;
+    let (mut worst, mut fastest): (f64, f64) = (0.0, 0.0);
+    for t in [0.85, 1.1, 1.35, 1.6] {
+        advance(&mut sim, t);
+        let b = body(&sim);
+        let drift = ((b.position[0] - start[0]).powi(2) + (b.position[1] - start[1]).powi(2)).sqrt();
+        let speed = (b.velocity[0].powi(2) + b.velocity[1].powi(2)).sqrt();
+        println!("t = {t}: drift {:.3} mm ({:.2}% of D), speed {:.2} mm/s", 1e3 * drift, 100.0 * drift / 0.24, 1e3 * speed);
+        worst = worst.max(drift);
+        fastest = fastest.max(speed);
+    }
+    assert!(worst < 0.01 * 0.24, "drift {:.2} mm exceeds 1% of the diameter", 1e3 * worst);
+    assert!(fastest < 0.01, "speed {:.2} mm/s: the body chatters", 1e3 * fastest);
 }
 
 /// Fluid + body linear momentum is conserved with dfsph (tests/bodies.rs's case: a gravity-free
