@@ -9,6 +9,10 @@
 //! lattice, so a particle next to a body at rest has ρ̂ = 1), the density rate with its rigid
 //! velocity v_k = V + Ω × (r_k − R), and the pressure acceleration as −V_k κ_i ∇W_ik.
 //!
+//! Before the constant-density solve the body particles take the body's predicted velocity (gravity
+//! and non-pressure reactions, as the fluid's v*), and inside both solves a free body responds to
+//! the pressure of each iteration ([`solve`], Gissler et al. 2019 in its simplest form).
+//!
 //! The body feels the exact opposite of that pressure force (Akinci eq. 10–11): per body
 //! particle F_k = Σ_i m_i (κ_i + κᵛ_i) V_k ∇_i W_ik over its fluid neighbours i (κᵛ of the
 //! divergence solve, κ of the constant-density solve: both impulses dt·a went into the fluid's
@@ -206,6 +210,7 @@ pub(super) fn stage<D: Dim>(w: &World<D>) -> Option<Stage> {
         ),
     ];
     lines.insert(0, "before the density solve: body particles take the predicted rigid velocity V* + Ω* × r (gravity and non-pressure reactions)".into());
+    lines.insert(1, "in both solves: free bodies respond to each iteration's κ, a_k = F/M + I⁻¹T × r_k in (Aκ)_i (Gissler et al. 2019)".into());
     lines.push(format!("body particles: rest volume dxᵈ/lattice sum, in the density sum, density rate (rigid velocity) and pressure term; {} body particles", w.bodies.iter().map(|b| b.particles.len()).sum::<usize>()));
     Some(Stage { name: "body dynamics".into(), lines })
 }

@@ -10,7 +10,8 @@
 //! 3. predicted velocity v* = vⁿ + dt a^np (with the optional initial damping);
 //! 4. constant-density solve (Alg. 3, warm-started): κ with ρ̂* + dt Σ V_j (Δv_i − Δv_j)·∇W_ij ≈ 1,
 //!    then vⁿ⁺¹ = v* + dt a(κ);
-//!    bodies: the reaction of both solves and the non-pressure terms, kick and move ([`bodies`]);
+//!    bodies: predicted before it, responding inside both solves; then the reaction of both solves
+//!    and the non-pressure terms, kick and move ([`bodies`]);
 //! 5. xⁿ⁺¹ = xⁿ + dt vⁿ⁺¹ (symplectic Euler);
 //! 6. neighbours, summation density ρ̂ⁿ⁺¹ and factor αⁿ⁺¹ for the next step; guard.
 //!
