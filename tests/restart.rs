@@ -4,7 +4,7 @@
 //! for byte (rows appended after the checkpoint's, none twice). Three scenes cover what a
 //! checkpoint carries: the swimmer (three bodies on two driven hinges, periodic, density
 //! diffusion, viscosity), the dam break with the divergence-free scheme (its warm starts and
-//! solver statistics, a probe), and the still tank (force and elevation gauges), and a 3D dam break hitting a free sphere. Each resumes
+//! solver statistics, a probe), and the still tank (force and elevation gauges), and a 3D dam break hitting a free sphere, and a floating box with dfsph. Each resumes
 //! once from a periodic checkpoint after a simulated crash (frames and rows written after that
 //! checkpoint are dropped) and once from the checkpoint of an interrupt (whose extra frame, as
 //! `sph run` writes it, is dropped too). Refusals: another scene, another format version.
@@ -186,6 +186,16 @@ fn dfsph_dam_break_resumes_bit_for_bit() {
     resumes_bit_for_bit(
         "dam_break_2d",
         &["simulation.dx=0.0073", "simulation.scheme=dfsph", "boundary[0].model=adami2012", "simulation.end_time=0.15", "simulation.checkpoint_interval=0.04"],
+        0.6,
+    );
+}
+
+#[test]
+fn dfsph_floating_box_resumes_bit_for_bit() {
+    // A free body with dfsph: its state, its particles' rigid velocity and the solver's warm starts.
+    resumes_bit_for_bit(
+        "floating_box_2d",
+        &["simulation.dx=0.04", "simulation.scheme=dfsph", "simulation.h_over_dx=1.3", "simulation.end_time=0.6", "simulation.checkpoint_interval=0.2"],
         0.6,
     );
 }
