@@ -133,6 +133,8 @@ fn force_particle_walls_and_bodies_are_refused() {
     assert!(err.message.contains("coupling = \"pressure\""), "{err}");
     // The default (pressure) coupling is accepted.
     assert!(sph_core::Simulation::from_toml_file(&cylinder, &over("simulation.dx=0.02")).is_ok());
+    let err = sph_core::Simulation::from_toml_file(&root().join("cases/raft_2d.toml"), &["simulation.scheme=dfsph".into()]).unwrap_err();
+    assert_eq!(err.key, "joint", "{err}");
     let err = sph_core::Simulation::from_toml_file(&path, &["simulation.dfsph.max_iterations=10".into()]).unwrap_err();
     assert_eq!(err.key, "simulation.dfsph", "{err}");
 }
