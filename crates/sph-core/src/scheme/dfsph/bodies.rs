@@ -29,13 +29,14 @@ use crate::dim::Dim;
 use crate::error::StepError;
 use crate::particles::SetKind;
 use crate::scheme::Stage;
-use crate::terms::{ForceCore, PairTerm};
+use crate::terms::registry::Terms;
+use crate::terms::ForceCore;
 use crate::world::World;
 
 /// The non-pressure terms a body particle feels from set `src` in the DFSPH force pass: the
 /// registry's terms without its pressure core (the pressure reaction comes from the solves), but
 /// with the contact core against walls and other bodies.
-pub(super) fn reaction_terms<D: Dim>(core: Option<ForceCore>, terms: Vec<Box<dyn PairTerm<D, D::Vector>>>) -> (Option<ForceCore>, Vec<Box<dyn PairTerm<D, D::Vector>>>) {
+pub(super) fn reaction_terms<D: Dim>((core, terms): Terms<D, D::Vector, ForceCore>) -> Terms<D, D::Vector, ForceCore> {
     match core {
         Some(c @ ForceCore::BoundaryForce(_)) => (Some(c), terms),
         _ => (None, terms),

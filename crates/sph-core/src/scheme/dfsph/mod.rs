@@ -111,7 +111,7 @@ impl<D: Dim> Dfsph<D> {
         // The non-pressure forces: the registry's terms without the core (pressure) term.
         let forces = Pass::build(&w.sets, |d, s| {
             let (core, terms) = force_terms(&w.physics, &w.sets, d, s);
-            if w.sets[d].is_fluid() { (None, terms) } else if bodies::is_solid_body(w.sets[d].kind) { bodies::reaction_terms(core, terms) } else { (None, Vec::new()) }
+            if w.sets[d].is_fluid() { (None, terms) } else if bodies::is_solid_body(w.sets[d].kind) { bodies::reaction_terms((core, terms)) } else { (None, Vec::new()) }
         });
         let walls: Vec<usize> = (0..w.sets.len()).filter(|&s| matches!(w.sets[s].kind, SetKind::Wall { .. } | SetKind::SolidWall { .. }) || bodies::is_solid_body(w.sets[s].kind)).collect();
         Dfsph {
