@@ -4,7 +4,7 @@
 
 use super::validate::{positive, Ctx};
 use serde::{Deserialize, Serialize};
-use super::{BoundaryModel, Scene, SchemeKind};
+use super::{BoundaryModel, Coupling, Scene, SchemeKind};
 use crate::error::SceneError;
 use crate::scheme::dfsph::Settings;
 
@@ -109,8 +109,22 @@ pub(super) fn settings(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>) -> R
             "is for wall-less (fully periodic) flows: with [[boundary]] walls the signed solves are unstable; leave it false (a channel flow runs clamped)",
         ));
     }
-    if !scene.body.is_empty() {
-        return Err(cx.err("body", "rigid bodies are not coupled to the DFSPH pressure solves yet: use simulation.scheme = \"wcsph\""));
+    for (i, b) in scene.body.iter().enumerate() {
+        if b.coupling == Coupling::BoundaryForce {
+            return Err(cx.err(
+                &format!("body[{i}].coupling"),
+                "boundary force particles carry no pressure and no volume, so the DFSPH pressure solves cannot see the body: \
+                 use coupling = \"pressure\" (the default) with simulation.scheme = \"dfsph\"",
+            ));
+        }
+    }
+    // The joint solver's midpoint velocity rule is written for wcsph's drift-kick-drift step;
+    // with dfsph's symplectic Euler it is not validated.
+    if !scene.joint.is_empty() {
+        return Err(cx.err("joint", "joints are not validated with simulation.scheme = \"dfsph\" (its bodies step with symplectic Euler): use simulation.scheme = \"wcsph\""));
+    }
+    if !scene.spring.is_empty() {
+        return Err(cx.err("spring", "springs are not validated with simulation.scheme = \"dfsph\" (its bodies step with symplectic Euler): use simulation.scheme = \"wcsph\""));
     }
     if s.density_diffusion.is_some() {
         warnings.push(
@@ -130,5 +144,6 @@ pub(super) fn settings(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>) -> R
         max_dt: c.max_dt,
         divergence_solver: c.divergence_solver,
         negative_pressure: c.negative_pressure,
+        wall_forces: scene.gauge.iter().any(|g| matches!(g, super::GaugeCfg::Force { .. })),
     })
 }

@@ -284,6 +284,16 @@ pub fn omega(dimension: usize) -> f64 {
 /// mean error is within the tolerance (and the fewest iterations are done) or the cap is reached;
 /// returns what was reached and leaves κ in `kappa`.
 pub fn solve<D: Dim>(hood: &Hood<D::Vector>, sys: &System<'_>, kappa: &mut [f64]) -> Solve {
+    solve_with::<D>(hood, sys, kappa, None)
+}
+
+/// The accelerations that moving boundary particles (free rigid bodies) take from κ within a
+/// solve, written at their storage indices (the others are left at zero).
+pub type Response<'a, V> = &'a dyn Fn(&[f64], &mut [V]);
+
+/// [`solve`] with boundary particles that respond to κ: (Aκ)_i then also holds
+/// −Δ Σ_wall V_b a_b(κ)·∇W_ib, so the solve sees a body give way under the pressure it feels.
+pub fn solve_with<D: Dim>(hood: &Hood<D::Vector>, sys: &System<'_>, kappa: &mut [f64], response: Option<Response<'_, D::Vector>>) -> Solve {
     let n = hood.len();
     let mut out = Solve::default();
     if n == 0 {
@@ -296,14 +306,28 @@ pub fn solve<D: Dim>(hood: &Hood<D::Vector>, sys: &System<'_>, kappa: &mut [f64]
     let mut next = vec![0.0; n];
     let mut err = vec![0.0; n];
     let mut acc = vec![D::Vector::default(); n];
+    // Accelerations of the boundary particles that respond to κ (storage-wide), if any.
+    let moving = response.is_some();
+    let mut wall_acc = if moving { vec![D::Vector::default(); kappa.len()] } else { Vec::new() };
     while out.iterations < max_it {
         accel_dense::<D>(hood, &kap, &mut acc);
-        let (acc, kap_ref) = (&acc, &kap);
+        if let Some(r) = response {
+            for (k, &i) in hood.idx.iter().enumerate() {
+                kappa[i] = kap[k];
+            }
+            r(kappa, &mut wall_acc);
+        }
+        let (acc, kap_ref, wall_acc) = (&acc, &kap, &wall_acc);
         next.par_iter_mut().zip(err.par_iter_mut()).enumerate().with_min_len(256).for_each(|(k, (new, e))| {
             let ai = acc[k];
             let mut ap = D::dot(ai, hood.g_all[k]);
             for nb in hood.fluid_of(k) {
                 ap -= D::dot(acc[nb.k as usize], nb.vgw);
+            }
+            if moving {
+                for nb in hood.of(k).iter().filter(|nb| nb.ratio == 0.0) {
+                    ap -= D::dot(wall_acc[nb.j as usize], nb.vgw);
+                }
             }
             ap *= sys.delta;
             let r = sys.source[k] - ap;
