@@ -378,7 +378,7 @@ density = 800.0
 /// stable, docs/scenes.md). The floor gauge must carry the water's weight ρgHL and the right-wall
 /// gauge the thrust ρgH²/2, each averaged over 21 samples at t = 0.5…1.5 s (the reaction of one
 /// step is noisy), within 3% (the WCSPH test holds 1% with h = 2 dx; the lattice at h = 1.3 dx
-/// carries its own 1-2% pressure error, tests above).
+/// carries its own 1-2% pressure error, tests above). Measured: thrust 1.0218 ρgH²/2, floor 1.0076 ρgHL.
 #[test]
 fn force_gauges_carry_the_weight_and_the_thrust() {
     let mut sim = case("still_tank_2d", &["simulation.scheme=dfsph", "simulation.h_over_dx=1.3"]);

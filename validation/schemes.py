@@ -146,13 +146,18 @@ CASES = [
      [f"simulation.dx={A / 40}", "simulation.end_time=0.26", f"simulation.output_interval={0.05 / SCALE}"], [], "10% (tests/dam_break.rs, tests/dfsph.rs)"),
     ("Poiseuille, 40 across, L∞ over t = 0.0225…0.225 s", "poiseuille_2d", poiseuille, L / 40,
      [f"simulation.dx={L / 40}", "simulation.end_time=0.225", "simulation.output_interval=0.0225", "boundary[0].layers=5"], [], "3% of v₀"),
-    ("Taylor–Green 50², Re 100, decay rate", "taylor_green_2d", taylor_green, 1 / 50,
+    ("Taylor–Green 50², Re 100, decay rate (dfsph: negative_pressure, shifting A = 40)", "taylor_green_2d", taylor_green, 1 / 50,
      ["simulation.dx=0.02", "simulation.end_time=1.0", "simulation.output_interval=0.05"], [], "10%"),
     ("hydrostatic tank, dx 0.02, t = 2…3 s", "hydrostatic_2d", hydrostatic, 0.02, [], [], "2% (tests/hydrostatic.rs, tests/dfsph.rs)"),
-    ("floating box, ρ_b/ρ 0.5, draft at t = 1.5…2 s", "floating_box_2d", floating_box, 0.02, ["simulation.dx=0.02"], [], "3% (tests/bodies.rs)"),
+    ("floating box, ρ_b/ρ 0.5, draft at t = 1.5…2 s (dfsph: h = 1.3 dx, max_dt 1e-3 s)", "floating_box_2d", floating_box, 0.02, ["simulation.dx=0.02"], [], "3% (tests/bodies.rs)"),
 ]
-# Keys each case needs changed for dfsph, filled in where the case's own settings do not apply.
-DFSPH_EXTRA = {}
+# Keys each case needs changed for dfsph (the row says so): the settings of tests/dfsph*.rs.
+DFSPH_EXTRA = {
+    # signed solves for the wall-less periodic box; shifting at A = 40 (the case's 20 gives +18%)
+    "taylor_green_2d": ["simulation.dfsph.negative_pressure=true", "simulation.shifting.coefficient=40"],
+    # h = 2 dx is unstable with dfsph; at the default max_dt every density solve is capped
+    "floating_box_2d": ["simulation.h_over_dx=1.3", "simulation.dfsph.max_dt=1e-3"],
+}
 
 
 def main():
