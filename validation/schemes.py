@@ -143,7 +143,7 @@ DF = ["simulation.scheme=dfsph"]
 CASES = [
     # name, case file, metric, common overrides, extra overrides for dfsph, criterion text
     ("dam break a/40, front vs nearer experiment (worst of T = 1…2.5)", "dam_break_2d", dam_break, A / 40,
-     [f"simulation.dx={A / 40}", "simulation.end_time=0.26", f"simulation.output_interval={0.05 / SCALE}"], [], "10% (tests/dam_break.rs, tests/dfsph.rs)"),
+     [f"simulation.dx={A / 40}", "simulation.end_time=0.26", f"simulation.output_interval={0.05 / SCALE}"], [], "15% (tests/dam_break.rs, tests/dfsph.rs)"),
     ("Poiseuille, 40 across, L∞ over t = 0.0225…0.225 s", "poiseuille_2d", poiseuille, L / 40,
      [f"simulation.dx={L / 40}", "simulation.end_time=0.225", "simulation.output_interval=0.0225", "boundary[0].layers=5"], [], "3% of v₀"),
     ("Taylor–Green 50², Re 100, decay rate (dfsph: negative_pressure, shifting A = 40)", "taylor_green_2d", taylor_green, 1 / 50,
