@@ -23,18 +23,11 @@ use std::f64::consts::PI;
 fn taylor_green_kinetic_energy_decays_near_the_exact_rate() {
     let mut sim = case("taylor_green_2d", &["simulation.scheme=dfsph", "simulation.dfsph.negative_pressure=true", "simulation.shifting.coefficient=40"]);
     assert!(sim.warnings().iter().any(|w| w.contains("fill[0].pressure is ignored")), "{:?}", sim.warnings());
-    let (mut ts, mut ls) = (Vec::new(), Vec::new());
-    for k in 0..=10 {
-        let t = 0.1 * k as f64;
-        advance(&mut sim, t);
-        ts.push(t);
-        ls.push(sim.diagnostics().kinetic.ln());
-    }
-    let slope = sph_core::study::convergence::slope(&ts, &ls);
+    let slope = kinetic_decay_rate(&mut sim);
     let exact = -16.0 * PI * PI / 100.0;
     let s = sim.solver_stats().unwrap();
     println!(
-        "decay rate {slope:.4} (exact {exact:.4}): {:+.1}%; ln KE {ls:.3?}; {} steps, density iterations mean {:.1} (at the cap: {}), error mean {:.2e}; divergence iterations mean {:.1}",
+        "decay rate {slope:.4} (exact {exact:.4}): {:+.1}%; {} steps, density iterations mean {:.1} (at the cap: {}), error mean {:.2e}; divergence iterations mean {:.1}",
         100.0 * (slope / exact - 1.0),
         sim.steps(),
         s.density_iterations_mean,
@@ -45,18 +38,13 @@ fn taylor_green_kinetic_energy_decays_near_the_exact_rate() {
     assert!((slope / exact - 1.0).abs() < 0.10, "decay rate {slope} vs {exact}");
 }
 
-const L: f64 = 1e-3;
-const NU: f64 = 1e-6;
-const F: f64 = 2e-4;
+const L: f64 = POISEUILLE.0;
+const NU: f64 = POISEUILLE.1;
+const F: f64 = POISEUILLE.2;
 
-/// The start-up Poiseuille series (Morris, Fox & Zhu 1997), as tests/poiseuille.rs.
+/// The start-up Poiseuille series (Morris, Fox & Zhu 1997).
 fn exact(y: f64, t: f64) -> f64 {
-    let mut u = F / (2.0 * NU) * y * (L - y);
-    for n in 0..200 {
-        let k = (2 * n + 1) as f64;
-        u -= 4.0 * F * L * L / (NU * PI.powi(3) * k.powi(3)) * (k * PI * y / L).sin() * (-k * k * PI * PI * NU * t / (L * L)).exp();
-    }
-    u
+    poiseuille_series(y, t)
 }
 
 /// Start-up Poiseuille flow (`cases/poiseuille_2d.toml`, 40 particles across, dynamic_particles

@@ -7,19 +7,13 @@
 
 mod common;
 use common::*;
-use std::f64::consts::PI;
 
-const L: f64 = 1e-3;
-const NU: f64 = 1e-6;
-const F: f64 = 2e-4;
+const L: f64 = POISEUILLE.0;
+const NU: f64 = POISEUILLE.1;
+const F: f64 = POISEUILLE.2;
 
 fn exact(y: f64, t: f64) -> f64 {
-    let mut u = F / (2.0 * NU) * y * (L - y);
-    for n in 0..200 {
-        let k = (2 * n + 1) as f64;
-        u -= 4.0 * F * L * L / (NU * PI.powi(3) * k.powi(3)) * (k * PI * y / L).sin() * (-k * k * PI * PI * NU * t / (L * L)).exp();
-    }
-    u
+    poiseuille_series(y, t)
 }
 
 #[test]

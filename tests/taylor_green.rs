@@ -10,14 +10,7 @@ use std::f64::consts::PI;
 #[test]
 fn kinetic_energy_decays_at_the_exact_rate() {
     let mut sim = case("taylor_green_2d", &[]);
-    let (mut ts, mut ls) = (Vec::new(), Vec::new());
-    for k in 0..=10 {
-        let t = 0.1 * k as f64;
-        advance(&mut sim, t);
-        ts.push(t);
-        ls.push(sim.diagnostics().kinetic.ln());
-    }
-    let slope = sph_core::study::convergence::slope(&ts, &ls);
+    let slope = kinetic_decay_rate(&mut sim);
     let exact = -16.0 * PI * PI / 100.0;
     println!("decay rate {slope:.4} (exact {exact:.4}): {:+.1}%", 100.0 * (slope / exact - 1.0));
     assert!((slope / exact - 1.0).abs() < 0.10, "decay rate {slope} vs {exact}");

@@ -110,3 +110,30 @@ pub fn bubble(f: &Frame) -> (f64, f64) {
     }
     (y / w, v / w)
 }
+
+/// Start-up Poiseuille flow of `cases/poiseuille_2d.toml`: channel width, viscosity, body force.
+pub const POISEUILLE: (f64, f64, f64) = (1e-3, 1e-6, 2e-4);
+
+/// The start-up Poiseuille series (Morris, Fox & Zhu 1997, eq. 21) for `POISEUILLE` at height y, time t.
+pub fn poiseuille_series(y: f64, t: f64) -> f64 {
+    use std::f64::consts::PI;
+    let (l, nu, f) = POISEUILLE;
+    let mut u = f / (2.0 * nu) * y * (l - y);
+    for n in 0..200 {
+        let k = (2 * n + 1) as f64;
+        u -= 4.0 * f * l * l / (nu * PI.powi(3) * k.powi(3)) * (k * PI * y / l).sin() * (-k * k * PI * PI * nu * t / (l * l)).exp();
+    }
+    u
+}
+
+/// Least-squares slope of ln(kinetic energy) over t = 0, 0.1, …, 1 (the Taylor–Green decay rate).
+pub fn kinetic_decay_rate(sim: &mut Simulation) -> f64 {
+    let (mut ts, mut ls) = (Vec::new(), Vec::new());
+    for k in 0..=10 {
+        let t = 0.1 * k as f64;
+        advance(sim, t);
+        ts.push(t);
+        ls.push(sim.diagnostics().kinetic.ln());
+    }
+    sph_core::study::convergence::slope(&ts, &ls)
+}
