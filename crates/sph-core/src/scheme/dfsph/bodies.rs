@@ -168,15 +168,14 @@ pub(super) fn predict<D: Dim>(w: &mut World<D>, dt: f64, damp: f64) {
     }
 }
 
-/// After the constant-density solve: add the pressure reaction to the body particles' non-pressure
-/// reactions (in `a`, per unit particle mass), gather force and torque, kick the bodies through
+/// After the constant-density solve: add the pressure reaction `f` ([`pressure_reaction`]) to the
+/// body particles' non-pressure reactions (in `a`, per unit particle mass), gather force and torque, kick the bodies through
 /// the constraint hook (`damp` the optional initial relaxation), move them by dt and place their
 /// particles (position, rigid velocity) at the new pose.
-pub(super) fn advance<D: Dim>(w: &mut World<D>, hood: &Hood<D::Vector>, kappa: &[f64], kappa_v: &[f64], dt: f64, damp: f64) -> Result<(), StepError> {
+pub(super) fn advance<D: Dim>(w: &mut World<D>, f: &[D::Vector], dt: f64, damp: f64) -> Result<(), StepError> {
     if w.bodies.is_empty() {
         return Ok(());
     }
-    let f = pressure_reaction::<D>(hood, kappa, kappa_v, &w.particles.m);
     for set in w.sets.iter().filter(|s| is_solid_body(s.kind)) {
         for k in set.range.clone() {
             let ps = &mut w.particles;
@@ -198,12 +197,11 @@ pub(super) fn advance<D: Dim>(w: &mut World<D>, hood: &Hood<D::Vector>, kappa: &
     Ok(())
 }
 
-/// For force gauges: the pressure reaction of both solves on every fixed wall particle, as an
+/// For force gauges: the pressure reaction `f` of both solves on every fixed wall particle, as an
 /// acceleration per unit particle mass (gauge force = Σ m_k a_k over its wall particles, the exact
 /// opposite of the wall term −Σ_b V_b κ_i ∇W_ib the fluid felt). The viscous reaction of the walls
 /// is not included (the dfsph force pass has no wall destinations).
-pub(super) fn wall_reaction<D: Dim>(w: &mut World<D>, hood: &Hood<D::Vector>, kappa: &[f64], kappa_v: &[f64]) {
-    let f = pressure_reaction::<D>(hood, kappa, kappa_v, &w.particles.m);
+pub(super) fn wall_reaction<D: Dim>(w: &mut World<D>, f: &[D::Vector]) {
     for set in w.sets.iter().filter(|s| matches!(s.kind, SetKind::Wall { .. } | SetKind::SolidWall { .. })) {
         for k in set.range.clone() {
             let ps = &mut w.particles;

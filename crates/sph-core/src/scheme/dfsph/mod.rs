@@ -470,9 +470,13 @@ impl<D: Dim> Scheme<D> for Dfsph<D> {
         }
         bodies::predict(w, dt, damp);
         let den = self.density_solve(w, dt);
-        bodies::advance(w, &self.hood, &self.kappa, &self.kappa_v, dt, damp)?;
-        if self.settings.wall_forces {
-            bodies::wall_reaction(w, &self.hood, &self.kappa, &self.kappa_v);
+        // The solves' pressure reaction on walls and bodies, once: the bodies' force and the gauges.
+        if !w.bodies.is_empty() || self.settings.wall_forces {
+            let reaction = bodies::pressure_reaction::<D>(&self.hood, &self.kappa, &self.kappa_v, &w.particles.m);
+            bodies::advance(w, &reaction, dt, damp)?;
+            if self.settings.wall_forces {
+                bodies::wall_reaction(w, &reaction);
+            }
         }
         self.record(w, div, den);
         self.write_pressure(w, dt);
