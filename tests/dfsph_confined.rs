@@ -42,11 +42,6 @@ const L: f64 = POISEUILLE.0;
 const NU: f64 = POISEUILLE.1;
 const F: f64 = POISEUILLE.2;
 
-/// The start-up Poiseuille series (Morris, Fox & Zhu 1997).
-fn exact(y: f64, t: f64) -> f64 {
-    poiseuille_series(y, t)
-}
-
 /// Start-up Poiseuille flow (`cases/poiseuille_2d.toml`, 40 particles across, dynamic_particles
 /// walls) with dfsph, clamped (the default: `negative_pressure` is refused with walls, where the
 /// signed solves blew up): the profile within 3% of v0 (L∞ over the fluid, WCSPH's tolerance) at
@@ -63,7 +58,7 @@ fn poiseuille_profile_matches_the_series_at_four_times() {
         let (mut worst, mut cross): (f64, f64) = (0.0, 0.0);
         for i in (0..f.len()).filter(|&i| f.kind[i] == 0) {
             let y = f.position[i * d + 1];
-            worst = worst.max((f.velocity[i * d] - exact(y, *t)).abs() / v0);
+            worst = worst.max((f.velocity[i * d] - poiseuille_series(y, *t)).abs() / v0);
             cross = cross.max(f.velocity[i * d + 1].abs() / v0);
         }
         println!("t = {t}: max |u - u_exact| = {:.3}% of v0, max |v| = {cross:.2e} v0", 100.0 * worst);

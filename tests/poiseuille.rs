@@ -12,16 +12,12 @@ const L: f64 = POISEUILLE.0;
 const NU: f64 = POISEUILLE.1;
 const F: f64 = POISEUILLE.2;
 
-fn exact(y: f64, t: f64) -> f64 {
-    poiseuille_series(y, t)
-}
-
 #[test]
 fn series_reference_matches_the_stored_centreline_values() {
     // ../shared/reference/poiseuille_centreline.csv was computed from the same series.
     for row in reference_csv("poiseuille_centreline.csv") {
         let (t, u): (f64, f64) = (row[0].parse().unwrap(), row[1].parse().unwrap());
-        assert!((exact(L / 2.0, t) / (F * L * L / (8.0 * NU)) - u).abs() < 1e-3, "t = {t}");
+        assert!((poiseuille_series(L / 2.0, t) / (F * L * L / (8.0 * NU)) - u).abs() < 1e-3, "t = {t}");
     }
 }
 
@@ -35,7 +31,7 @@ fn velocity_profile_matches_the_series_at_four_times() {
         let mut worst: f64 = 0.0;
         for i in (0..f.len()).filter(|&i| f.kind[i] == 0) {
             let y = f.position[i * d + 1];
-            worst = worst.max((f.velocity[i * d] - exact(y, *t)).abs() / v0);
+            worst = worst.max((f.velocity[i * d] - poiseuille_series(y, *t)).abs() / v0);
             assert!(f.velocity[i * d + 1].abs() < 1e-3 * v0, "cross-channel velocity at t = {t}");
         }
         println!("t = {t}: max |u - u_exact| = {:.3}% of v0", 100.0 * worst);
