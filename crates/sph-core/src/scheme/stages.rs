@@ -34,7 +34,7 @@ pub fn neighbour_sums<D: Dim, K: Kernel, O: Copy + Default + Send + Sync, const 
         let mut unused = vec![0.0f64; block.len()];
         for &s in srcs {
             let src = Source { base: walk.sets[s].range.start, grid: &walk.grids[s] };
-            pass::walk::<D, K, Nothing, f64, PERIODIC, true>(k, walk, &state, dst_r.clone(), &src, &Nothing, true, pairs, &mut unused);
+            pass::walk::<D, K, Nothing, Nothing, f64, PERIODIC, true>(k, walk, &state, dst_r.clone(), &src, &Nothing, &Nothing, true, pairs, &mut unused);
             for (kk, i) in dst_r.clone().enumerate() {
                 for q in pairs.of(kk) {
                     add(&mut block[kk], i, q.j as usize, q.w, q.fac, q.r_ij);

@@ -2,7 +2,7 @@
 //! with the hydrostatic correction of Fourtakas et al. 2019, Comput. Fluids 190, 346; formulas in
 //! [`crate::equations::density_diffusion`]): dρ_i/dt += δ h c₀ Σ_j V_j ψ_ij·∇_i W_ij.
 
-use super::{PairTerm, State};
+use super::{Inlinable, PairTerm, State};
 use crate::dim::Dim;
 use crate::equations::density_diffusion::{molteni, DiffusionModel};
 use crate::neighbours::Pairs;
@@ -23,27 +23,35 @@ pub struct DensityDiffusion<D: Dim> {
     pub eta2: f64,
 }
 
+impl<D: Dim> DensityDiffusion<D> {
+    /// The pair (i, j)'s share of the sum, before the factor δ h c₀ (the walk inlines it when it
+    /// stores no pairs).
+    #[inline(always)]
+    pub fn pair(&self, s: &State<'_, D>, i: usize, j: usize, r_ij: D::Vector, r: f64, fac: f64) -> f64 {
+        let mut drho_ij = s.rho[i] - s.rho[j];
+        if let Some(g) = self.hydrostatic {
+            // Fourtakas 2019: remove the hydrostatic density difference ρ₀ g·r_ij / c₀².
+            drho_ij -= D::dot(g, r_ij);
+        }
+        molteni(s.vol[j], drho_ij, fac, r * r, self.eta2)
+    }
+}
+
 impl<D: Dim> PairTerm<D, f64> for DensityDiffusion<D> {
     fn describe(&self) -> String {
         format!("density_diffusion: {:?}, δ = {}", self.model, self.delta)
     }
     fn add(&self, s: &State<'_, D>, dst: Range<usize>, pairs: &Pairs<D>, out: &mut [f64]) {
         for (k, i) in dst.enumerate() {
-            let rho_i = s.rho[i];
             let mut dr = 0.0;
             for q in pairs.of(k) {
-                let j = q.j as usize;
-                let r_ij = q.r_ij;
-                let mut drho_ij = rho_i - s.rho[j];
-                if let Some(g) = self.hydrostatic {
-                    // Fourtakas 2019: remove the hydrostatic density difference ρ₀ g·r_ij / c₀².
-                    drho_ij -= D::dot(g, r_ij);
-                }
-                let r = q.r;
-                dr += molteni(s.vol[j], drho_ij, q.fac, r * r, self.eta2);
+                dr += self.pair(s, i, q.j as usize, q.r_ij, q.r, q.fac);
             }
             out[k] += self.scale * dr;
         }
+    }
+    fn inline(&self) -> Option<Inlinable<D>> {
+        Some(Inlinable::DensityDiffusion(*self))
     }
     fn boxed(&self) -> Box<dyn PairTerm<D, f64>> {
         Box::new(*self)

@@ -5,7 +5,7 @@
 //! Against wall or solid particles the partner's velocity is its mirrored velocity 2 v_wall − ṽ
 //! (Adami, Hu & Adams 2012), so walls and pressure-coupled bodies are no-slip.
 
-use super::{Mirror, PairTerm, State};
+use super::{Inlinable, Mirror, PairTerm, State};
 use crate::dim::Dim;
 use crate::equations::viscosity::{self, LaminarForm};
 use crate::neighbours::Pairs;
@@ -28,6 +28,18 @@ pub struct LaminarViscosity {
     pub mirror: Mirror,
 }
 
+impl LaminarViscosity {
+    /// The acceleration of i from the pair (i, j) (the walk inlines it when it stores no pairs).
+    #[inline(always)]
+    pub fn pair<D: Dim>(&self, s: &State<'_, D>, i: usize, j: usize, r_ij: D::Vector, r: f64, fac: f64) -> D::Vector {
+        let v_i = if self.mirror == Mirror::Destination { s.v_wall[i] } else { s.v[i] };
+        let v_j = if self.mirror == Mirror::Source { s.v_wall[j] } else { s.v[j] };
+        let nr = viscosity::mixed_nu_over_rho(self.nu_i, s.rho[i], self.nu_j, s.rho[j]);
+        let pi = viscosity::laminar(self.form, self.c, nr, D::dot(v_i - v_j, r_ij), r, r * r, self.h);
+        -(r_ij * (fac * s.m[j] * pi))
+    }
+}
+
 impl<D: Dim> PairTerm<D, D::Vector> for LaminarViscosity {
     fn describe(&self) -> String {
         let form = match self.form {
@@ -41,20 +53,16 @@ impl<D: Dim> PairTerm<D, D::Vector> for LaminarViscosity {
         format!("viscosity: {form} (Monaghan eq. 11, C = {:.4}, ν {:e}/{:e} m²/s{wall})", self.c, self.nu_i, self.nu_j)
     }
     fn add(&self, s: &State<'_, D>, dst: Range<usize>, pairs: &Pairs<D>, out: &mut [D::Vector]) {
-        let (form, c, h) = (self.form, self.c, self.h);
         for (k, i) in dst.enumerate() {
-            let (rho_i, v_i) = (s.rho[i], if self.mirror == Mirror::Destination { s.v_wall[i] } else { s.v[i] });
             let mut acc = D::Vector::default();
             for q in pairs.of(k) {
-                let j = q.j as usize;
-                let v_j = if self.mirror == Mirror::Source { s.v_wall[j] } else { s.v[j] };
-                let (r_ij, r) = (q.r_ij, q.r);
-                let nr = viscosity::mixed_nu_over_rho(self.nu_i, rho_i, self.nu_j, s.rho[j]);
-                let pi = viscosity::laminar(form, c, nr, D::dot(v_i - v_j, r_ij), r, r * r, h);
-                acc -= r_ij * (q.fac * s.m[j] * pi);
+                acc += self.pair(s, i, q.j as usize, q.r_ij, q.r, q.fac);
             }
             out[k] += acc;
         }
+    }
+    fn inline(&self) -> Option<Inlinable<D>> {
+        Some(Inlinable::LaminarViscosity(*self))
     }
     fn boxed(&self) -> Box<dyn PairTerm<D, D::Vector>> {
         Box::new(*self)

@@ -12,12 +12,16 @@
 //! - every *optional* term ([`PairTerm`]: viscosities, density diffusion, and what later issues
 //!   add) is a trait object dispatched once per block of destinations, looping over the pairs the
 //!   walk stored for it. A scene that names no optional term stores no pairs at all, so the walk is
-//!   the same machine code as a build without optional terms.
+//!   the same machine code as a build without optional terms;
+//! - the optional terms nearly every scene names (the viscosities, density diffusion) also have an
+//!   inline form ([`inline`]): when every optional term of a binding has one, the walk evaluates
+//!   them pair by pair beside the core term and stores no pairs.
 
 pub mod artificial_viscosity;
 pub mod boundary_force;
 pub mod continuity;
 pub mod density_diffusion;
+pub mod inline;
 pub mod interface_repulsion;
 pub mod laminar_viscosity;
 pub mod multi_fluid_pressure;
@@ -30,6 +34,7 @@ use crate::dim::Dim;
 use crate::neighbours::Pairs;
 pub use boundary_force::BoundaryForce;
 pub use continuity::Continuity;
+pub use inline::{ForceInline, Inlinable, Inline, RateInline};
 pub use multi_fluid_pressure::MultiFluidPressure;
 pub use pressure::Pressure;
 pub use volume_continuity::VolumeContinuity;
@@ -109,6 +114,10 @@ pub trait PairTerm<D: Dim, O>: Send + Sync + Debug {
     /// Add the term's sum for destinations `dst` (storage indices, block order) over `pairs` to
     /// `out` (one entry per destination).
     fn add(&self, s: &State<'_, D>, dst: Range<usize>, pairs: &Pairs<D>, out: &mut [O]);
+    /// The term in the form the walk can evaluate inline ([`inline`]), if it has one.
+    fn inline(&self) -> Option<Inlinable<D>> {
+        None
+    }
     /// A boxed copy.
     fn boxed(&self) -> Box<dyn PairTerm<D, O>>;
 }

@@ -121,7 +121,7 @@ pub fn build<D: Dim, K: Kernel, const PERIODIC: bool>(k: &K, w: &World<D>, walls
                 let mut unused = vec![0.0f64; n];
                 for &s in fluids.iter().chain(walls) {
                     let src = Source { base: walk.sets[s].range.start, grid: &walk.grids[s] };
-                    pass::walk::<D, K, Nothing, f64, PERIODIC, true>(k, &walk, &state, dst.clone(), &src, &Nothing, true, pairs, &mut unused);
+                    pass::walk::<D, K, Nothing, Nothing, f64, PERIODIC, true>(k, &walk, &state, dst.clone(), &src, &Nothing, &Nothing, true, pairs, &mut unused);
                     let fluid_src = w.sets[s].is_fluid();
                     for (kk, i) in dst.clone().enumerate() {
                         for q in pairs.of(kk) {
