@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Regenerates the committed speed-accuracy studies in validation/studies/<name>/ (study.md, study.csv,
-# study.png) with `sph study`. Each run uses one thread (--threads 1); studies run two at a time
-# (STREAMS=1 for one). About 15-25 minutes on a 2-core machine. Not run by CI.
+# study.png) with `sph study` (dam_break_wall_pressure_cfl: `sph run` and probe_pressure_cfl.py, which
+# needs numpy and matplotlib in validation/.venv). Each run uses one thread (--threads 1); studies run
+# two at a time (STREAMS=1 for one). About 20-30 minutes on a 2-core machine. Not run by CI.
 #   bash validation/studies/run.sh            # all studies
 #   bash validation/studies/run.sh dam_break   # only the studies whose name starts with dam_break
 #   bash validation/studies/run.sh dam_break_scheme,hydrostatic_scheme   # several prefixes
@@ -41,23 +42,27 @@ HY=(--set simulation.end_time=2.0)
 HY_DX=0.04,0.028571428571428571,0.02
 # Taylor-Green: decay rate over t in [0, 1].
 TG_DX=0.04,0.02,0.01
+# The CFL factors of the *_cfl studies (simulation.cfl must lie in (0, 1]).
+CFL=0.1,0.2,0.3,0.4,0.6,0.8,1.0
 
 stream_a() {
   study dam_break_resolution dam_break_2d "${DB[@]}" --vary simulation.dx=$DB_DX
   study dam_break_kernel dam_break_2d "${DB[@]}" --set simulation.dx=0.005161879502661769 --vary simulation.kernel=$KERNELS
-  study dam_break_cfl dam_break_2d "${DB[@]}" --set simulation.dx=0.005161879502661769 --vary simulation.cfl=0.1,0.2,0.4
+  study dam_break_cfl dam_break_2d "${DB[@]}" --set simulation.dx=0.005161879502661769 --vary simulation.cfl=$CFL
   study dam_break_diffusion dam_break_2d "${DB[@]}" --set simulation.dx=0.005161879502661769 \
     --vary 'simulation.density_diffusion=none,{ model = "fourtakas2019" }'
   study poiseuille_resolution_kernel poiseuille_2d "${POIS[@]}" --vary simulation.dx=$POIS_DX --vary simulation.kernel=$KERNELS
+  # The viscous limit governs dt here (c0 = 10 v0), so cfl should change nothing: this checks it.
+  study poiseuille_cfl poiseuille_2d "${POIS[@]}" --set simulation.dx=5.555555555555556e-5 --vary simulation.cfl=$CFL
 }
 stream_b() {
   study taylor_green_resolution taylor_green_2d --vary simulation.dx=$TG_DX
   study taylor_green_kernel taylor_green_2d --vary simulation.kernel=$KERNELS
-  study taylor_green_cfl taylor_green_2d --vary simulation.cfl=0.1,0.2,0.4
+  study taylor_green_cfl taylor_green_2d --vary simulation.cfl=$CFL
   study taylor_green_diffusion taylor_green_2d --vary 'simulation.density_diffusion=none,{ model = "fourtakas2019" }'
   study hydrostatic_resolution hydrostatic_2d "${HY[@]}" --vary simulation.dx=$HY_DX
   study hydrostatic_kernel hydrostatic_2d "${HY[@]}" --set simulation.dx=0.04 --vary simulation.kernel=$KERNELS
-  study hydrostatic_cfl hydrostatic_2d "${HY[@]}" --set simulation.dx=0.04 --vary simulation.cfl=0.1,0.2,0.4
+  study hydrostatic_cfl hydrostatic_2d "${HY[@]}" --set simulation.dx=0.04 --vary simulation.cfl=$CFL
   study hydrostatic_diffusion hydrostatic_2d "${HY[@]}" --set simulation.dx=0.04 \
     --vary 'simulation.density_diffusion=none,{ model = "fourtakas2019" }'
 }
@@ -127,3 +132,33 @@ if [[ "${SCHEMES:-1}" == 1 ]]; then
     wait $a; wait $b
   fi
 fi
+
+# The far-wall probe pressure of the dam break (a/28, to t = 0.6 s) against cfl. `sph study --metric
+# self` compares runs that differ only in dx (with cfl varied alone every error is 0), so this runs
+# `sph run` once per cfl and probe_pressure_cfl.py compares each probe series with that of the
+# smallest cfl. The values 2-4% off 0.1, 0.2, 0.6, 0.8 and 1.0 show how far the series moves under a
+# tiny change of dt (the impact is chaotic): that is the noise the other differences are read against.
+WP_CFL=0.1,0.102,0.104,0.2,0.204,0.3,0.4,0.6,0.612,0.8,0.816,0.98,1.0
+wall_pressure_cfl() {
+  local name=dam_break_wall_pressure_cfl hit=1 pre
+  if [[ -n "$ONLY" ]]; then
+    hit=0
+    for pre in ${ONLY//,/ }; do [[ "$name" == "$pre"* ]] && hit=1; done
+  fi
+  [[ $hit == 1 ]] || return 0
+  [[ -x validation/.venv/bin/python ]] || { python3 -m venv validation/.venv; validation/.venv/bin/pip install -q numpy matplotlib; }
+  local tmp c runs=()
+  tmp=$(mktemp -d)
+  : > "$OUT/$name.log"
+  for c in ${WP_CFL//,/ }; do
+    /usr/bin/time -f %U+%S -o "$tmp/cpu_$c.txt" nice -n 10 "$SPH" run cases/dam_break_2d.toml --threads 1 --quiet --out "$tmp/cfl_$c" \
+      --set simulation.end_time=0.6 --set simulation.dx=0.005161879502661769 --set simulation.cfl=$c >> "$OUT/$name.log" 2>&1 \
+      || { echo "study $name failed (see $OUT/$name.log)"; return 1; }
+    mv "$tmp/cpu_$c.txt" "$tmp/cfl_$c/cpu.txt"
+    runs+=("$c=$tmp/cfl_$c")
+  done
+  validation/.venv/bin/python validation/studies/probe_pressure_cfl.py "$OUT/$name" "Study: $name" "${runs[@]}"
+  rm -rf "$tmp"
+  echo "done: $name"
+}
+wall_pressure_cfl
