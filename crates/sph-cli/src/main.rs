@@ -194,7 +194,8 @@ fn check(scene: &Path, set: &[String]) -> ExitCode {
             out!("fluid {}: rho0 {} kg/m3, c0 {:.4} m/s, nu {:e} m2/s", m.name, m.eos.rho0, m.eos.c0, m.nu);
         }
         let (dt, limit) = w.next_dt();
-        out!("first dt: {dt:.6e} s ({limit:?} limit)");
+        let named = if sim.scene.simulation.cfl.is_some() { "the scene's" } else { "the scheme's default" };
+        out!("first dt: {dt:.6e} s ({limit:?} limit; cfl {}, {named})", w.settings.cfl);
         out!("end time: {} s, output every {} s", sim.end_time(), sim.output_interval);
     });
     out!("kernel: {}", sim.scene.simulation.kernel.name());

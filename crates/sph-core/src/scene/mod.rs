@@ -81,9 +81,6 @@ pub struct Scene {
 fn d_h_over_dx() -> f64 {
     1.3
 }
-fn d_cfl() -> f64 {
-    0.2
-}
 fn d_max_density_error() -> f64 {
     0.1
 }
@@ -120,9 +117,9 @@ pub struct SimulationCfg {
     pub end_time: f64,
     /// Time between output frames [s] (default end_time/50).
     pub output_interval: Option<f64>,
-    /// Acoustic CFL factor (default 0.2).
-    #[serde(default = "d_cfl")]
-    pub cfl: f64,
+    /// CFL factor; absent: the scheme's ([`SchemeKind::default_cfl`]).
+    #[serde(default)]
+    pub cfl: Option<f64>,
     /// Fixed time step [s]; absent: adaptive.
     pub dt: Option<f64>,
     /// Stop after this many steps.
@@ -167,6 +164,20 @@ pub enum SchemeKind {
     /// Divergence-free SPH (Bender & Koschier 2015, 2017): summation density, a divergence-free and a
     /// constant-density pressure solve per step, time step from the particle speed.
     Dfsph,
+}
+
+impl SchemeKind {
+    /// The CFL factor of a scene that names none. wcsph (acoustic, dt = cfl·h/(c + |v|max)): 0.4,
+    /// the largest that keeps every validation case's error (validation/studies/*_cfl: Taylor-Green
+    /// loses accuracy above 0.4 — 1.2% at 0.4, 13.7% at 0.6 — while the dam-break front and the
+    /// hydrostatic tank are unchanged up to 1.0). dfsph (particle speed, dt = cfl·dx/|v|max): 0.2,
+    /// SPlisHSPlasH's step; a larger one saves no time there, the solves take more iterations.
+    pub fn default_cfl(self) -> f64 {
+        match self {
+            SchemeKind::Wcsph => 0.4,
+            SchemeKind::Dfsph => 0.2,
+        }
+    }
 }
 
 /// `simulation.damping`: an initial relaxation phase (e.g. to settle a tank before measuring).

@@ -1,6 +1,7 @@
 //! `simulation.quality = "draft" | "standard" | "fine"`: presets chosen from the measured studies in
 //! `validation/studies/` (see docs/choosing-settings.md). A preset fills in the keys the scene
-//! leaves out (dx as a fraction of the scene's length, kernel, CFL factor); a key the scene or a
+//! leaves out (dx as a fraction of the scene's length, kernel; the CFL factor is the scheme's
+//! default in every preset); a key the scene or a
 //! `--set` writes always wins. h/dx is left to the scene: the physics sets it (Poiseuille needs 2
 //! for the viscous sum, Taylor-Green 1.5 with shifting), not the budget. The keys are written into the scene text before it is parsed, so
 //! the scene as run (`run.json`, `scene_text`) shows the values used.
@@ -11,11 +12,11 @@ use serde::{Deserialize, Serialize};
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Quality {
-    /// Quick look: L/20, CFL 0.4.
+    /// Quick look: L/20.
     Draft,
-    /// The validated resolution of the cases: L/40, CFL 0.3.
+    /// The validated resolution of the cases: L/40.
     Standard,
-    /// L/60, CFL 0.2.
+    /// L/60.
     Fine,
 }
 
@@ -26,21 +27,20 @@ pub struct Preset {
     pub across: f64,
     /// Kernel name.
     pub kernel: &'static str,
-    /// Acoustic CFL factor.
-    pub cfl: f64,
 }
 
 impl Quality {
     /// The preset table.
     pub fn preset(self) -> Preset {
         match self {
-            // Measured (validation/studies): CFL 0.1-0.4 changed no case's error by more than 0.21
-            // percentage points, while 0.4 halves the steps of 0.2.
+            // No CFL factor: the scheme's default (0.4 for wcsph) is the cheapest that keeps every
+            // validation case's error (validation/studies/*_cfl); the presets used 0.4, 0.3, 0.2
+            // until those studies showed 0.2 and 0.3 buy nothing.
             // No kernel wins everywhere; Wendland C2 is the cheapest, the best on Taylor-Green, and the
             // default the cases were validated with (docs/choosing-settings.md has the per-case choice).
-            Quality::Draft => Preset { across: 20.0, kernel: "wendland_c2", cfl: 0.4 },
-            Quality::Standard => Preset { across: 40.0, kernel: "wendland_c2", cfl: 0.3 },
-            Quality::Fine => Preset { across: 60.0, kernel: "wendland_c2", cfl: 0.2 },
+            Quality::Draft => Preset { across: 20.0, kernel: "wendland_c2" },
+            Quality::Standard => Preset { across: 40.0, kernel: "wendland_c2" },
+            Quality::Fine => Preset { across: 60.0, kernel: "wendland_c2" },
         }
     }
 
@@ -104,7 +104,6 @@ pub fn apply(text: &str) -> String {
         set("dx", (l / p.across).into());
     }
     set("kernel", p.kernel.into());
-    set("cfl", p.cfl.into());
     doc.to_string()
 }
 
@@ -132,13 +131,13 @@ box = { min = [0.0, 0.0], max = [0.5, 1.0] }
         let p = Quality::Draft.preset();
         assert_eq!(s.simulation.quality, Some(Quality::Draft));
         assert!((s.simulation.dx - 0.5 / p.across).abs() < 1e-15, "dx = L/across with L the smallest fill side");
-        assert_eq!(s.simulation.cfl, p.cfl);
+        assert_eq!(s.simulation.cfl, None, "the preset leaves the CFL factor to the scheme");
         assert_eq!(s.simulation.kernel.name(), p.kernel);
         let written = SCENE.replace("end_time = 1.0", "end_time = 1.0\ndx = 0.01\nkernel = \"gaussian\"");
         let (s, _) = crate::scene::load_str(&written, "t.toml", &["simulation.cfl=0.05".into()]).unwrap();
-        assert_eq!((s.simulation.dx, s.simulation.cfl, s.simulation.kernel.name()), (0.01, 0.05, "gaussian"), "written keys and --set win");
+        assert_eq!((s.simulation.dx, s.simulation.cfl, s.simulation.kernel.name()), (0.01, Some(0.05), "gaussian"), "written keys and --set win");
         let (d, _) = crate::scene::load_str(&written, "t.toml", &[]).unwrap();
-        assert_eq!(d.simulation.cfl, p.cfl, "unwritten keys still come from the preset");
+        assert_eq!(d.simulation.kernel.name(), "gaussian", "written keys win without --set");
         let (s, _) = crate::scene::load_str(SCENE, "t.toml", &["simulation.quality=fine".into()]).unwrap();
         assert!((s.simulation.dx - 0.5 / Quality::Fine.preset().across).abs() < 1e-15, "--set quality applies");
         let e = crate::scene::load_str(&SCENE.replace("draft", "best"), "t.toml", &[]).unwrap_err();

@@ -61,8 +61,8 @@ pub(super) fn tables(scene: &super::Scene, cx: &Ctx, no_fluid: bool) -> Result<(
     if !(0.8..=3.0).contains(&s.h_over_dx) {
         return Err(cx.err("simulation.h_over_dx", format!("must lie in [0.8, 3.0], got {}", s.h_over_dx)));
     }
-    if !(s.cfl > 0.0 && s.cfl <= 1.0) {
-        return Err(cx.err("simulation.cfl", format!("must lie in (0, 1], got {}", s.cfl)));
+    if let Some(cfl) = s.cfl.filter(|c| !(*c > 0.0 && *c <= 1.0)) {
+        return Err(cx.err("simulation.cfl", format!("must lie in (0, 1], got {cfl}")));
     }
     if let Some(dt) = s.dt {
         positive(cx, "simulation.dt", dt)?;
