@@ -29,11 +29,18 @@ pub struct LaminarViscosity {
 }
 
 impl LaminarViscosity {
+    /// The velocities of i and j the term sees (the mirrored one on a wall or solid side).
+    #[inline(always)]
+    pub fn velocities<D: Dim>(&self, s: &State<'_, D>, i: usize, j: usize) -> (D::Vector, D::Vector) {
+        let v_i = if self.mirror == Mirror::Destination { s.v_wall[i] } else { s.v[i] };
+        let v_j = if self.mirror == Mirror::Source { s.v_wall[j] } else { s.v[j] };
+        (v_i, v_j)
+    }
+
     /// The acceleration of i from the pair (i, j) (the walk inlines it when it stores no pairs).
     #[inline(always)]
     pub fn pair<D: Dim>(&self, s: &State<'_, D>, i: usize, j: usize, r_ij: D::Vector, r: f64, fac: f64) -> D::Vector {
-        let v_i = if self.mirror == Mirror::Destination { s.v_wall[i] } else { s.v[i] };
-        let v_j = if self.mirror == Mirror::Source { s.v_wall[j] } else { s.v[j] };
+        let (v_i, v_j) = self.velocities(s, i, j);
         let nr = viscosity::mixed_nu_over_rho(self.nu_i, s.rho[i], self.nu_j, s.rho[j]);
         let pi = viscosity::laminar(self.form, self.c, nr, D::dot(v_i - v_j, r_ij), r, r * r, self.h);
         -(r_ij * (fac * s.m[j] * pi))
