@@ -9,7 +9,7 @@ cargo build --release -p sph-cli >/dev/null 2>&1
 work=${WORK:-$(mktemp -d)}
 S="--set simulation.dx=0.03 --set simulation.end_time=0.6 --set simulation.output_interval=0.02"
 D="--set simulation.scheme=dfsph --set boundary[0].model=adami2012"
-for run in "dfsph_cfl0.2:$D" "dfsph_cfl0.4:$D --set simulation.cfl=0.4" "wcsph:"; do
+for run in "dfsph_cfl0.2:$D" "dfsph_cfl0.4:$D --set simulation.dfsph.cfl=0.4" "wcsph:"; do
   name=${run%%:*}; extra=${run#*:}
   ./target/release/sph run bench/peer_dam_break_2d.toml --out "$work/$name" --quiet --threads 1 $S $extra 2> "$work/$name.log"
   ./target/release/sph export --all --format csv "$work/$name" > /dev/null

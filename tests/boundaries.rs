@@ -13,6 +13,8 @@ end_time = 0.4
 gravity = [0.0, -9.81]
 artificial_viscosity = 0.05
 domain = { min = [-0.5, -0.5], max = [1.5, 4.0] }
+cfl = 0.2                   # the 4 m/s impacts take the density error to 9.9% at 0.2 and past the
+                            # 10% guard at 0.3-0.4 (the default): an impact scene needs the smaller step
 
 [[fluid]]
 name = "water"

@@ -20,7 +20,7 @@ fn dam_break(n: usize, cfl: f64, extra: &[&str]) -> Simulation {
     let dx = a / n as f64;
     let text = format!(
         "[simulation]\ndimension = 2\nscheme = \"dfsph\"\ndx = {dx:e}\nh_over_dx = 1.3\nend_time = 10.0\noutput_interval = 0.05\n\
-         cfl = {cfl}\ngravity = [0.0, -9.81]\nartificial_viscosity = 0.02\n\
+         dfsph = {{ cfl = {cfl} }}\ngravity = [0.0, -9.81]\nartificial_viscosity = 0.02\n\
          [[fluid]]\nname = \"water\"\ndensity = 1000.0\nviscosity = 1e-6\nreference_speed = 4.0\n\
          [[fill]]\nbox = {{ min = [0.0, 0.0], max = [{a:e}, {a2:e}] }}\n\
          [[boundary]]\nmodel = \"adami2012\"\nbox = {{ min = [0.0, 0.0], max = [{a4:e}, {a8:e}] }}\nopen = [\"top\"]\n",

@@ -109,18 +109,20 @@ fi
 # divergence-free SPH (`simulation.scheme = "dfsph"`) at the same dx levels, and dfsph's own step and
 # tolerance settings. Both cases use pressure-carrying walls (adami2012, dynamic_particles), which
 # dfsph needs; density diffusion is ignored by dfsph (a warning).
+# wcsph runs at CFL 0.2 here, as when these were measured (the cases now set their own, larger factor;
+# dfsph ignores simulation.cfl and takes simulation.dfsph.cfl, default 0.2).
 schemes_a() {
-  study dam_break_scheme dam_break_2d "${DB[@]}" --vary simulation.scheme=wcsph,dfsph --vary simulation.dx=$DB_DX,0.0025809397513308846
+  study dam_break_scheme dam_break_2d "${DB[@]}" --set simulation.cfl=0.2 --vary simulation.scheme=wcsph,dfsph --vary simulation.dx=$DB_DX,0.0025809397513308846
   study dam_break_dfsph_cfl dam_break_2d "${DB[@]}" --set simulation.scheme=dfsph --set simulation.dx=0.005161879502661769 \
-    --vary simulation.cfl=0.1,0.2,0.4,0.8
+    --vary simulation.dfsph.cfl=0.1,0.2,0.4,0.8
   study dam_break_dfsph_tolerance dam_break_2d "${DB[@]}" --set simulation.scheme=dfsph --set simulation.dx=0.005161879502661769 \
     --vary simulation.dfsph.max_density_error=1e-2,1e-3,1e-4,1e-5
 }
 schemes_b() {
-  study hydrostatic_scheme hydrostatic_2d "${HY[@]}" --vary simulation.scheme=wcsph,dfsph --vary simulation.dx=$HY_DX
+  study hydrostatic_scheme hydrostatic_2d "${HY[@]}" --set simulation.cfl=0.2 --vary simulation.scheme=wcsph,dfsph --vary simulation.dx=$HY_DX
   study hydrostatic_dfsph_cfl hydrostatic_2d "${HY[@]}" --set simulation.scheme=dfsph --set simulation.dx=0.04 \
-    --vary simulation.cfl=0.1,0.2,0.4,0.8
-  study dam_break_wall_pressure dam_break_2d --set simulation.end_time=0.6 --metric self --quantity probe_pressure \
+    --vary simulation.dfsph.cfl=0.1,0.2,0.4,0.8
+  study dam_break_wall_pressure dam_break_2d --set simulation.end_time=0.6 --set simulation.cfl=0.2 --metric self --quantity probe_pressure \
     --vary simulation.scheme=wcsph,dfsph --vary simulation.dx=0.0073,0.005161879502661769,0.00365
 }
 if [[ "${SCHEMES:-1}" == 1 ]]; then

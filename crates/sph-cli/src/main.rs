@@ -194,8 +194,12 @@ fn check(scene: &Path, set: &[String]) -> ExitCode {
             out!("fluid {}: rho0 {} kg/m3, c0 {:.4} m/s, nu {:e} m2/s", m.name, m.eos.rho0, m.eos.c0, m.nu);
         }
         let (dt, limit) = w.next_dt();
-        let named = if sim.scene.simulation.cfl.is_some() { "the scene's" } else { "the scheme's default" };
-        out!("first dt: {dt:.6e} s ({limit:?} limit; cfl {}, {named})", w.settings.cfl);
+        let sc = &sim.scene.simulation;
+        let cfl = match (sc.scheme, &sc.dfsph) {
+            (sph_core::scene::SchemeKind::Dfsph, d) => format!("simulation.dfsph.cfl {}", d.clone().unwrap_or_default().cfl),
+            _ => format!("cfl {}{}", w.settings.cfl, if sc.cfl.is_some() { "" } else { ", the default" }),
+        };
+        out!("first dt: {dt:.6e} s ({limit:?} limit; {cfl})");
         out!("end time: {} s, output every {} s", sim.end_time(), sim.output_interval);
     });
     out!("kernel: {}", sim.scene.simulation.kernel.name());

@@ -500,7 +500,7 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>, gaug
         tracers: tracer_setup.tracers,
         surface_tension,
     };
-    let settings = Settings { cfl: s.cfl.unwrap_or(s.scheme.default_cfl()), fixed_dt: s.dt, max_density_error: s.max_density_error, periodic: per };
+    let settings = Settings { cfl: s.cfl.unwrap_or(super::DEFAULT_CFL), fixed_dt: s.dt, max_density_error: s.max_density_error, periodic: per };
     if let Some(open) = &open {
         super::open::check_domain::<D>(&cx, open, dx, lo, hi)?;
     }

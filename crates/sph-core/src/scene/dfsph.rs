@@ -23,6 +23,9 @@ fn d_df_min_iter() -> usize {
 fn d_df_max_dt() -> f64 {
     5e-3
 }
+fn d_df_cfl() -> f64 {
+    0.2
+}
 fn d_true() -> bool {
     true
 }
@@ -47,6 +50,12 @@ pub struct DfsphCfg {
     /// Largest time step [s] (default 5e-3, SPlisHSPlasH's).
     #[serde(default = "d_df_max_dt")]
     pub max_dt: f64,
+    /// Particle-speed CFL factor: dt ≤ cfl·dx/|v|max (default 0.2, SPlisHSPlasH's step). Its own
+    /// key, apart from `simulation.cfl` (wcsph's acoustic factor): the two are different numbers,
+    /// and a wcsph scene switched to dfsph would otherwise run at its acoustic factor (a dam break
+    /// at 0.6 fails within 6 steps).
+    #[serde(default = "d_df_cfl")]
+    pub cfl: f64,
     /// Run the divergence-free solve (default true).
     #[serde(default = "d_true")]
     pub divergence_solver: bool,
@@ -64,6 +73,7 @@ impl Default for DfsphCfg {
             max_iterations: d_df_max_iter(),
             min_iterations: d_df_min_iter(),
             max_dt: d_df_max_dt(),
+            cfl: d_df_cfl(),
             divergence_solver: true,
             negative_pressure: false,
         }
@@ -86,6 +96,16 @@ pub(super) fn settings(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>) -> R
     positive(cx, "simulation.dfsph.max_density_error", c.max_density_error)?;
     positive(cx, "simulation.dfsph.max_divergence_error", c.max_divergence_error)?;
     positive(cx, "simulation.dfsph.max_dt", c.max_dt)?;
+    if !(c.cfl > 0.0 && c.cfl <= 1.0) {
+        return Err(cx.err("simulation.dfsph.cfl", format!("must lie in (0, 1], got {}", c.cfl)));
+    }
+    if let Some(cfl) = s.cfl {
+        warnings.push(format!(
+            "simulation.cfl = {cfl} (the acoustic factor of wcsph) is ignored with simulation.scheme = \"dfsph\": \
+             its particle-speed factor is simulation.dfsph.cfl = {}",
+            c.cfl
+        ));
+    }
     if c.max_iterations == 0 {
         return Err(cx.err("simulation.dfsph.max_iterations", "must be at least 1"));
     }
@@ -142,6 +162,7 @@ pub(super) fn settings(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>) -> R
         max_iterations: c.max_iterations,
         min_iterations: c.min_iterations,
         max_dt: c.max_dt,
+        cfl: c.cfl,
         divergence_solver: c.divergence_solver,
         negative_pressure: c.negative_pressure,
         wall_forces: scene.gauge.iter().any(|g| matches!(g, super::GaugeCfg::Force { .. })),

@@ -117,7 +117,7 @@ pub struct SimulationCfg {
     pub end_time: f64,
     /// Time between output frames [s] (default end_time/50).
     pub output_interval: Option<f64>,
-    /// CFL factor; absent: the scheme's ([`SchemeKind::default_cfl`]).
+    /// Acoustic CFL factor of wcsph; absent: [`DEFAULT_CFL`].
     #[serde(default)]
     pub cfl: Option<f64>,
     /// Fixed time step [s]; absent: adaptive.
@@ -166,19 +166,11 @@ pub enum SchemeKind {
     Dfsph,
 }
 
-impl SchemeKind {
-    /// The CFL factor of a scene that names none. wcsph (acoustic, dt = cfl·h/(c + |v|max)): 0.4,
-    /// the largest that keeps every validation case's error (validation/studies/*_cfl: Taylor-Green
-    /// loses accuracy above 0.4 — 1.2% at 0.4, 13.7% at 0.6 — while the dam-break front and the
-    /// hydrostatic tank are unchanged up to 1.0). dfsph (particle speed, dt = cfl·dx/|v|max): 0.2,
-    /// SPlisHSPlasH's step; a larger one saves no time there, the solves take more iterations.
-    pub fn default_cfl(self) -> f64 {
-        match self {
-            SchemeKind::Wcsph => 0.4,
-            SchemeKind::Dfsph => 0.2,
-        }
-    }
-}
+/// wcsph's acoustic CFL factor (dt = cfl·h/(c + |v|max)) when a scene names none: 0.4, the largest
+/// that keeps every validation case's error (validation/studies/*_cfl: Taylor-Green loses accuracy
+/// above 0.4 — 1.2% at 0.4, 13.7% at 0.6 — while the dam-break front and the hydrostatic tank are
+/// unchanged up to 1.0). dfsph has its own factor, `simulation.dfsph.cfl`.
+pub const DEFAULT_CFL: f64 = 0.4;
 
 /// `simulation.damping`: an initial relaxation phase (e.g. to settle a tank before measuring).
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]

@@ -18,7 +18,7 @@
 //!
 //! The time step comes from the particle speed, not a sound speed (SPlisHSPlasH's CFL):
 //! dt = min(cfl · dx / (|v|max + |g| dt_last), `simulation.dfsph.max_dt`, viscous limit), with
-//! dx = 2r the particle diameter; `simulation.cfl` = 0.2 (the default) equals SPlisHSPlasH's
+//! dx = 2r the particle diameter; `simulation.dfsph.cfl` = 0.2 (the default) equals SPlisHSPlasH's
 //! cflFactor 0.5 × 0.4.
 //!
 //! Output: density ρ = ρ₀ max(ρ̂, 1) (the free-surface deficiency of the summation is not
@@ -63,6 +63,8 @@ pub struct Settings {
     pub min_iterations: usize,
     /// Largest time step [s].
     pub max_dt: f64,
+    /// Particle-speed CFL factor (`simulation.dfsph.cfl`).
+    pub cfl: f64,
     /// Run the divergence-free solve.
     pub divergence_solver: bool,
     /// Write the pressure reaction onto the fixed wall particles' accelerations (a force gauge reads
@@ -325,7 +327,7 @@ impl<D: Dim> Dfsph<D> {
                 self.unconverged += 1;
                 if self.warnings.len() < MAX_WARNINGS {
                     self.warnings.push(format!(
-                        "dfsph: the {name} solve did not converge at step {step} (t = {:.4e} s): mean error {:.3e} after {} iterations, tolerance {tol:.1e} (raise simulation.dfsph.max_iterations or lower simulation.cfl)",
+                        "dfsph: the {name} solve did not converge at step {step} (t = {:.4e} s): mean error {:.3e} after {} iterations, tolerance {tol:.1e} (raise simulation.dfsph.max_iterations or lower simulation.dfsph.cfl)",
                         w.time, s.error, s.iterations
                     ));
                 }
@@ -444,7 +446,7 @@ impl<D: Dim> Scheme<D> for Dfsph<D> {
         let mut dt = self.settings.max_dt;
         let mut limit = DtLimit::Speed;
         if v > 0.0 {
-            dt = dt.min(w.settings.cfl * w.physics.dx / v);
+            dt = dt.min(self.settings.cfl * w.physics.dx / v);
         }
         let nu = w.physics.nu_max();
         let h = w.physics.h;
