@@ -236,3 +236,16 @@ pub fn install<R: Send>(pool: Option<&rayon::ThreadPool>, f: impl FnOnce() -> R 
         None => f(),
     }
 }
+
+/// Run a stepping loop `f` inside a pool: `pool`, else the global one. Every parallel loop of a
+/// step is then entered from a worker, not handed from this (Python's) thread to a worker and
+/// waited for, once per loop: that hand-off made the Python path 11% slower than the CLI on one
+/// thread (measured, examples/throughput_vs_cli.py), which runs its loop inside the pool too.
+/// Not for work that waits on other threads submitting to the pool (study jobs): use [`install`].
+pub fn run_in_pool<R: Send>(pool: Option<&rayon::ThreadPool>, f: impl FnOnce() -> R + Send) -> R {
+    match pool {
+        Some(p) => p.install(f),
+        // From outside the pool, `join` runs both halves on the pool's workers.
+        None => rayon::join(f, || ()).0,
+    }
+}

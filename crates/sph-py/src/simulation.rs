@@ -329,7 +329,7 @@ impl PySimulation {
             let output = key.as_ref().and_then(|k| self.outputs.get_mut(k));
             let r = py.detach(|| {
                 let t = Instant::now();
-                crate::convert::install(pool.as_ref(), || sim.run(Some(end), output, &mut |_| t.elapsed() < CHUNK))
+                crate::convert::run_in_pool(pool.as_ref(), || sim.run(Some(end), output, &mut |_| t.elapsed() < CHUNK))
             });
             self.cache = None;
             match r {
@@ -383,7 +383,7 @@ impl PySimulation {
         let work = sph_core::with_world!(&self.sim.world, |w| w.particle_steps) - work0;
         let now = self.sim.time();
         let sim = &mut self.sim;
-        let mut summary = crate::convert::install(pool.as_ref(), || sim.run(Some(now), None, &mut |_| true))
+        let mut summary = crate::convert::run_in_pool(pool.as_ref(), || sim.run(Some(now), None, &mut |_| true))
             .map_err(|e| core_error(py, &e))?;
         summary.status = match &outcome {
             Ok(()) => "completed".into(),
