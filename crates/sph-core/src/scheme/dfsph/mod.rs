@@ -182,6 +182,8 @@ impl<D: Dim> Dfsph<D> {
         self.vol.clear();
         self.vol.extend(ps.m.iter().zip(&self.rho0).map(|(m, r)| m / r));
         let (kind, h, per) = (w.physics.kernel, w.physics.h, w.periodic.any);
+        // The last step's neighbourhood goes before the new one is built: the two never coexist.
+        self.hood = solvers::Hood::default();
         self.hood = with_kernel!(kind, h, D::N, |k| if per {
             solvers::build::<D, _, true>(&k, w, &self.walls, &self.vol, &self.rho0)
         } else {

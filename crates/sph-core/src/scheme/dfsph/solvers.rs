@@ -160,6 +160,15 @@ pub fn build<D: Dim, K: Kernel, const PERIODIC: bool>(k: &K, w: &World<D>, walls
             })
             .collect();
         hood.idx.extend(range.clone());
+        // Exact capacity: growing by doubling left up to half the largest array unused.
+        let n = range.len();
+        hood.list.reserve_exact(blocks.iter().map(|b| b.1.len()).sum());
+        hood.first.reserve_exact(n + 1);
+        for a in [&mut hood.moment, &mut hood.rho_hat, &mut hood.alpha] {
+            a.reserve_exact(n);
+        }
+        hood.count.reserve_exact(n);
+        hood.g_all.reserve_exact(n);
         for (counts, list, scal, vecs) in blocks {
             for c in counts {
                 let last = *hood.first.last().unwrap_or(&0);
@@ -182,7 +191,7 @@ pub fn build<D: Dim, K: Kernel, const PERIODIC: bool>(k: &K, w: &World<D>, walls
     }
     hood.fluid_first = Vec::with_capacity(hood.len() + 1);
     hood.fluid_first.push(0);
-    hood.fluid.reserve(hood.list.len());
+    hood.fluid.reserve_exact(hood.list.iter().filter(|nb| nb.ratio > 0.0).count());
     for k in 0..hood.len() {
         for nb in &hood.list[hood.first[k]..hood.first[k + 1]] {
             if nb.ratio > 0.0 {
