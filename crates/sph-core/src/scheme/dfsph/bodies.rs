@@ -58,10 +58,8 @@ pub(super) fn pressure_reaction<D: Dim>(hood: &Hood<D::Vector>, kappa: &[f64], k
         if s == 0.0 {
             continue;
         }
-        for nb in hood.of(k) {
-            if nb.ratio == 0.0 {
-                f[nb.j as usize] += nb.vgw * s;
-            }
+        for nb in hood.wall_of(k) {
+            f[nb.j as usize] += nb.vgw * s;
         }
     }
     f
@@ -123,8 +121,8 @@ pub(super) fn solve<D: Dim>(w: &World<D>, hood: &Hood<D::Vector>, sys: &System<'
     // (fluid particle, body particle, m_i V_k ∇W_ik) of every fluid–free-body pair.
     let mut pairs = Vec::new();
     for (k, &i) in hood.idx.iter().enumerate() {
-        for nb in hood.of(k) {
-            if nb.ratio == 0.0 && owner[nb.j as usize] != u32::MAX {
+        for nb in hood.wall_of(k) {
+            if owner[nb.j as usize] != u32::MAX {
                 pairs.push((i, nb.j as usize, to3::<D>(nb.vgw * w.particles.m[i])));
             }
         }

@@ -31,15 +31,13 @@ use crate::terms::{Nothing, State};
 use crate::world::World;
 use rayon::prelude::*;
 
-/// One neighbour of a fluid particle.
+/// A wall (or body) neighbour of a fluid particle.
 #[derive(Clone, Copy, Debug)]
-pub struct Nb<V> {
+pub struct WallNb<V> {
     /// Storage index.
     pub j: u32,
     /// V_j ∇_i W_ij.
     pub vgw: V,
-    /// ρ₀ⱼ/ρ₀ᵢ for a fluid neighbour, 0 for a wall particle.
-    pub ratio: f64,
 }
 
 /// The neighbourhood of every fluid particle for one step, with the sums the solves reuse.
@@ -47,10 +45,12 @@ pub struct Nb<V> {
 pub struct Hood<V> {
     /// Storage index of each fluid particle (fluid sets in order).
     pub idx: Vec<usize>,
-    /// Neighbours of fluid particle k are `list[first[k]..first[k + 1]]`.
-    pub first: Vec<usize>,
-    /// The neighbours.
-    pub list: Vec<Nb<V>>,
+    /// The wall and body neighbours of fluid particle k are `wall[wall_first[k]..wall_first[k + 1]]`
+    /// (its fluid neighbours are in `fluid`; a sum over all neighbours takes the fluid ones first,
+    /// the order the walk found them in).
+    pub wall_first: Vec<u32>,
+    /// The wall and body neighbours.
+    pub wall: Vec<WallNb<V>>,
     /// ρ̂_i by summation.
     pub rho_hat: Vec<f64>,
     /// α_i.
@@ -61,7 +61,7 @@ pub struct Hood<V> {
     pub moment: Vec<f64>,
     /// Σ_all V_j ∇W_ij: a_i = −κ_i · this − Σ_fluid ratio κ_j V_j ∇W_ij.
     pub g_all: Vec<V>,
-    /// The fluid neighbours again, by fluid index (position in `idx`): the two solves iterate over
+    /// The fluid neighbours, by fluid index (position in `idx`): the two solves iterate over
     /// these only (a wall particle enters them through `g_all`), on dense per-fluid arrays.
     pub fluid_first: Vec<u32>,
     pub fluid: Vec<FluidNb<V>>,
@@ -80,10 +80,10 @@ pub struct FluidNb<V> {
 }
 
 impl<V> Hood<V> {
-    /// Neighbours of fluid particle k.
+    /// Wall and body neighbours of fluid particle k.
     #[inline]
-    pub fn of(&self, k: usize) -> &[Nb<V>] {
-        &self.list[self.first[k]..self.first[k + 1]]
+    pub fn wall_of(&self, k: usize) -> &[WallNb<V>] {
+        &self.wall[self.wall_first[k] as usize..self.wall_first[k + 1] as usize]
     }
     /// Number of fluid particles.
     pub fn len(&self) -> usize {
@@ -104,9 +104,16 @@ pub fn build<D: Dim, K: Kernel, const PERIODIC: bool>(k: &K, w: &World<D>, walls
     let fluids: Vec<usize> = w.fluid_sets().collect();
     let state = State::<D> { x: &w.particles.x, v: &[], rho: &[], m: &[], pr2: &[], vol: &[], v_wall: &[] };
     let w0 = k.w(0.0);
-    type Block<V> = (Vec<u32>, Vec<Nb<V>>, Vec<[f64; 4]>, Vec<V>);
+    // Fluid index of each fluid particle (its position in `idx`: fluid sets in order).
+    let mut pos = vec![u32::MAX; w.len()];
+    for (k, i) in fluids.iter().flat_map(|&f| w.sets[f].range.clone()).enumerate() {
+        pos[i] = k as u32;
+    }
+    // Per block: neighbour counts (fluid, wall), the fluid and wall neighbours, the scalar sums.
+    type Block<V> = (Vec<(u32, u32)>, Vec<FluidNb<V>>, Vec<WallNb<V>>, Vec<[f64; 4]>, Vec<V>);
     let mut hood = Hood::<D::Vector>::default();
-    hood.first.push(0);
+    hood.fluid_first.push(0);
+    hood.wall_first.push(0);
     for &f in &fluids {
         let range = w.sets[f].range.clone();
         let starts: Vec<usize> = range.clone().step_by(BLOCK).collect();
@@ -115,7 +122,8 @@ pub fn build<D: Dim, K: Kernel, const PERIODIC: bool>(k: &K, w: &World<D>, walls
             .map_init(Pairs::<D>::default, |pairs, &i0| {
                 let dst = i0..(i0 + BLOCK).min(range.end);
                 let n = dst.len();
-                let mut per: Vec<Vec<Nb<D::Vector>>> = vec![Vec::new(); n];
+                let mut fl: Vec<Vec<FluidNb<D::Vector>>> = vec![Vec::new(); n];
+                let mut wl: Vec<Vec<WallNb<D::Vector>>> = vec![Vec::new(); n];
                 let mut rho = vec![0.0; n];
                 let mut mom = vec![0.0; n];
                 let mut unused = vec![0.0f64; n];
@@ -123,58 +131,66 @@ pub fn build<D: Dim, K: Kernel, const PERIODIC: bool>(k: &K, w: &World<D>, walls
                     let src = Source { base: walk.sets[s].range.start, grid: &walk.grids[s] };
                     pass::walk::<D, K, Nothing, Nothing, f64, PERIODIC, true>(k, &walk, &state, dst.clone(), &src, &Nothing, &Nothing, true, pairs, &mut unused);
                     let fluid_src = w.sets[s].is_fluid();
-                    for (kk, i) in dst.clone().enumerate() {
+                    for kk in 0..n {
                         for q in pairs.of(kk) {
                             let j = q.j as usize;
                             rho[kk] += vol[j] * q.w;
                             mom[kk] -= vol[j] * q.fac * q.r * q.r / D::N as f64;
-                            let ratio = if fluid_src { rho0[j] / rho0[i] } else { 0.0 };
-                            per[kk].push(Nb { j: q.j, vgw: q.r_ij * (q.fac * vol[j]), ratio });
+                            let vgw = q.r_ij * (q.fac * vol[j]);
+                            if fluid_src {
+                                fl[kk].push(FluidNb { k: pos[j], vgw });
+                            } else {
+                                wl[kk].push(WallNb { j: q.j, vgw });
+                            }
                         }
                     }
                 }
                 let mut counts = Vec::with_capacity(n);
-                let mut list = Vec::new();
+                let (mut fluid, mut wall) = (Vec::new(), Vec::new());
                 let mut scal = Vec::with_capacity(n);
                 let mut vecs = Vec::with_capacity(n);
                 for (kk, i) in dst.clone().enumerate() {
                     let (mut g_f, mut g_b, mut sq) = (D::Vector::default(), D::Vector::default(), 0.0);
-                    let moment = mom[kk];
-                    for nb in &per[kk] {
-                        if nb.ratio > 0.0 {
-                            g_f += nb.vgw;
-                            sq += D::norm2(nb.vgw);
-                        } else {
-                            g_b += nb.vgw;
-                        }
+                    for nb in &fl[kk] {
+                        g_f += nb.vgw;
+                        sq += D::norm2(nb.vgw);
+                    }
+                    for nb in &wl[kk] {
+                        g_b += nb.vgw;
                     }
                     let g_all = g_f + g_b;
                     let den = D::norm2(g_all) + sq;
                     let alpha = if den > 1e-9 / (w.physics.h * w.physics.h) { 1.0 / den } else { 0.0 };
-                    counts.push(per[kk].len() as u32);
-                    scal.push([rho[kk] + vol[i] * w0, alpha, per[kk].len() as f64, moment]);
+                    let c = fl[kk].len() + wl[kk].len();
+                    counts.push((fl[kk].len() as u32, wl[kk].len() as u32));
+                    scal.push([rho[kk] + vol[i] * w0, alpha, c as f64, mom[kk]]);
                     vecs.push(g_all);
-                    list.append(&mut per[kk]);
+                    fluid.append(&mut fl[kk]);
+                    wall.append(&mut wl[kk]);
                 }
-                (counts, list, scal, vecs)
+                (counts, fluid, wall, scal, vecs)
             })
             .collect();
         hood.idx.extend(range.clone());
         // Exact capacity: growing by doubling left up to half the largest array unused.
         let n = range.len();
-        hood.list.reserve_exact(blocks.iter().map(|b| b.1.len()).sum());
-        hood.first.reserve_exact(n + 1);
+        hood.fluid.reserve_exact(blocks.iter().map(|b| b.1.len()).sum());
+        hood.wall.reserve_exact(blocks.iter().map(|b| b.2.len()).sum());
+        hood.fluid_first.reserve_exact(n);
+        hood.wall_first.reserve_exact(n);
         for a in [&mut hood.moment, &mut hood.rho_hat, &mut hood.alpha] {
             a.reserve_exact(n);
         }
         hood.count.reserve_exact(n);
         hood.g_all.reserve_exact(n);
-        for (counts, list, scal, vecs) in blocks {
-            for c in counts {
-                let last = *hood.first.last().unwrap_or(&0);
-                hood.first.push(last + c as usize);
+        for (counts, fluid, wall, scal, vecs) in blocks {
+            for (cf, cw) in counts {
+                let (lf, lw) = (*hood.fluid_first.last().unwrap_or(&0), *hood.wall_first.last().unwrap_or(&0));
+                hood.fluid_first.push(lf + cf);
+                hood.wall_first.push(lw + cw);
             }
-            hood.list.extend(list);
+            hood.fluid.extend(fluid);
+            hood.wall.extend(wall);
             for [r, a, c, m] in scal {
                 hood.moment.push(m);
                 hood.rho_hat.push(r);
@@ -183,22 +199,6 @@ pub fn build<D: Dim, K: Kernel, const PERIODIC: bool>(k: &K, w: &World<D>, walls
             }
             hood.g_all.extend(vecs);
         }
-    }
-    // The fluid-only lists by fluid index.
-    let mut pos = vec![u32::MAX; w.len()];
-    for (k, &i) in hood.idx.iter().enumerate() {
-        pos[i] = k as u32;
-    }
-    hood.fluid_first = Vec::with_capacity(hood.len() + 1);
-    hood.fluid_first.push(0);
-    hood.fluid.reserve_exact(hood.list.iter().filter(|nb| nb.ratio > 0.0).count());
-    for k in 0..hood.len() {
-        for nb in &hood.list[hood.first[k]..hood.first[k + 1]] {
-            if nb.ratio > 0.0 {
-                hood.fluid.push(FluidNb { k: pos[nb.j as usize], vgw: nb.vgw });
-            }
-        }
-        hood.fluid_first.push(hood.fluid.len() as u32);
     }
     hood.rest = hood.idx.iter().map(|&i| rho0[i]).collect();
     hood.uniform = hood.rest.windows(2).all(|p| p[0] == p[1]);
@@ -212,7 +212,8 @@ pub fn density_rate<D: Dim>(hood: &Hood<D::Vector>, v: &[D::Vector]) -> Vec<f64>
         .with_min_len(256)
         .map(|k| {
             let vi = v[hood.idx[k]];
-            hood.of(k).iter().map(|nb| D::dot(vi - v[nb.j as usize], nb.vgw)).sum()
+            let fluid = hood.fluid_of(k).iter().map(|nb| D::dot(vi - v[hood.idx[nb.k as usize]], nb.vgw));
+            fluid.chain(hood.wall_of(k).iter().map(|nb| D::dot(vi - v[nb.j as usize], nb.vgw))).sum()
         })
         .collect()
 }
@@ -334,7 +335,7 @@ pub fn solve_with<D: Dim>(hood: &Hood<D::Vector>, sys: &System<'_>, kappa: &mut 
                 ap -= D::dot(acc[nb.k as usize], nb.vgw);
             }
             if moving {
-                for nb in hood.of(k).iter().filter(|nb| nb.ratio == 0.0) {
+                for nb in hood.wall_of(k) {
                     ap -= D::dot(wall_acc[nb.j as usize], nb.vgw);
                 }
             }
