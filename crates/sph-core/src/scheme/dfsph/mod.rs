@@ -235,7 +235,7 @@ impl<D: Dim> Dfsph<D> {
         let hood = &self.hood;
         // Too few neighbours (SPlisHSPlasH: 7 in 2D, 20 in 3D): no divergence source there.
         let few = if D::N == 2 { 7 } else { 20 };
-        let skip: Vec<bool> = hood.count.iter().map(|&c| (c as usize) < few).collect();
+        let skip: Vec<bool> = (0..hood.len()).map(|k| hood.count(k) < few).collect();
         let rate = solvers::density_rate::<D>(hood, &w.particles.v);
         let signed = self.settings.negative_pressure;
         let mut source: Vec<f64> = rate.iter().zip(&skip).map(|(&d, &s)| if s { 0.0 } else if signed { -d } else { -d.max(0.0) }).collect();
@@ -418,11 +418,11 @@ impl<D: Dim> Scheme<D> for Dfsph<D> {
                 }
             }
             self.neighbourhood(w);
-            let full = self.hood.count.iter().copied().max().unwrap_or(0);
-            let mut sums: Vec<f64> = (0..self.hood.len()).filter(|&k| self.hood.count[k] == full).map(|k| self.hood.rho_hat[k]).collect();
+            let full = (0..self.hood.len()).map(|k| self.hood.count(k)).max().unwrap_or(0);
+            let mut sums: Vec<f64> = (0..self.hood.len()).filter(|&k| self.hood.count(k) == full).map(|k| self.hood.rho_hat[k]).collect();
             sums.sort_by(f64::total_cmp);
             self.lattice_sum = sums.get(sums.len() / 2).copied().unwrap_or(1.0);
-            let mut moments: Vec<f64> = (0..self.hood.len()).filter(|&k| self.hood.count[k] == full).map(|k| self.hood.moment[k]).collect();
+            let mut moments: Vec<f64> = (0..self.hood.len()).filter(|&k| self.hood.count(k) == full).map(|k| self.hood.moment[k]).collect();
             moments.sort_by(f64::total_cmp);
             // After the volume calibration below the moment scales by 1/lattice_sum too.
             self.gradient_norm = moments.get(moments.len() / 2).copied().unwrap_or(1.0) / self.lattice_sum;

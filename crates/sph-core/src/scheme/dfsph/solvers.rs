@@ -55,8 +55,6 @@ pub struct Hood<V> {
     pub rho_hat: Vec<f64>,
     /// α_i.
     pub alpha: Vec<f64>,
-    /// Number of neighbours (fluid and wall).
-    pub count: Vec<u32>,
     /// −(1/d) Σ_all V_j r_ij·∇W_ij: the normalisation of the SPH gradient (1 in the continuum).
     pub moment: Vec<f64>,
     /// Σ_all V_j ∇W_ij: a_i = −κ_i · this − Σ_fluid ratio κ_j V_j ∇W_ij.
@@ -80,6 +78,11 @@ pub struct FluidNb<V> {
 }
 
 impl<V> Hood<V> {
+    /// Number of neighbours (fluid and wall) of fluid particle k.
+    #[inline]
+    pub fn count(&self, k: usize) -> usize {
+        (self.fluid_first[k + 1] - self.fluid_first[k] + self.wall_first[k + 1] - self.wall_first[k]) as usize
+    }
     /// Wall and body neighbours of fluid particle k.
     #[inline]
     pub fn wall_of(&self, k: usize) -> &[WallNb<V>] {
@@ -110,7 +113,7 @@ pub fn build<D: Dim, K: Kernel, const PERIODIC: bool>(k: &K, w: &World<D>, walls
         pos[i] = k as u32;
     }
     // Per block: neighbour counts (fluid, wall), the fluid and wall neighbours, the scalar sums.
-    type Block<V> = (Vec<(u32, u32)>, Vec<FluidNb<V>>, Vec<WallNb<V>>, Vec<[f64; 4]>, Vec<V>);
+    type Block<V> = (Vec<(u32, u32)>, Vec<FluidNb<V>>, Vec<WallNb<V>>, Vec<[f64; 3]>, Vec<V>);
     let mut hood = Hood::<D::Vector>::default();
     hood.fluid_first.push(0);
     hood.wall_first.push(0);
@@ -161,9 +164,8 @@ pub fn build<D: Dim, K: Kernel, const PERIODIC: bool>(k: &K, w: &World<D>, walls
                     let g_all = g_f + g_b;
                     let den = D::norm2(g_all) + sq;
                     let alpha = if den > 1e-9 / (w.physics.h * w.physics.h) { 1.0 / den } else { 0.0 };
-                    let c = fl[kk].len() + wl[kk].len();
                     counts.push((fl[kk].len() as u32, wl[kk].len() as u32));
-                    scal.push([rho[kk] + vol[i] * w0, alpha, c as f64, mom[kk]]);
+                    scal.push([rho[kk] + vol[i] * w0, alpha, mom[kk]]);
                     vecs.push(g_all);
                     fluid.append(&mut fl[kk]);
                     wall.append(&mut wl[kk]);
@@ -181,7 +183,6 @@ pub fn build<D: Dim, K: Kernel, const PERIODIC: bool>(k: &K, w: &World<D>, walls
         for a in [&mut hood.moment, &mut hood.rho_hat, &mut hood.alpha] {
             a.reserve_exact(n);
         }
-        hood.count.reserve_exact(n);
         hood.g_all.reserve_exact(n);
         for (counts, fluid, wall, scal, vecs) in blocks {
             for (cf, cw) in counts {
@@ -191,11 +192,10 @@ pub fn build<D: Dim, K: Kernel, const PERIODIC: bool>(k: &K, w: &World<D>, walls
             }
             hood.fluid.extend(fluid);
             hood.wall.extend(wall);
-            for [r, a, c, m] in scal {
+            for [r, a, m] in scal {
                 hood.moment.push(m);
                 hood.rho_hat.push(r);
                 hood.alpha.push(a);
-                hood.count.push(c as u32);
             }
             hood.g_all.extend(vecs);
         }
