@@ -45,6 +45,17 @@ TG_DX=0.04,0.02,0.01
 # The CFL factors of the *_cfl studies (simulation.cfl must lie in (0, 1]).
 CFL=0.1,0.2,0.3,0.4,0.6,0.8,1.0
 
+# Run two groups of studies: one after the other with STREAMS=1, else side by side.
+streams() {
+  if [[ "$STREAMS" == 1 ]]; then
+    "$1"; "$2"
+  else
+    "$1" & local a=$!
+    "$2" & local b=$!
+    wait $a; wait $b
+  fi
+}
+
 stream_a() {
   study dam_break_resolution dam_break_2d "${DB[@]}" --vary simulation.dx=$DB_DX
   study dam_break_kernel dam_break_2d "${DB[@]}" --set simulation.dx=0.005161879502661769 --vary simulation.kernel=$KERNELS
@@ -66,13 +77,7 @@ stream_b() {
   study hydrostatic_diffusion hydrostatic_2d "${HY[@]}" --set simulation.dx=0.04 \
     --vary 'simulation.density_diffusion=none,{ model = "fourtakas2019" }'
 }
-if [[ "$STREAMS" == 1 ]]; then
-  stream_a; stream_b
-else
-  stream_a & a=$!
-  stream_b & b=$!
-  wait $a; wait $b
-fi
+streams stream_a stream_b
 
 # Dam break self-convergence of the kinetic energy (the front against experiment does not converge:
 # its error is the model's, see dam_break_resolution).
@@ -97,13 +102,7 @@ presets_b() {
   study presets_taylor_green taylor_green_2d "${PRESET[@]}"
   study presets_hydrostatic hydrostatic_2d "${HY[@]}" "${PRESET[@]}"
 }
-if [[ "$STREAMS" == 1 ]]; then
-  presets_a; presets_b
-else
-  presets_a & a=$!
-  presets_b & b=$!
-  wait $a; wait $b
-fi
+streams presets_a presets_b
 
 # The two schemes side by side (issue 15): weakly compressible (the cases' default) against
 # divergence-free SPH (`simulation.scheme = "dfsph"`) at the same dx levels, and dfsph's own step and
@@ -126,13 +125,7 @@ schemes_b() {
     --vary simulation.scheme=wcsph,dfsph --vary simulation.dx=0.0073,0.005161879502661769,0.00365
 }
 if [[ "${SCHEMES:-1}" == 1 ]]; then
-  if [[ "$STREAMS" == 1 ]]; then
-    schemes_a; schemes_b
-  else
-    schemes_a & a=$!
-    schemes_b & b=$!
-    wait $a; wait $b
-  fi
+  streams schemes_a schemes_b
 fi
 
 # The far-wall probe pressure of the dam break (a/28, to t = 0.6 s) against cfl. `sph study --metric
