@@ -17,6 +17,7 @@ import sys
 
 import h5py
 import numpy as np
+from analytic import L, V0, u_exact
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 OUT = ROOT / "validation"
@@ -71,16 +72,6 @@ def dam_break(out, dx):
     return worst, f"{100 * worst:.1f}%"
 
 
-L, NU, F = 1e-3, 1e-6, 2e-4
-V0 = F * L * L / (8 * NU)
-
-
-def u_exact(y, t):
-    u = F / (2 * NU) * y * (L - y)
-    for k in range(200):
-        m = 2 * k + 1
-        u -= 4 * F * L * L / (NU * math.pi ** 3 * m ** 3) * np.sin(m * math.pi * y / L) * math.exp(-m * m * math.pi ** 2 * NU * t / L ** 2)
-    return u
 
 
 def poiseuille(out, dx):

@@ -15,6 +15,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
+from analytic import L, V0 as v0, u_exact
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 OUT = ROOT / "validation"
@@ -92,16 +93,6 @@ fig.savefig(OUT / "dam_break_front.png", dpi=110)
 lines += table + ["", "![front](dam_break_front.png)", ""]
 
 # ---------------------------------------------------------------- Poiseuille
-L, NU, F = 1e-3, 1e-6, 2e-4
-v0 = F * L * L / (8 * NU)
-
-
-def u_exact(y, t):
-    u = F / (2 * NU) * y * (L - y)
-    for k in range(200):
-        m = 2 * k + 1
-        u -= 4 * F * L * L / (NU * math.pi ** 3 * m ** 3) * np.sin(m * math.pi * y / L) * math.exp(-m * m * math.pi ** 2 * NU * t / L ** 2)
-    return u
 
 
 lines += ["## Start-up Poiseuille flow (Morris, Fox & Zhu 1997)", "",
