@@ -5,6 +5,7 @@
 mod convert;
 mod errors;
 mod frame;
+mod progress;
 mod simulation;
 mod study;
 

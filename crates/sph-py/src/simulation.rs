@@ -5,6 +5,7 @@
 use crate::convert::{self, json_to_py};
 use crate::errors::{core_error, instability_error, scene_error, OutputError};
 use crate::frame::PyFrame;
+use crate::progress::Bar;
 use numpy::{PyArray1, PyArray2, PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -115,59 +116,6 @@ impl PySimulation {
         // Through JSON text, so that the keys keep the order of run.json.
         let text = serde_json::to_string(s).map_err(|e| OutputError::new_err(e.to_string()))?;
         py.import("json")?.call_method1("loads", (text,))
-    }
-}
-
-/// A tqdm progress bar over simulated time (tqdm.auto: a widget in notebooks, text in terminals).
-struct Bar<'py> {
-    bar: Bound<'py, PyAny>,
-    shown: f64,
-}
-
-impl<'py> Bar<'py> {
-    fn new(py: Python<'py>, from: f64, to: f64) -> PyResult<Self> {
-        let kw = PyDict::new(py);
-        kw.set_item("total", (to - from).max(0.0))?;
-        kw.set_item("unit", "s")?;
-        kw.set_item("desc", "sph")?;
-        kw.set_item("disable", false)?;
-        kw.set_item("dynamic_ncols", true)?;
-        kw.set_item("bar_format", "{desc}: {percentage:3.0f}%|{bar}| t = {n:.4g}/{total:.4g} s [{elapsed}<{remaining}{postfix}]")?;
-        // tqdm.auto picks the notebook widget inside Jupyter; without ipywidgets that fails, so
-        // fall back to the plain text bar.
-        let bar = match py
-            .import("tqdm.auto")
-            .and_then(|m| m.getattr("tqdm")?.call((), Some(&kw)))
-        {
-            Ok(b) => b,
-            Err(_) => py.import("tqdm")?.getattr("tqdm")?.call((), Some(&kw))?,
-        };
-        Ok(Self { bar, shown: from })
-    }
-
-    fn update(&mut self, p: &sph_core::Progress, rate: f64) -> PyResult<()> {
-        let kw = PyDict::new(self.bar.py());
-        kw.set_item("refresh", false)?;
-        self.bar.call_method(
-            "set_postfix_str",
-            (format!(
-                "step {}, dt {:.2e} s, {:.2} M particle-steps/s",
-                p.steps,
-                p.dt,
-                rate / 1e6
-            ),),
-            Some(&kw),
-        )?;
-        let dt = p.time - self.shown;
-        if dt > 0.0 {
-            self.bar.call_method1("update", (dt,))?;
-            self.shown = p.time;
-        }
-        Ok(())
-    }
-
-    fn close(&self) {
-        let _ = self.bar.call_method0("close");
     }
 }
 
