@@ -45,6 +45,7 @@ pub fn capture<D: Dim>(m: &Model<D>) -> Snapshot {
         constraints: _,
         reduce: _,
         open: _,
+        skin: _,
     } = w;
     w.particles.save(&mut s);
     s.put_text("sets/name", w.sets.iter().map(|x| x.name.clone()).collect());
@@ -55,6 +56,12 @@ pub fn capture<D: Dim>(m: &Model<D>) -> Snapshot {
         o.save(&mut s);
     }
     w.constraints.save(&mut s);
+    if let Some(skin) = &w.skin {
+        // Every field named: the accelerations evolve; masses, springs and the period come from
+        // the scene, the range from the sets.
+        let crate::body::Skin { particles: _, mass: _, links: _, anchors: _, accel, period: _ } = skin;
+        s.put_f64("skin/accel", 3, accel.iter().flat_map(|a| a.to_array()).collect());
+    }
     m.scheme.save_state(&mut s);
     let code = LIMITS.iter().position(|l| *l == w.dt_limit).unwrap_or(0) as u64;
     s.put_u64("world/counters", vec![w.steps, w.particle_steps, code]);
@@ -86,6 +93,14 @@ pub fn restore<D: Dim>(m: &mut Model<D>, s: &Snapshot) -> Result<(), String> {
         }
     }
     load_bodies(&mut w.bodies, s)?;
+    if let Some(skin) = &mut w.skin {
+        if let Some(k) = w.sets.iter().position(|x| matches!(x.kind, crate::particles::SetKind::Skin { .. })) {
+            skin.particles = w.sets[k].range.clone();
+        }
+        let n = skin.mass.len();
+        let a = s.f64_n("skin/accel", 3 * n)?;
+        skin.accel = (0..n).map(|k| v3(&a, k)).collect();
+    }
     if let Some(o) = &mut w.open {
         o.load(s)?;
     }

@@ -281,5 +281,5 @@ pub fn render(frame: &Frame, field: &Field, path: &Path, width: usize) -> Result
 
 /// Body particles of either coupling, by their output code.
 fn is_body(kind: u8) -> bool {
-    kind == crate::particles::Kind::Body as u8 || kind == crate::particles::Kind::Solid as u8
+    kind == crate::particles::Kind::Body as u8 || kind == crate::particles::Kind::Solid as u8 || kind == crate::particles::Kind::Skin as u8
 }

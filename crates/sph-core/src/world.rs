@@ -2,7 +2,7 @@
 //! physics, rigid bodies, time, and the checks every scheme shares (time-step limits, the
 //! stability guard). How a step advances this state is a [`crate::scheme`]'s business.
 
-use crate::body::{self, Body, Constraints, Unconstrained};
+use crate::body::{self, Body, Constraints, Skin, Unconstrained};
 use crate::dim::Dim;
 use crate::error::StepError;
 use crate::neighbours::{Lattice, Periodic, SetGrid, Walk};
@@ -48,7 +48,7 @@ pub enum DtLimit {
     Output,
     /// Capillary condition 0.25 √(ρ̄ h³/(2π σ)) of surface tension.
     Capillary,
-    /// An explicit spring between bodies: dt ≤ ½/ω (ω² = k/m_eff) or ½ m_eff/c
+    /// An explicit spring between bodies or of a skin: dt ≤ ½/ω (ω² = k/m_eff) or ½ m_eff/c
     /// ([`crate::body::joints::SPRING_DT`]).
     Spring,
 }
@@ -104,6 +104,8 @@ pub struct World<D: Dim> {
     /// Inlets and outlets ([`crate::open_boundary`]); `None` in a closed scene, which then runs
     /// none of their code.
     pub open: Option<OpenBoundaries<D>>,
+    /// The skin between linked bodies ([`crate::body::skin`]); `None` without a `[[skin]]`.
+    pub skin: Option<Skin>,
 }
 
 impl<D: Dim> World<D> {
@@ -137,6 +139,7 @@ impl<D: Dim> World<D> {
             constraints: Box::new(Unconstrained),
             reduce: Reduce::default(),
             open: None,
+            skin: None,
         };
         for k in 0..w.sets.len() {
             if let SetKind::Body { body, .. } = w.sets[k].kind {
@@ -198,7 +201,7 @@ impl<D: Dim> World<D> {
         for k in 0..self.sets.len() {
             match self.sets[k].kind {
                 SetKind::Fluid { .. } => self.sort_set(k),
-                SetKind::Body { .. } => {
+                SetKind::Body { .. } | SetKind::Skin { .. } => {
                     let range = self.sets[k].range.clone();
                     let (mut grid, order) = SetGrid::build::<D>(&self.lattice, &self.particles.x[range]);
                     grid.order = Some(order);
@@ -256,6 +259,9 @@ impl<D: Dim> World<D> {
         for b in &self.bodies {
             b.place(&mut self.particles);
         }
+        if let Some(skin) = &self.skin {
+            skin.place(&mut self.particles);
+        }
     }
 
     /// Force and torque on every body from the last force evaluation.
@@ -289,6 +295,9 @@ impl<D: Dim> World<D> {
         for b in &self.bodies {
             e.v_max = e.v_max.max(b.speed_bound());
             e.a_max = e.a_max.max(b.acceleration_bound(g));
+        }
+        if let Some(skin) = &self.skin {
+            e.v_max = e.v_max.max(skin.max_speed(ps));
         }
         e
     }
@@ -325,8 +334,10 @@ impl<D: Dim> World<D> {
 
     /// `(dt, limit)` shortened to the explicit springs' limit when that is smaller.
     pub fn spring_limit(&self, dt: f64, limit: DtLimit) -> (f64, DtLimit) {
-        match self.constraints.max_dt() {
-            Some((d, _)) if d < dt => (d, DtLimit::Spring),
+        let springs = self.constraints.max_dt().map(|(d, _)| d);
+        let skin = self.skin.as_ref().and_then(|s| s.max_dt());
+        match springs.into_iter().chain(skin).reduce(f64::min) {
+            Some(d) if d < dt => (d, DtLimit::Spring),
             _ => (dt, limit),
         }
     }

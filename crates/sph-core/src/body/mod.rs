@@ -16,12 +16,14 @@ pub mod linked;
 pub mod state;
 pub mod motion;
 pub mod shape;
+pub mod skin;
 
 pub use constraints::{Constraints, Unconstrained};
 pub use linked::Linked;
 pub use state::BodyState;
 pub use motion::Motion;
 pub use shape::Shape;
+pub use skin::Skin;
 
 use crate::dim::Dim;
 use crate::particles::Particles;

@@ -17,6 +17,9 @@ pub enum Kind {
     Body = 3,
     /// A solid particle of a pressure-coupled rigid body (Adami, Hu & Adams 2012).
     Solid = 4,
+    /// A skin particle between linked bodies: a spring-held point mass that meets the fluid as a
+    /// solid particle (see [`crate::body::skin`]).
+    Skin = 5,
 }
 
 /// What a set of particles is and how it takes part in a step.
@@ -55,6 +58,11 @@ pub enum SetKind {
         /// True for the pressure coupling (solid particles), false for boundary force particles.
         solid: bool,
     },
+    /// The skin particles of every `[[skin]]` (moving solid particles, [`crate::body::skin`]).
+    Skin {
+        /// Index into [`crate::physics::Physics::boundary_groups`].
+        group: usize,
+    },
 }
 
 /// A named set of particles: a contiguous index range of the storage.
@@ -80,6 +88,7 @@ impl ParticleSet {
             SetKind::BoundaryForce { .. } => Kind::Boundary,
             SetKind::Body { solid: true, .. } => Kind::Solid,
             SetKind::Body { solid: false, .. } => Kind::Body,
+            SetKind::Skin { .. } => Kind::Skin,
         }
     }
 
@@ -87,7 +96,7 @@ impl ParticleSet {
     pub fn material(&self) -> u16 {
         match self.kind {
             SetKind::Fluid { fluid } | SetKind::Wall { fluid } | SetKind::SolidWall { fluid, .. } => fluid as u16,
-            SetKind::BoundaryForce { group } | SetKind::Body { group, .. } => group as u16,
+            SetKind::BoundaryForce { group } | SetKind::Body { group, .. } | SetKind::Skin { group } => group as u16,
         }
     }
 
@@ -103,9 +112,9 @@ impl ParticleSet {
     }
 
     /// True for particles whose pressure is extrapolated from the fluid (solid walls, the solid
-    /// particles of pressure-coupled bodies).
+    /// particles of pressure-coupled bodies, skin particles).
     pub fn is_solid(&self) -> bool {
-        matches!(self.kind, SetKind::SolidWall { .. } | SetKind::Body { solid: true, .. })
+        matches!(self.kind, SetKind::SolidWall { .. } | SetKind::Body { solid: true, .. } | SetKind::Skin { .. })
     }
 
     /// True when the set moves every step and must be re-sorted into cells (fluid).

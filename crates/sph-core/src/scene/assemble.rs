@@ -214,6 +214,18 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>, gaug
         let margin: Vec<f64> = scene.body.iter().map(|b| if b.coupling == super::Coupling::Pressure { 0.0 } else { 0.5 * dx }).collect();
         seeds.retain(|sd| !shapes.iter().zip(&margin).any(|(s, m)| s.contains(&sd.x[..D::N], *m)));
     }
+    // Each body's solid particles continue the lattice of the fill around its centroid (else the
+    // first fill), so at rest the fluid meets a solid of its own arrangement.
+    let origins: Vec<Vec<f64>> = shapes
+        .iter()
+        .map(|s| {
+            let c = s.mass_properties().centroid;
+            regions.iter().find(|r| (r.inside)(&c[..D::N])).or(regions.first()).map_or(vec![0.0; D::N], |r| r.lo.clone())
+        })
+        .collect();
+    // A skin takes the fluid's place in the gaps between its bodies.
+    let skin_gaps = super::skin::gaps::<D>(scene, cx, &shapes, &origins, dx)?;
+    seeds.retain(|sd| !super::skin::covers(&skin_gaps, &sd.x, dx));
 
     // Height along -g, for hydrostatic starts and default speeds.
     let up: Vec<f64> = if g_mag > 0.0 { D::to_vec(gravity).iter().map(|c| -c / g_mag).collect() } else { vec![0.0; D::N] };
@@ -374,16 +386,9 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>, gaug
         }
         sets.push(ParticleSet { name, kind, range: start..ps.len(), measured: false });
     }
-    // Each body's solid particles continue the lattice of the fill around its centroid (else the
-    // first fill), so at rest the fluid meets a solid of its own arrangement.
-    let origins: Vec<Vec<f64>> = shapes
-        .iter()
-        .map(|s| {
-            let c = s.mass_properties().centroid;
-            regions.iter().find(|r| (r.inside)(&c[..D::N])).or(regions.first()).map_or(vec![0.0; D::N], |r| r.lo.clone())
-        })
-        .collect();
     let mut bodies = super::bodies::build::<D>(scene, cx, &shapes, &origins, &env, rho0, &mut ps, &mut sets, &mut groups)?;
+    let acoustic_dt = s.cfl.unwrap_or(super::DEFAULT_CFL) * h / env.c0_max;
+    let mut skin = super::skin::build::<D>(scene, cx, &skin_gaps, &mut bodies, rho0, dx, acoustic_dt, &mut ps, &mut sets, &mut groups)?;
     let linked = super::joints::build::<D>(scene, cx, &shapes, &mut bodies)?;
     for s in &shapes {
         let (l, u) = s.bounds();
@@ -513,6 +518,13 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>, gaug
     if let Some(l) = linked {
         world.constraints = Box::new(l);
     }
+    if let Some(sk) = &mut skin {
+        for a in 0..D::N {
+            sk.period[a] = if per[a] { D::get(hi, a) - D::get(lo, a) } else { 0.0 };
+        }
+    }
+    world.skin = skin;
+    world.place_bodies();
     super::dfsph::check_other_scheme(scene, cx)?;
     let scheme: Box<dyn crate::scheme::Scheme<D>> = match s.scheme {
         SchemeKind::Wcsph => Box::new(Wcsph::new(&world)),

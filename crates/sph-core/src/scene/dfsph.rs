@@ -146,6 +146,9 @@ pub(super) fn settings(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>) -> R
     if !scene.spring.is_empty() {
         return Err(cx.err("spring", "springs are not validated with simulation.scheme = \"dfsph\" (its bodies step with symplectic Euler): use simulation.scheme = \"wcsph\""));
     }
+    if !scene.skin.is_empty() {
+        return Err(cx.err("skin", "a skin is stepped by the wcsph scheme's drift–kick–drift only (the dfsph solves do not see its particles): use simulation.scheme = \"wcsph\""));
+    }
     if s.density_diffusion.is_some() {
         warnings.push(
             "simulation.density_diffusion is ignored with simulation.scheme = \"dfsph\": the density is summed, not integrated".into(),

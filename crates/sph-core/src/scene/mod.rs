@@ -12,6 +12,7 @@ mod load;
 mod multi_fluid;
 mod open;
 mod quality;
+mod skin;
 mod tracers;
 mod surface_tension;
 mod validate;
@@ -24,6 +25,7 @@ pub use body_cfg::{BodyCfg, Coupling, EllipseCfg, MotionCfg, Numbers};
 pub use dfsph::DfsphCfg;
 pub use joints::{GaitCfg, JointCfg, JointType, SpringCfg};
 pub use quality::{Preset, Quality};
+pub use skin::SkinCfg;
 pub use tracers::TracerCfg;
 pub use surface_tension::SurfaceTensionCfg;
 pub use value::Value;
@@ -64,6 +66,9 @@ pub struct Scene {
     /// Springs and dampers between body points or a body point and a world point (2D).
     #[serde(default)]
     pub spring: Vec<SpringCfg>,
+    /// Elastic skins over chains of bodies (2D; `docs/scenes.md`, skin).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub skin: Vec<SkinCfg>,
     /// Open boundaries where fluid enters ([`crate::open_boundary`]).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub inlet: Vec<InletCfg>,

@@ -62,7 +62,7 @@ pub fn equation_of_state<D: Dim>(w: &mut World<D>) {
                 p.par_iter_mut().zip(rho.par_iter()).with_min_len(1024).for_each(|(p, &rho)| *p = eos.pressure(rho));
             }
             SetKind::BoundaryForce { .. } | SetKind::Body { solid: false, .. } => w.particles.p[r].fill(0.0),
-            SetKind::Body { solid: true, .. } | SetKind::SolidWall { .. } => {}
+            SetKind::Body { solid: true, .. } | SetKind::SolidWall { .. } | SetKind::Skin { .. } => {}
         }
     }
 }

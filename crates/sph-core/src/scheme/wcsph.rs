@@ -13,7 +13,7 @@
 //!
 //! Stages: drift → neighbours → equation of state (+ solid pressure) → forces (pressure and
 //! non-pressure pair terms in one walk, surface tension if named, gravity) → kick + drift → body dynamics (gather, constraint
-//! hook and kick, drift) → density (continuity walk) → shifting (if named) → guard.
+//! hook and kick, drift; a skin's particles with them) → density (continuity walk) → shifting (if named) → guard.
 
 use super::pass::{self, Pass};
 use super::stages;
@@ -251,6 +251,9 @@ impl<D: Dim> Scheme<D> for Wcsph<D> {
             for b in &mut w.bodies {
                 b.drift(half, t_half);
             }
+            if let Some(skin) = &w.skin {
+                skin.drift(&mut w.particles, half);
+            }
             w.place_bodies();
         }
         w.wrap_periodic();
@@ -279,11 +282,18 @@ impl<D: Dim> Scheme<D> for Wcsph<D> {
             // hook, which may couple them), then the second drift.
             w.gather_bodies();
             let (g, t0, t1) = (w.gravity3(), w.time, w.time + dt);
+            if let Some(skin) = &mut w.skin {
+                // Before the bodies' kick: the skin's anchors add to their force and torque.
+                skin.kick(&mut w.particles, &mut w.bodies, dt, damp, g);
+            }
             if let Err(msg) = w.constraints.kick(&mut w.bodies, dt, g, damp, t0) {
                 return Err(w.fail(w.bodies[0].particles.start, "constraint", msg));
             }
             for b in &mut w.bodies {
                 b.drift(half, t1);
+            }
+            if let Some(skin) = &w.skin {
+                skin.drift(&mut w.particles, half);
             }
             if let Err(msg) = w.constraints.after_drift(&mut w.bodies, t1) {
                 return Err(w.fail(w.bodies[0].particles.start, "constraint", msg));

@@ -9,6 +9,7 @@
 //! | fluid ← solid (pressure-coupled body, `adami2012` wall) | pressure, viscosity (no-slip), artificial viscosity | continuity |
 //! | fluid ← boundary force particles (fixed or on a body) | boundary force | — |
 //! | solid ← fluid | the reaction: pressure, viscosity, artificial viscosity | — |
+//! | fluid ← skin, skin ← fluid | as fluid ← solid and solid ← fluid | continuity (fluid) |
 //! | body boundary force particle ← fluid | boundary force reaction | — |
 //! | free body ← wall, boundary, other bodies | contact (boundary force) | — |
 //! | measured wall ← fluid (force gauge) | the reaction (as for solids / boundary force particles) | — |
@@ -88,7 +89,7 @@ pub fn force_terms<D: Dim>(phys: &Physics<D>, sets: &[ParticleSet], dst: usize, 
                 }
             }
             SetKind::SolidWall { slip: true, .. } => core = Some(pressure(phys)),
-            SetKind::Body { solid: true, .. } | SetKind::SolidWall { .. } => {
+            SetKind::Body { solid: true, .. } | SetKind::SolidWall { .. } | SetKind::Skin { .. } => {
                 core = Some(pressure(phys));
                 viscous(phys, (mats[a].nu, mats[a].nu), mats[a].eos.c0, Mirror::Source, &mut t);
             }
@@ -113,9 +114,17 @@ pub fn force_terms<D: Dim>(phys: &Physics<D>, sets: &[ParticleSet], dst: usize, 
                 SetKind::Body { body: other, group: g2, .. } if other != body && !phys.linked_bodies.iter().any(|&(a, b)| (a, b) == (body, other) || (b, a) == (body, other)) => {
                     core = Some(ForceCore::BoundaryForce(BoundaryForce { strength: 0.5 * (strength(group) + strength(g2)), inv_h, role: Role::Contact }))
                 }
-                SetKind::Body { .. } => {}
+                // A body and the skin on it are held together by the skin's springs.
+                SetKind::Body { .. } | SetKind::Skin { .. } => {}
             }
         }
+        // Skin particles feel the fluid's reaction (their springs hold them to each other and to
+        // the bodies; they touch nothing else).
+        (SetKind::Skin { .. }, SetKind::Fluid { fluid: a }) => {
+            core = Some(pressure(phys));
+            viscous(phys, (mats[a].nu, mats[a].nu), mats[a].eos.c0, Mirror::Destination, &mut t);
+        }
+        (SetKind::Skin { .. }, _) => {}
         // A measured wall (a force gauge names it) feels the reaction of the fluid's pair terms.
         (SetKind::Wall { fluid: b } | SetKind::SolidWall { fluid: b, .. }, SetKind::Fluid { fluid: a }) if d.measured => {
             core = Some(pressure(phys));
