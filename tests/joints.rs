@@ -266,54 +266,9 @@ fn scenes_without_joints_kick_bodies_alone() {
     assert!(sim.joints().0.is_empty() && sim.joints().1.is_empty());
 }
 
-/// Run `cases/swimmer_2d.toml` with gait amplitude `a` [rad] and phase ψ = `psi` on the back
-/// hinge to t = 2.25 s (a quarter-period ramp, then two gait periods). Returns the swimmer's
-/// centre-of-mass x displacement over the two full periods (t = 0.25 → 2.25 s), its y
-/// displacement, and the largest |fluid + body momentum| / Σ|m v| over the run.
+/// The swimmer of `cases/swimmer_2d.toml` (tests/common/swimmer.rs).
 fn swim(a: f64, psi: f64) -> (f64, f64, f64) {
-    let amp = format!("{a}");
-    let o = [
-        format!("joint[0].gait.amplitude={amp}"),
-        format!("joint[1].gait.amplitude={amp}"),
-        format!("joint[1].gait.phase={psi}"),
-    ];
-    let o: Vec<&str> = o.iter().map(|s| s.as_str()).collect();
-    let mut sim = case("swimmer_2d", &o);
-    let com = |sim: &Simulation| {
-        let b = sim.bodies();
-        let m: f64 = b.iter().map(|b| b.mass).sum();
-        [0, 1].map(|k| b.iter().map(|b| b.mass * b.position[k]).sum::<f64>() / m)
-    };
-    let mut worst = 0.0f64;
-    let mut start = [0.0; 2];
-    let mut k = 0;
-    while sim.time() < 2.25 - 1e-9 {
-        let t_next = (sim.time() + 0.01).min(2.25);
-        advance(&mut sim, t_next);
-        k += 1;
-        if (sim.time() - 0.25).abs() < 1e-9 {
-            start = com(&sim);
-        }
-        if k % 5 == 0 {
-            // Total momentum: fluid (the diagnostics) plus bodies; scale Σ|m v| over everything.
-            let d = sim.diagnostics();
-            let f = sim.frame();
-            let (mut total, mut scale) = ([d.momentum[0], d.momentum[1]], 0.0);
-            for (i, m) in f.mass.iter().enumerate() {
-                if f.kind[i] == sph_core::Kind::Fluid as u8 {
-                    scale += m * (f.velocity[2 * i].powi(2) + f.velocity[2 * i + 1].powi(2)).sqrt();
-                }
-            }
-            for b in sim.bodies() {
-                total[0] += b.mass * b.velocity[0];
-                total[1] += b.mass * b.velocity[1];
-                scale += b.mass * (b.velocity[0].powi(2) + b.velocity[1].powi(2)).sqrt();
-            }
-            worst = worst.max(total[0].hypot(total[1]) / scale);
-        }
-    }
-    let end = com(&sim);
-    (end[0] - start[0], end[1] - start[1], worst)
+    common::swimmer::swim("swimmer_2d", a, psi)
 }
 
 #[test]

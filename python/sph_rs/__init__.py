@@ -13,7 +13,7 @@ NumPy arrays and errors, and adds a scene builder.
 - ``sim.diagnostics()``, ``sim.write_frame(dir)``, ``read_output(dir)``: diagnostics and the
   CLI's output files.
 - ``Kind``: the particle kinds as an ``IntEnum`` (``Kind.FLUID`` = 0, ``BOUNDARY`` = 1, ``WALL``
-  = 2, ``BODY`` = 3, ``SOLID`` = 4); ``FLUID``, ``BOUNDARY``, ... are the same members.
+  = 2, ``BODY`` = 3, ``SOLID`` = 4, ``SKIN`` = 5); ``FLUID``, ``BOUNDARY``, ... are the same members.
 - ``SceneError`` (file, line, key), ``InstabilityError`` (step, time, particle, quantity),
   ``OutputError``: all subclasses of ``SphError``.
 
@@ -51,6 +51,8 @@ class Kind(IntEnum):
     """A rigid body's boundary force particles (3; ``coupling = "boundary_force"``)."""
     SOLID = _sph_rs.SOLID
     """A rigid body's solid particles (4; ``coupling = "pressure"``, the default)."""
+    SKIN = _sph_rs.SKIN
+    """Skin particles between linked bodies (5; ``[[skin]]``)."""
 
 
 # The module constants of earlier versions: the same members (they compare equal to the codes).
@@ -59,6 +61,7 @@ BOUNDARY = Kind.BOUNDARY
 WALL = Kind.WALL
 BODY = Kind.BODY
 SOLID = Kind.SOLID
+SKIN = Kind.SKIN
 
 __all__ = [
     "BOUNDARY",
@@ -66,6 +69,7 @@ __all__ = [
     "WALL",
     "BODY",
     "SOLID",
+    "SKIN",
     "Frame",
     "InstabilityError",
     "Kind",

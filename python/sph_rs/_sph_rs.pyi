@@ -20,6 +20,7 @@ WALL: Final[int]
 BODY: Final[int]
 """Kind code of a rigid body's boundary force particles (3; `coupling = "boundary_force"`)."""
 SOLID: Final[int]
+SKIN: Final[int]
 """Kind code of a rigid body's solid particles (4; `coupling = "pressure"`, the default)."""
 
 _Path = str | os.PathLike[str]
@@ -181,6 +182,11 @@ class Simulation:
         [N m], damper_power [W] (a hinge's spring–damper; 0 without one); kind ("spring"),
         name, length, extension [m], rate [m/s], tension [N], dissipated_power [W]. Empty without
         [[joint]]/[[spring]]."""
+    @property
+    def skin(self) -> dict[str, Any] | None:
+        """The skin ([[skin]]): particles, links, anchors (counts), mass [kg], stiffness [N/m],
+        kinetic_energy, elastic_energy [J], max_stretch (largest relative stretch of a skin
+        spring); None without a skin."""
     def sample_probes(self) -> dict[str, dict[str, Any]]:
         """Samples at the scene's probes."""
     def frame(self) -> Frame:

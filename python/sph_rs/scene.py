@@ -23,7 +23,7 @@ if TYPE_CHECKING:
 __all__ = ["Scene"]
 
 # Top-level tables, in the order they are written.
-_ARRAYS = ("fluid", "tracer", "surface_tension", "fill", "boundary", "probe", "gauge", "body", "joint", "spring", "inlet", "outlet")
+_ARRAYS = ("fluid", "tracer", "surface_tension", "fill", "boundary", "probe", "gauge", "body", "joint", "spring", "skin", "inlet", "outlet")
 
 
 def _plain(v: Any) -> Any:

@@ -3,6 +3,7 @@
 #![allow(dead_code)]
 
 pub mod guarded;
+pub mod swimmer;
 
 use sph_core::{Frame, Simulation};
 use std::path::PathBuf;

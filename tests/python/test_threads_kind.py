@@ -37,7 +37,7 @@ def test_study_threads(tmp_path):
 
 def test_kind_is_an_int_enum_and_the_old_constants_still_work(small_dam):
     assert issubclass(sph_rs.Kind, enum.IntEnum)
-    assert [(k.name, int(k)) for k in sph_rs.Kind] == [("FLUID", 0), ("BOUNDARY", 1), ("WALL", 2), ("BODY", 3), ("SOLID", 4)]
+    assert [(k.name, int(k)) for k in sph_rs.Kind] == [("FLUID", 0), ("BOUNDARY", 1), ("WALL", 2), ("BODY", 3), ("SOLID", 4), ("SKIN", 5)]
     assert sph_rs.FLUID is sph_rs.Kind.FLUID and sph_rs.SOLID is sph_rs.Kind.SOLID
     assert sph_rs.FLUID == 0 and sph_rs.BOUNDARY == 1 and sph_rs.WALL == 2 and sph_rs.BODY == 3 and sph_rs.SOLID == 4
     kinds = small_dam.kinds

@@ -178,6 +178,16 @@ fn check(scene: &Path, set: &[String]) -> ExitCode {
         sim.count(Kind::Wall),
         sim.count(Kind::Body) + sim.count(Kind::Solid)
     );
+    if let Some(sk) = sim.skin() {
+        out!(
+            "skin: {} particles, {} springs between them and {} anchors to the bodies, k = {:.4e} N/m, mass {:.4e} kg (taken from the bodies)",
+            sk.particles,
+            sk.links,
+            sk.anchors,
+            sk.stiffness,
+            sk.mass
+        );
+    }
     for b in sim.bodies() {
         out!(
             "body {}: {}, mass {:.6e} kg, centre of mass {:?} m",

@@ -231,6 +231,11 @@ impl Simulation {
         with_world!(&self.world, |w| w.bodies.iter().map(BodyState::from).collect())
     }
 
+    /// The skin's state (`[[skin]]`), if the scene has one.
+    pub fn skin(&self) -> Option<crate::body::skin::SkinReport> {
+        with_world!(&self.world, |w| w.skin.as_ref().map(|s| s.report(&w.particles, &w.bodies)))
+    }
+
     /// Each `[[fluid]]` as assembled, in scene order: the derived sound speed and the shared
     /// background pressure included (several fluids: `docs/scenes.md`).
     pub fn fluids(&self) -> Vec<FluidInfo> {

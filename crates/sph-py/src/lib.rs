@@ -35,6 +35,7 @@ fn _sph_rs(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("WALL", sph_core::Kind::Wall as u8)?;
     m.add("BODY", sph_core::Kind::Body as u8)?;
     m.add("SOLID", sph_core::Kind::Solid as u8)?;
+    m.add("SKIN", sph_core::Kind::Skin as u8)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

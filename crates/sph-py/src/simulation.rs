@@ -497,6 +497,24 @@ impl PySimulation {
         Ok(out)
     }
 
+    /// The skin (`[[skin]]`) now: a dict with "particles", "links", "anchors" (counts), "mass"
+    /// [kg], "stiffness" [N/m], "kinetic_energy", "elastic_energy" [J] and "max_stretch"
+    /// (largest |ℓ − ℓ₀|/ℓ₀ of a skin–skin spring); None without a skin.
+    #[getter]
+    fn skin<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
+        let Some(s) = self.sim.skin() else { return Ok(None) };
+        let d = PyDict::new(py);
+        d.set_item("particles", s.particles)?;
+        d.set_item("links", s.links)?;
+        d.set_item("anchors", s.anchors)?;
+        d.set_item("mass", s.mass)?;
+        d.set_item("stiffness", s.stiffness)?;
+        d.set_item("kinetic_energy", s.kinetic)?;
+        d.set_item("elastic_energy", s.elastic)?;
+        d.set_item("max_stretch", s.max_stretch)?;
+        Ok(Some(d))
+    }
+
     /// The assembled pipeline, one line per entry: the scheme, the particle sets, and each stage
     /// with its terms and the sets they act between (what `sph check` prints).
     fn pipeline(&self) -> Vec<String> {

@@ -211,3 +211,46 @@ pub fn take_mass(body: &mut Body, share: f64) -> Result<(), String> {
     }
     Ok(())
 }
+
+/// The state of a skin, for `sph check`, tests and Python.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SkinReport {
+    /// Skin particles.
+    pub particles: usize,
+    /// Skin–skin springs.
+    pub links: usize,
+    /// Skin–body anchor springs.
+    pub anchors: usize,
+    /// Total mass [kg] (taken from the bodies).
+    pub mass: f64,
+    /// Stiffness of the skin–skin springs [N/m] (the largest, when tables differ).
+    pub stiffness: f64,
+    /// Kinetic energy of the skin particles [J].
+    pub kinetic: f64,
+    /// Elastic energy of every spring [J].
+    pub elastic: f64,
+    /// Largest relative stretch |ℓ − ℓ₀|/ℓ₀ of a skin–skin spring.
+    pub max_stretch: f64,
+}
+
+impl Skin {
+    /// The skin's state now.
+    pub fn report<D: Dim>(&self, ps: &Particles<D>, bodies: &[Body]) -> SkinReport {
+        let s0 = self.particles.start;
+        let max_stretch = self
+            .links
+            .iter()
+            .map(|l| (self.delta(to3::<D>(ps.x[s0 + l.b]), to3::<D>(ps.x[s0 + l.a])).length() - l.rest).abs() / l.rest)
+            .fold(0.0, f64::max);
+        SkinReport {
+            particles: self.mass.len(),
+            links: self.links.len(),
+            anchors: self.anchors.len(),
+            mass: self.total_mass(),
+            stiffness: self.links.iter().map(|l| l.stiffness).fold(0.0, f64::max),
+            kinetic: self.kinetic_energy(ps),
+            elastic: self.elastic_energy(ps, bodies),
+            max_stretch,
+        }
+    }
+}

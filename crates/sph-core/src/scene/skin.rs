@@ -207,6 +207,9 @@ pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, gaps: &[Gap], bodies: &mut 
         // (Skin::max_dt's bound), scaled so its limit equals the acoustic step.
         let k = match s.stiffness {
             Some(k) => k,
+            None if !acoustic_dt.is_finite() => {
+                return Err(cx.err(&key("stiffness"), "give it [N/m]: without fluid there is no acoustic time step to derive the default from"));
+            }
             None => {
                 let probe = Skin { particles: 0..0, mass: mass[first..].to_vec(), links: Vec::new(), anchors: Vec::new(), accel: Vec::new(), period: [0.0; 3] };
                 let mut unit = probe.clone();

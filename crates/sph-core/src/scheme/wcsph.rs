@@ -192,6 +192,14 @@ impl<D: Dim> Scheme<D> for Wcsph<D> {
             let mut lines = d.lines();
             let mut body = vec![format!("{} bodies: gather force and torque → {} → drift", w.bodies.len(), lines.next().unwrap_or_default())];
             body.extend(lines.map(|l| l.trim().to_string()));
+            if let Some(sk) = &w.skin {
+                body.push(format!(
+                    "skin: {} particles drift and kick with the bodies: fluid reaction + {} springs between them + {} anchors (their reactions join the bodies' force before the kick)",
+                    sk.mass.len(),
+                    sk.links.len(),
+                    sk.anchors.len()
+                ));
+            }
             out.push(st("body dynamics", body));
         }
         out.push(st("density", self.rates.describe(&w.sets)));
