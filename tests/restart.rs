@@ -2,7 +2,7 @@
 //! checkpoint writes the same output as a run that never stopped, bit for bit: every dataset of
 //! every frame of `particles.h5` (bodies included), and every CSV file and `particles.xdmf` byte
 //! for byte (rows appended after the checkpoint's, none twice). Three scenes cover what a
-//! checkpoint carries: the swimmer (three bodies on two driven hinges, periodic, density
+//! checkpoint carries: the skinned swimmer (three bodies on two driven hinges, a skin, periodic, density
 //! diffusion, viscosity), the dam break with the divergence-free scheme (its warm starts and
 //! solver statistics, a probe), and the still tank (force and elevation gauges), and a 3D dam break hitting a free sphere, and a floating box with dfsph. Each resumes
 //! once from a periodic checkpoint after a simulated crash (frames and rows written after that
@@ -171,8 +171,8 @@ fn resumes_bit_for_bit(case_name: &str, overrides: &[&str], stop: f64) {
 }
 
 #[test]
-fn swimmer_bodies_and_joints_resume_bit_for_bit() {
-    resumes_bit_for_bit("swimmer_2d", &["simulation.dx=0.02", "simulation.end_time=0.4", "simulation.checkpoint_interval=0.07"], 0.6);
+fn swimmer_bodies_joints_and_skin_resume_bit_for_bit() {
+    resumes_bit_for_bit("swimmer_skin_2d", &["simulation.dx=0.02", "simulation.end_time=0.4", "simulation.checkpoint_interval=0.07"], 0.6);
 }
 
 /// The raft's hinge spring–damper: its last power and torque (joints.csv) come from the checkpoint.
