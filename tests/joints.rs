@@ -624,3 +624,35 @@ fn too_stiff_springs_are_refused_or_limit_the_step() {
     println!("stiff hinge spring in water: ω = {omega:.0} 1/s, dt = {:.3e} s (ω dt = {:.3}), largest |angle| {worst:.2e} rad over 0.05 s", 0.5 / omega, 0.5);
     assert!(worst < 1e-3, "the stiff hinge moved {worst} rad");
 }
+
+/// Time reversibility of the coupled step (Kajtar & Monaghan 2008: their integrator "is reversible
+/// without viscosity"): the swimmer with ν = 0, no density diffusion, boundary-force bodies (a
+/// force of positions only; the pressure coupling's wall acceleration comes from the last kick,
+/// which a reversed step does not retrace) and no joint projection, run 400 steps of dt forward
+/// and then 400 steps of −dt, returns to its start: every fluid particle and body to within
+/// round-off growth (asserted 1e-9 m; 0.01 m is dx), while the gait has moved the bodies by
+/// centimetres. Measured: 3.1e-15 m (particles), 1.7e-15 (bodies) after the bodies moved 2.0 cm;
+/// with the projection on, 5.0e-9 m (the projection's corrections are not retraced).
+#[test]
+fn swimmer_without_dissipation_retraces_its_path_when_stepped_backwards() {
+    let (dt, n) = (4e-4, 400);
+    let mut o: Vec<String> = ["fluid[0].viscosity=0", "simulation.density_diffusion.delta=0", "simulation.joint_projection=false", "simulation.dt=0.0004"].map(String::from).to_vec();
+    o.extend((0..3).map(|b| format!("body[{b}].coupling=boundary_force")));
+    let o: Vec<&str> = o.iter().map(|s| s.as_str()).collect();
+    let mut sim = case("swimmer_2d", &o);
+    let (x0, b0) = (sim.frame().position.clone(), sim.bodies());
+    for _ in 0..n {
+        sim.step_by(dt).unwrap();
+    }
+    let moved = sim.bodies().iter().zip(&b0).map(|(b, s)| (b.position[0] - s.position[0]).hypot(b.position[1] - s.position[1])).fold(0.0, f64::max);
+    let fluid_moved = sim.frame().position.iter().zip(&x0).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+    for _ in 0..n {
+        sim.step_by(-dt).unwrap();
+    }
+    let back = sim.frame().position.iter().zip(&x0).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+    let bodies_back = sim.bodies().iter().zip(&b0).map(|(b, s)| (b.position[0] - s.position[0]).hypot(b.position[1] - s.position[1]).max((b.angle - s.angle).abs())).fold(0.0, f64::max);
+    println!("reversal: after {n} steps of {dt} s the bodies moved {moved:.3e} m (fluid up to {fluid_moved:.3e} m); {n} steps back: particles within {back:.2e} m, bodies {bodies_back:.2e} m/rad; t = {:.2e} s", sim.time());
+    assert!(moved > 0.005, "the gait should move the bodies: {moved}");
+    assert!(sim.time().abs() < 1e-12);
+    assert!(back < 1e-9 && bodies_back < 1e-9, "particles {back:e}, bodies {bodies_back:e}");
+}

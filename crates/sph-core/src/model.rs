@@ -65,6 +65,18 @@ impl<D: Dim> Model<D> {
         Ok(dt)
     }
 
+    /// One step of exactly `dt` [s], which may be negative: without dissipation (no viscosity,
+    /// density diffusion or shifting; boundary-force bodies; no joint projection) steps of −dt
+    /// retrace the path (drift–kick–drift is time-reversible), a check of the integrator.
+    pub fn step_by(&mut self, dt: f64) -> Result<(), StepError> {
+        self.scheme.step(&mut self.world, dt)?;
+        if tracers::active(&self.world) {
+            tracers::step(&mut self.world, dt);
+        }
+        self.world.dt_limit = DtLimit::Fixed;
+        Ok(())
+    }
+
     /// Re-sort and re-evaluate after the state was changed from outside.
     pub fn refresh(&mut self) {
         self.scheme.initialise(&mut self.world);

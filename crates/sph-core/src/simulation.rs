@@ -226,6 +226,14 @@ impl Simulation {
         r
     }
 
+    /// One step of exactly `dt` [s] without output; `dt` may be negative (a time-reversibility
+    /// check: [`crate::model::Model::step_by`]).
+    pub fn step_by(&mut self, dt: f64) -> Result<(), StepError> {
+        let r = with_world!(&mut self.world, |w| w.step_by(dt));
+        self.track_density_error();
+        r
+    }
+
     /// The state of every rigid body, in scene order.
     pub fn bodies(&self) -> Vec<BodyState> {
         with_world!(&self.world, |w| w.bodies.iter().map(BodyState::from).collect())

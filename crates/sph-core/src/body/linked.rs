@@ -20,12 +20,14 @@ pub struct Linked {
     springs: Vec<SpringReport>,
     /// The explicit springs' step limit (SPRING_DT × 2/rate of the stiffest) and its owner.
     dt_limit: Option<(f64, String)>,
+    /// Project positions and velocities onto the joints after each drift (`simulation.joint_projection`).
+    pub project: bool,
 }
 
 impl Linked {
     /// Wrap `inner`, described by `lines`.
     pub fn new(inner: joints::Constraints, lines: Vec<String>) -> Self {
-        Linked { inner, lines, springs: Vec::new(), dt_limit: None }
+        Linked { inner, lines, springs: Vec::new(), dt_limit: None, project: true }
     }
 
     /// Project the initial state onto the constraints (t = 0) and evaluate the springs once so
@@ -45,9 +47,10 @@ impl Linked {
 impl Constraints for Linked {
     fn describe(&self) -> String {
         let mut s = format!(
-            "{} joints, {} springs (Lagrange multipliers, Kajtar & Monaghan 2008; midpoint velocity rule, projection after the drift)",
+            "{} joints, {} springs (Lagrange multipliers, Kajtar & Monaghan 2008; midpoint velocity rule, {})",
             self.inner.joints.len(),
-            self.inner.springs.len()
+            self.inner.springs.len(),
+            if self.project { "projection after the drift" } else { "no projection (simulation.joint_projection = false)" }
         );
         for l in &self.lines {
             s.push_str("\n    ");
@@ -62,6 +65,9 @@ impl Constraints for Linked {
     }
 
     fn after_drift(&mut self, bodies: &mut [Body], t: f64) -> Result<(), String> {
+        if !self.project {
+            return Ok(());
+        }
         self.inner.project(bodies, t).map(|_| ()).map_err(|e| e.to_string())
     }
 

@@ -354,6 +354,7 @@ pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, shapes: &[Shape], bodies: &
         ));
     }
     let mut linked = Linked::new(c, lines);
+    linked.project = scene.simulation.joint_projection.unwrap_or(true);
     linked.start(bodies, 0.0).map_err(|e| solver_err(cx, scene, e, "joint"))?;
     // A fixed step must be inside the explicit springs' stability limit ω dt < 2 (c w dt < 2);
     // an adaptive step keeps a quarter of it (DtLimit::Spring).

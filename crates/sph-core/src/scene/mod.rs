@@ -127,6 +127,10 @@ pub struct SimulationCfg {
     pub cfl: Option<f64>,
     /// Fixed time step [s]; absent: adaptive.
     pub dt: Option<f64>,
+    /// Project the bodies back onto their joints after every step (default true). Off, the step is
+    /// exactly time-reversible without dissipation and the joint gap drifts at O(dt²) (bounded).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub joint_projection: Option<bool>,
     /// Stop after this many steps.
     pub max_steps: Option<u64>,
     /// Time between checkpoints [s] (absent: a checkpoint only when the run stops).
