@@ -134,6 +134,12 @@ fn bad_skins_name_their_key() {
                 [[body]]\nname = \"b\"\nbox = { min = [0.4, 0.0], max = [0.8, 0.04] }\nmass = 1.0\n[[skin]]\nbodies = [\"a\", \"b\"]\nstiffness = 1.0\n";
     let e = scene_error(text);
     assert!(e.contains("skin[0].bodies") && e.contains("holds no lattice point"), "{e}");
-    let e = scene_error(&text.replace("[0.4, 0.0], max = [0.8", "[0.44, 0.0], max = [0.84").replace("stiffness = 1.0\n", ""));
+    let apart = text.replace("[0.4, 0.0], max = [0.8", "[0.44, 0.0], max = [0.84");
+    let e = scene_error(&apart.replace("stiffness = 1.0\n", ""));
     assert!(e.contains("skin[0].stiffness") && e.contains("without fluid"), "{e}");
+    // Springs too stiff (or too damped) for a fixed step are refused, naming the key.
+    let e = scene_error(&apart.replace("stiffness = 1.0\n", "stiffness = 1.0e7\n"));
+    assert!(e.contains("skin[0].stiffness") && e.contains("unstable"), "{e}");
+    let e = scene_error(&apart.replace("stiffness = 1.0\n", "stiffness = 1.0\ndamping = 1.0e5\n"));
+    assert!(e.contains("skin[0].damping") && e.contains("unstable"), "{e}");
 }

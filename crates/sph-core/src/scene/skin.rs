@@ -11,6 +11,7 @@
 
 use super::validate::Ctx;
 use super::Scene;
+use crate::body::joints::SPRING_DT;
 use crate::body::skin::{take_mass, Anchor, Link, Skin};
 use crate::body::{Body, Shape};
 use crate::dim::Dim;
@@ -224,6 +225,28 @@ pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, gaps: &[Gap], bodies: &mut 
         }
         for an in &mut anchors[a0..] {
             (an.stiffness, an.damping) = (k * an.stiffness, c * an.damping);
+        }
+        // A fixed step must be inside the explicit springs' stability limit (rate·dt < 2).
+        if let Some(dt) = scene.simulation.dt {
+            let table = Skin {
+                particles: 0..0,
+                mass: mass[first..].to_vec(),
+                links: links[l0..].iter().map(|l| Link { a: l.a - first, b: l.b - first, ..l.clone() }).collect(),
+                anchors: anchors[a0..].iter().map(|an| Anchor { skin: an.skin - first, ..an.clone() }).collect(),
+                accel: Vec::new(),
+                period: [0.0; 3],
+            };
+            if let Some(limit) = table.max_dt().filter(|&d| dt * SPRING_DT >= d) {
+                // Name the damping only when the springs alone would be stable.
+                let mut undamped = table.clone();
+                undamped.links.iter_mut().for_each(|l| l.damping = 0.0);
+                undamped.anchors.iter_mut().for_each(|a| a.damping = 0.0);
+                let what = if c > 0.0 && undamped.max_dt().is_none_or(|d| dt * SPRING_DT < d) { "damping" } else { "stiffness" };
+                return Err(cx.err(
+                    &key(what),
+                    format!("with simulation.dt = {dt} s the skin's springs are unstable (their explicit limit is {:.3e} s): lower stiffness/damping or dt", limit / SPRING_DT),
+                ));
+            }
         }
     }
     for (b, share) in bodies.iter_mut().zip(&shares) {
