@@ -216,10 +216,7 @@ fn case_runs_and_check_lists_the_joints() {
 }
 
 fn scene_error(text: &str) -> String {
-    match Simulation::from_toml_str(text, "s.toml", &[]) {
-        Ok(_) => panic!("accepted:\n{text}"),
-        Err(e) => e.to_string(),
-    }
+    common::scene_error(text, "s.toml")
 }
 
 #[test]

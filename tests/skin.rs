@@ -102,10 +102,7 @@ fn skin_makes_the_swimmer_faster_and_keeps_momentum() {
 }
 
 fn scene_error(text: &str) -> String {
-    match Simulation::from_toml_str(text, "skin.toml", &[]) {
-        Ok(_) => panic!("accepted:\n{text}"),
-        Err(e) => e.to_string(),
-    }
+    common::scene_error(text, "skin.toml")
 }
 
 #[test]

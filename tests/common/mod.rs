@@ -26,6 +26,14 @@ pub fn scene(text: &str, overrides: &[&str]) -> Simulation {
     Simulation::from_toml_str(text, "<test>", &o).unwrap_or_else(|e| panic!("{e}"))
 }
 
+/// The error text of a scene that must be refused (`file` names it in the message).
+pub fn scene_error(text: &str, file: &str) -> String {
+    match Simulation::from_toml_str(text, file, &[]) {
+        Ok(_) => panic!("accepted:\n{text}"),
+        Err(e) => e.to_string(),
+    }
+}
+
 /// Advance to time `t` exactly (landing on it), panicking on instability.
 pub fn advance(sim: &mut Simulation, t: f64) {
     while sim.time() < t * (1.0 - 1e-12) {
