@@ -348,6 +348,23 @@ fn swimmer_speed_grows_as_the_amplitude_squared() {
     assert!((ratio / 2.25 - 1.0).abs() < 0.15, "ratio {ratio}");
 }
 
+/// The same law in the frequency, speed ∝ A² ω (Taylor 1952): the distance swum per gait period
+/// does not depend on ω — at a fixed Reynolds number. By dimensional analysis, speed/(ωL) depends
+/// only on A, ψ, the shape and Re = ωL²/ν (and the Mach number, small here), so with ν scaled
+/// with ω the distance over two periods at 1.5 Hz must equal that at 1 Hz: asserted within 15%
+/// (the Taylor-scaling tolerance). Measured +11.6% (the Mach number, c₀ being fixed, is 1.5×
+/// higher too). At fixed ν (Re 1.5× higher) it was +36%: the small-amplitude law holds at fixed
+/// Re, not across Re.
+#[test]
+fn swimmer_distance_per_period_does_not_depend_on_the_frequency_at_fixed_reynolds_number() {
+    let half_pi = std::f64::consts::FRAC_PI_2;
+    let (slow, _, _) = common::swimmer::swim_at("swimmer_2d", 0.6, half_pi, 1.0, &[]);
+    let (fast, _, _) = common::swimmer::swim_at("swimmer_2d", 0.6, half_pi, 1.5, &["fluid[0].viscosity=1.5e-3"]);
+    let ratio = fast / slow;
+    println!("swimmer at A = 0.6: Δx over 2 periods {slow:.5} m at 1 Hz, {fast:.5} m at 1.5 Hz (ν × 1.5); ratio {ratio:.3} against 1 ({:+.1}%)", 100.0 * (ratio - 1.0));
+    assert!((ratio - 1.0).abs() < 0.15, "ratio {ratio}");
+}
+
 /// A scene of bodies in air with the given `[[body]]`/`[[joint]]`/`[[spring]]` tables.
 fn in_air(dt: f64, gravity: f64, tables: &str) -> Simulation {
     scene(&format!("[simulation]\ndimension = 2\ndx = 0.02\nend_time = 10.0\ndt = {dt}\ngravity = [0.0, -{gravity}]\ndomain = {{ min = [-3.0, -3.0], max = [3.0, 3.0] }}\n{tables}"), &[])

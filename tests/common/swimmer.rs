@@ -9,9 +9,23 @@ use sph_core::{Kind, Simulation};
 /// displacement over the two full periods (t = 0.25 → 2.25 s), its y displacement, and the largest
 /// |fluid + body + skin momentum| / Σ|m v| over the run (skin particles at their inertial mass).
 pub fn swim(name: &str, a: f64, psi: f64) -> (f64, f64, f64) {
-    let o = [format!("joint[0].gait.amplitude={a}"), format!("joint[1].gait.amplitude={a}"), format!("joint[1].gait.phase={psi}")];
+    swim_at(name, a, psi, 1.0, &[])
+}
+
+/// [`swim`] at gait frequency `f` [Hz]: the ramp and the two periods scale with 1/f; `extra`
+/// are more overrides.
+pub fn swim_at(name: &str, a: f64, psi: f64, f: f64, extra: &[&str]) -> (f64, f64, f64) {
+    let mut o = vec![format!("joint[0].gait.amplitude={a}"), format!("joint[1].gait.amplitude={a}"), format!("joint[1].gait.phase={psi}")];
+    o.extend(extra.iter().map(|s| s.to_string()));
+    if f != 1.0 {
+        for j in 0..2 {
+            o.push(format!("joint[{j}].gait.frequency={f}"));
+            o.push(format!("joint[{j}].gait.ramp={}", 0.25 / f));
+        }
+    }
     let o: Vec<&str> = o.iter().map(|s| s.as_str()).collect();
     let mut sim = case(name, &o);
+    let (t_start, t_end, step) = (0.25 / f, 2.25 / f, 0.01 / f);
     let com = |sim: &Simulation| {
         let b = sim.bodies();
         let m: f64 = b.iter().map(|b| b.mass).sum();
@@ -22,11 +36,11 @@ pub fn swim(name: &str, a: f64, psi: f64) -> (f64, f64, f64) {
     let mut worst = 0.0f64;
     let mut start = [0.0; 2];
     let mut k = 0;
-    while sim.time() < 2.25 - 1e-9 {
-        let t_next = (sim.time() + 0.01).min(2.25);
+    while sim.time() < t_end - 1e-9 {
+        let t_next = (sim.time() + step).min(t_end);
         advance(&mut sim, t_next);
         k += 1;
-        if (sim.time() - 0.25).abs() < 1e-9 {
+        if (sim.time() - t_start).abs() < 1e-9 {
             start = com(&sim);
         }
         if k % 5 == 0 {
