@@ -67,9 +67,15 @@ def picture(out, path, times):
         near = (np.abs(x[:, 1] - 0.225) < 0.15)
         fl = (kind == 0) & near
         ax.scatter(x[fl, 0], x[fl, 1], s=0.6, c="0.75", lw=0)
-        # Velocity arrows on every other fluid particle near the swimmer.
-        sub = np.where(fl)[0][::3]
-        ax.quiver(x[sub, 0], x[sub, 1], v[sub, 0], v[sub, 1], scale=6.0, width=0.0015, color="tab:blue")
+        # Velocity arrows: the fluid's mean velocity in cells of 0.02 m.
+        cell = 0.02
+        ij = np.floor(x[fl] / cell).astype(int)
+        keys, inv = np.unique(ij, axis=0, return_inverse=True)
+        inv = inv.ravel()
+        n = np.bincount(inv)
+        vm = np.stack([np.bincount(inv, v[fl, k]) / n for k in range(2)], axis=1)
+        xc = (keys + 0.5) * cell
+        ax.quiver(xc[:, 0], xc[:, 1], vm[:, 0], vm[:, 1], scale=4.0, width=0.002, color="tab:blue")
         body = kind == 4
         ax.scatter(x[body, 0], x[body, 1], s=2.0, c="k", lw=0)
         sk = kind == 5
@@ -80,7 +86,7 @@ def picture(out, path, times):
         ax.set_title(f"t = {t:.2f} s", fontsize=9)
     axes[0].legend(loc="upper right", fontsize=8)
     axes[-1].set_xlabel("x [m]")
-    fig.suptitle("Three-link swimmer with an elastic skin (cases/swimmer_skin_2d.toml): body particles black,\nskin red, fluid grey with velocity arrows (every third particle)", fontsize=9)
+    fig.suptitle("Three-link swimmer with an elastic skin (cases/swimmer_skin_2d.toml): body particles black,\nskin red, fluid grey; arrows: the fluid's mean velocity in 0.02 m cells", fontsize=9)
     fig.tight_layout()
     fig.savefig(path, dpi=130)
     plt.close(fig)
@@ -123,6 +129,15 @@ def main():
         "ellipses overlap at their tips so the skin only fills shallow notches (at dx = 0.01: 24 particles,",
         "about 1.4 dx deep at the hinge), and the skin's mass, taken from the ellipses, changes their inertia.",
         "The gain comes from the fluid no longer being pumped in and out of the wedges at the joints.",
+        "",
+        "Gait scaling and reversibility (tests/joints.rs, dx = 0.01, bare swimmer):",
+        "",
+        "- amplitude: Δx over two periods at A = 0.6 against 0.4 rad, ratio within 15% of (0.6/0.4)² (Taylor 1952);",
+        "- frequency: at A = 0.6, 1.5 Hz against 1 Hz with ν scaled with ω (fixed Reynolds number): +11.6% per period",
+        "  (15% asked; c₀ is fixed, so the Mach number is 1.5× higher); **at fixed ν (Re 1.5× higher) +36%**: the",
+        "  small-amplitude law speed ∝ A²ω holds at fixed Re, not across Re;",
+        "- time reversal: with ν = 0, no density diffusion, boundary-force bodies and `simulation.joint_projection = false`,",
+        "  400 steps of dt then 400 of −dt return every particle to 3.1e-15 m of its start (5.0e-9 m with the projection).",
         "",
         "![swimmer with skin](swimmer_skin.png)",
         "",
