@@ -140,3 +140,22 @@ fn bad_skins_name_their_key() {
     let e = scene_error(&apart.replace("stiffness = 1.0\n", "stiffness = 1.0\ndamping = 1.0e5\n"));
     assert!(e.contains("skin[0].damping") && e.contains("unstable"), "{e}");
 }
+
+/// Issue 14 item 7, large gait amplitudes: the skinned swimmer driven at A = 1.5 rad (the bodies
+/// sweep through each other's wake at ~3× the case's speeds, past what c₀ = 5 m/s allows) is
+/// stopped by the guard, which names the step, the time, the particle and the quantity (the
+/// density error, at t ≈ 0.21 s at dx 0.02), rather than running on with a broken skin.
+#[test]
+fn a_too_large_gait_is_stopped_by_the_guard_naming_its_quantity() {
+    let mut sim = case("swimmer_skin_2d", &["simulation.dx=0.02", "joint[0].gait.amplitude=1.5", "joint[1].gait.amplitude=1.5"]);
+    let err = loop {
+        match sim.step_toward(1.0) {
+            Ok(_) if sim.time() < 1.0 - 1e-9 => {}
+            Ok(_) => panic!("A = 1.5 rad ran to t = 1 s"),
+            Err(e) => break e.to_string(),
+        }
+    };
+    println!("A = 1.5 rad: {err}");
+    assert!(err.contains("step") && err.contains("particle") && err.contains("density_error"), "{err}");
+    assert!(sim.time() < 0.5);
+}
