@@ -92,6 +92,7 @@ class Scene:
         self.body: list[dict[str, Any]] = []
         self.joint: list[dict[str, Any]] = []
         self.spring: list[dict[str, Any]] = []
+        self.skin: list[dict[str, Any]] = []
         self.inlet: list[dict[str, Any]] = []
         self.outlet: list[dict[str, Any]] = []
         self.surface_tension: list[dict[str, Any]] = []
@@ -248,6 +249,12 @@ class Scene:
         end points [m] at t = 0; a world end's fixed point), ``stiffness`` [N/m], and optional
         ``damping`` [N s/m], ``rest_length`` [m], ``tension_only``."""
         self.spring.append({"name": name, "bodies": list(bodies), "points": _plain(points), "stiffness": stiffness, **_plain(keys)})
+        return self
+
+    def add_skin(self, bodies: Sequence[str], **keys: Any) -> Scene:
+        """Append a ``[[skin]]`` (2D): ``bodies`` (the chain, in order; the skin fills the gap of each
+        adjacent pair) and optional ``stiffness`` [N/m], ``damping`` [N s/m], ``density`` [kg/m³]."""
+        self.skin.append({"bodies": list(bodies), **_plain(keys)})
         return self
 
     def add_inlet(self, normal: Sequence[float], velocity: Any, **keys: Any) -> Scene:

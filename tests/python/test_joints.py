@@ -5,6 +5,8 @@ from __future__ import annotations
 import csv
 from pathlib import Path
 
+import pytest
+
 import sph_rs
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -50,3 +52,28 @@ def test_damped_knee_reports_its_absorbed_power():
     knee = [j for j in sim.joints if j["name"] == "knee"][0]
     assert knee["damper_power"] > 0.0
     assert abs(knee["damper_power"] - 0.5 * knee["angular_velocity"] ** 2) < 0.5 * abs(knee["damper_power"]) + 1e-12
+
+
+def test_skin_from_the_builder_and_its_state():
+    # Two hinged bars in air with a skin over the 0.04 m gap between them (4 skin particles at
+    # dx = 0.02): sim.skin reports it, its particles are Kind.SKIN, bars + skin keep the bars' mass,
+    # and the scene round-trips through TOML.
+    s = sph_rs.Scene(dimension=2, dx=0.02, end_time=0.05, dt=1e-3, gravity=[0.0, 0.0])
+    s.add_body("a", box=([0.0, 0.0], [0.4, 0.04]), mass=1.0)
+    s.add_body("b", box=([0.44, 0.0], [0.84, 0.04]), mass=1.0, angular_velocity=2.0)
+    s.joint.append({"name": "knee", "type": "hinge", "bodies": ["a", "b"], "anchor": [0.42, 0.02]})
+    s.add_skin(["a", "b"], stiffness=200.0, density=500.0)
+    assert sph_rs.Scene.from_toml(s.to_toml()) == s
+    sim = s.build()
+    skin = sim.skin
+    assert skin["particles"] == 4 and skin["stiffness"] == 200.0
+    assert abs(skin["mass"] - 0.8) < 1e-12
+    assert abs(sum(b["mass"] for b in sim.bodies) + skin["mass"] - 2.0) < 1e-12
+    assert (sim.kinds == sph_rs.Kind.SKIN).sum() == 4
+    sim.run(progress=False)
+    assert sim.skin["elastic_energy"] > 0.0 and sim.skin["max_stretch"] > 0.0  # the knee bent the skin
+    bad = sph_rs.Scene.from_toml(s.to_toml())
+    bad.skin[0]["bodies"] = ["a", "fin"]
+    with pytest.raises(sph_rs.SceneError) as info:
+        bad.build()
+    assert "skin[0].bodies" in str(info.value) and "fin" in str(info.value)
