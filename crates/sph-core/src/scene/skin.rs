@@ -150,6 +150,20 @@ pub(super) fn covers(gaps: &[Gap], x: &[f64], dx: f64) -> bool {
     gaps.iter().any(|g| g.points.iter().any(|p| (p[0] - x[0]).hypot(p[1] - x[1]) < 0.5 * dx))
 }
 
+/// The skin of one table alone (its particles from local index `first`), with or without its
+/// damping: to size its springs' step limit.
+fn table(mass: &[f64], links: &[Link], anchors: &[Anchor], first: usize, damped: bool) -> Skin {
+    let c = |c: f64| if damped { c } else { 0.0 };
+    Skin {
+        particles: 0..0,
+        mass: mass.to_vec(),
+        links: links.iter().map(|l| Link { a: l.a - first, b: l.b - first, damping: c(l.damping), ..l.clone() }).collect(),
+        anchors: anchors.iter().map(|a| Anchor { skin: a.skin - first, damping: c(a.damping), ..a.clone() }).collect(),
+        accel: Vec::new(),
+        period: [0.0; 3],
+    }
+}
+
 /// Push the skin particles as one set `skin`, take their mass from the bodies, and return the
 /// skin's dynamics. `acoustic_dt` (cfl h / c₀) sets the default stiffness.
 #[allow(clippy::too_many_arguments)]
@@ -160,7 +174,8 @@ pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, gaps: &[Gap], bodies: &mut 
     let vol = dx * dx;
     let start = ps.len();
     let (mut mass, mut links, mut anchors, mut shares) = (Vec::new(), Vec::new(), Vec::new(), vec![0.0; bodies.len()]);
-    // Unit-stiffness springs first; each table's k and c are applied once its particles are known.
+    // Unit-stiffness springs first (their weights); each table's k and c are applied once its
+    // particles are known.
     for (i, s) in scene.skin.iter().enumerate() {
         let key = |k: &str| format!("skin[{i}].{k}");
         let density = s.density.unwrap_or(rho0);
@@ -212,11 +227,8 @@ pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, gaps: &[Gap], bodies: &mut 
                 return Err(cx.err(&key("stiffness"), "give it [N/m]: without fluid there is no acoustic time step to derive the default from"));
             }
             None => {
-                let probe = Skin { particles: 0..0, mass: mass[first..].to_vec(), links: Vec::new(), anchors: Vec::new(), accel: Vec::new(), period: [0.0; 3] };
-                let mut unit = probe.clone();
-                unit.links = links[l0..].iter().map(|l: &Link| Link { a: l.a - first, b: l.b - first, damping: 0.0, ..l.clone() }).collect();
-                unit.anchors = anchors[a0..].iter().map(|an: &Anchor| Anchor { skin: an.skin - first, damping: 0.0, ..an.clone() }).collect();
                 // max_dt = SPRING_DT·2/√(K/m) at k = 1 → k = (max_dt(1)/acoustic_dt)².
+                let unit = table(&mass[first..], &links[l0..], &anchors[a0..], first, false);
                 unit.max_dt().map_or(1.0, |d| (d / acoustic_dt).powi(2))
             }
         };
@@ -228,19 +240,10 @@ pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, gaps: &[Gap], bodies: &mut 
         }
         // A fixed step must be inside the explicit springs' stability limit (rate·dt < 2).
         if let Some(dt) = scene.simulation.dt {
-            let table = Skin {
-                particles: 0..0,
-                mass: mass[first..].to_vec(),
-                links: links[l0..].iter().map(|l| Link { a: l.a - first, b: l.b - first, ..l.clone() }).collect(),
-                anchors: anchors[a0..].iter().map(|an| Anchor { skin: an.skin - first, ..an.clone() }).collect(),
-                accel: Vec::new(),
-                period: [0.0; 3],
-            };
-            if let Some(limit) = table.max_dt().filter(|&d| dt * SPRING_DT >= d) {
+            let this = table(&mass[first..], &links[l0..], &anchors[a0..], first, true);
+            if let Some(limit) = this.max_dt().filter(|&d| dt * SPRING_DT >= d) {
                 // Name the damping only when the springs alone would be stable.
-                let mut undamped = table.clone();
-                undamped.links.iter_mut().for_each(|l| l.damping = 0.0);
-                undamped.anchors.iter_mut().for_each(|a| a.damping = 0.0);
+                let undamped = table(&mass[first..], &links[l0..], &anchors[a0..], first, false);
                 let what = if c > 0.0 && undamped.max_dt().is_none_or(|d| dt * SPRING_DT < d) { "damping" } else { "stiffness" };
                 return Err(cx.err(
                     &key(what),
