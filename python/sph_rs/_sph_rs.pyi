@@ -148,6 +148,8 @@ class Simulation:
     def resume(out: _Path, scene: _Path | None = None, overrides: _Overrides = None) -> Simulation:
         """Continue the run in output directory ``out`` from ``out/checkpoint.h5`` (its own scene, or
         ``scene``); ``out`` is open for appending. SceneError for another scene or format."""
+    def step_by(self, dt: float, n: int = 1) -> None:
+        """Take n steps of exactly dt seconds; dt may be negative (a time-reversibility check)."""
     def step(self, n: int = 1) -> None:
         """Take ``n`` time steps with the GIL released."""
     def run(

@@ -77,3 +77,21 @@ def test_skin_from_the_builder_and_its_state():
     with pytest.raises(sph_rs.SceneError) as info:
         bad.build()
     assert "skin[0].bodies" in str(info.value) and "fin" in str(info.value)
+
+
+def test_step_by_backwards_retraces_a_hinged_pair_with_a_skin():
+    # In air, without projection, the knee's bending stepped 200 × dt forward then 200 × −dt
+    # returns the bars and the skin to their start to round-off.
+    s = sph_rs.Scene(dimension=2, dx=0.02, end_time=1.0, dt=1e-3, gravity=[0.0, -9.81], joint_projection=False)
+    s.add_body("a", box=([0.0, 0.0], [0.4, 0.04]), mass=1.0)
+    s.add_body("b", box=([0.44, 0.0], [0.84, 0.04]), mass=1.0, angular_velocity=2.0)
+    s.joint.append({"name": "knee", "type": "hinge", "bodies": ["a", "b"], "anchor": [0.42, 0.02]})
+    s.add_skin(["a", "b"], stiffness=200.0)
+    sim = s.build()
+    x0 = sim.positions.copy()
+    sim.step_by(1e-3, 200)
+    moved = abs(sim.positions - x0).max()
+    sim.step_by(-1e-3, 200)
+    assert moved > 0.05 and abs(sim.positions - x0).max() < 1e-12 and abs(sim.time) < 1e-12
+    with pytest.raises(ValueError):
+        sim.step_by(0.0)

@@ -204,6 +204,21 @@ impl PySimulation {
         Ok(s)
     }
 
+    /// Take `n` steps of exactly `dt` seconds, with the GIL released. `dt` may be negative: without
+    /// dissipation (no viscosity, density diffusion or shifting; boundary-force bodies;
+    /// `simulation.joint_projection = false`) steps of −dt retrace the path. Raises `ValueError`
+    /// for a zero or non-finite `dt` and `InstabilityError` if a step goes unstable.
+    #[pyo3(signature = (dt, n=1))]
+    fn step_by(&mut self, py: Python<'_>, dt: f64, n: u64) -> PyResult<()> {
+        if !(dt.is_finite() && dt != 0.0) {
+            return Err(pyo3::exceptions::PyValueError::new_err(format!("dt must be finite and non-zero, got {dt}")));
+        }
+        let sim = &mut self.sim;
+        let r = py.detach(|| (0..n).try_for_each(|_| sim.step_by(dt)));
+        self.cache = None;
+        r.map_err(|e| instability_error(py, &e))
+    }
+
     /// Take `n` time steps (adaptive dt, not clipped to output times), with the GIL released.
     /// Raises `InstabilityError` if a step goes unstable (the simulation stays at that step), and
     /// `KeyboardInterrupt` on Ctrl-C, between two steps, leaving the simulation usable.
