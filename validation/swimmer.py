@@ -88,7 +88,7 @@ def picture(out, path, times):
     axes[-1].set_xlabel("x [m]")
     fig.suptitle("Three-link swimmer with an elastic skin (cases/swimmer_skin_2d.toml): body particles black,\nskin red, fluid grey; arrows: the fluid's mean velocity in 0.02 m cells", fontsize=9)
     fig.tight_layout()
-    fig.savefig(path, dpi=130)
+    fig.savefig(path, dpi=90)
     plt.close(fig)
 
 
