@@ -27,7 +27,7 @@ pub fn neighbour_sums<D: Dim, K: Kernel, O: Copy + Default + Send + Sync, const 
 ) -> Vec<O> {
     let range = walk.sets[dst].range.clone();
     let mut out = vec![O::default(); range.len()];
-    let state = State::<D> { x, v: &[], rho: &[], m: &[], pr2: &[], vol: &[], v_wall: &[] };
+    let state = State::<D> { x, v: &[], rho: &[], m: &[], pr2: &[], vol: &[], v_wall: &[], wet: &[] };
     out.par_chunks_mut(BLOCK).enumerate().for_each_init(Pairs::<D>::default, |pairs, (c, block)| {
         let i0 = range.start + c * BLOCK;
         let dst_r = i0..i0 + block.len();
@@ -89,7 +89,13 @@ impl<V: AddAssign> AddAssign for Extrapolation<V> {
 /// body; a_w is the particle's rigid acceleration, which `Body::place` leaves in `a`. Its density
 /// from the EOS of the fluid with the largest weight around it, its mass from its fixed volume. A
 /// solid particle with no fluid in reach gets p = 0, ρ = ρ₀ of the first fluid.
-pub fn solid_pressure<D: Dim, K: Kernel, const PERIODIC: bool>(k: &K, w: &mut World<D>) {
+///
+/// `wet` gets one entry per particle: 0 for a dry solid particle (p at or below the background
+/// pressure of its fluid: above the free surface, or out of the fluid's reach), which the
+/// fluid–solid pressure term leaves out ([`crate::terms::wall_pressure`]); 1 for every other.
+pub fn solid_pressure<D: Dim, K: Kernel, const PERIODIC: bool>(k: &K, w: &mut World<D>, wet: &mut Vec<f64>) {
+    wet.clear();
+    wet.resize(w.len(), 1.0);
     let g = w.physics.gravity.unwrap_or_default();
     let fluids: Vec<usize> = w.fluid_sets().collect();
     for s in 0..w.sets.len() {
@@ -131,8 +137,8 @@ pub fn solid_pressure<D: Dim, K: Kernel, const PERIODIC: bool>(k: &K, w: &mut Wo
                     best = (sums[kk].sw, fi);
                 }
             }
-            let (pw, rw) = if total.sw == 0.0 {
-                (0.0, w.physics.materials[0].eos.rho0)
+            let (pw, rw, dry) = if total.sw == 0.0 {
+                (0.0, w.physics.materials[0].eos.rho0, true)
             } else {
                 let SetKind::Fluid { fluid } = w.sets[fluids[best.1]].kind else { unreachable!("fluid sets") };
                 let a_w = if moving { w.particles.a[i] } else { D::Vector::default() };
@@ -143,8 +149,11 @@ pub fn solid_pressure<D: Dim, K: Kernel, const PERIODIC: bool>(k: &K, w: &mut Wo
                 if let Some(&(sw, s0)) = rest.get(kk).filter(|r| r.0 > 0.0) {
                     eos.rho0 = s0 / sw;
                 }
-                (pw, eos.density(pw).max(0.1 * eos.rho0))
+                (pw, eos.density(pw).max(0.1 * eos.rho0), pw <= eos.background)
             };
+            if dry {
+                wet[i] = 0.0;
+            }
             // The volume m/ρ of a solid particle is fixed (Adami 2012): its mass follows its density.
             let ps = &mut w.particles;
             ps.m[i] *= rw / ps.rho[i];

@@ -27,6 +27,7 @@ use super::laminar_viscosity::LaminarViscosity;
 use super::interface_repulsion::InterfaceRepulsion;
 use super::multi_fluid_pressure::MultiFluidPressure;
 use super::pressure::Pressure;
+use super::wall_pressure::WallPressure;
 use super::volume_continuity::VolumeContinuity;
 use super::{ForceCore, Mirror, PairTerm, RateCore};
 use crate::dim::Dim;
@@ -63,6 +64,17 @@ fn pressure<D: Dim>(phys: &Physics<D>) -> ForceCore {
     }
 }
 
+/// The pressure term between fluid and solid particles: [`WallPressure`] (dry solid particles
+/// left out) with one fluid; with several the solids meet air, not nothing, above the water and
+/// keep Monaghan & Rafiee's form.
+fn solid_pressure<D: Dim>(phys: &Physics<D>) -> ForceCore {
+    if phys.multi_fluid.is_some() {
+        ForceCore::MultiFluidPressure(MultiFluidPressure)
+    } else {
+        ForceCore::WallPressure(WallPressure)
+    }
+}
+
 /// The terms of one binding: the core term fused into the walk, and the optional terms.
 pub type Terms<D, O, C> = (Option<C>, Vec<Box<dyn PairTerm<D, O>>>);
 
@@ -87,9 +99,9 @@ pub fn force_terms<D: Dim>(phys: &Physics<D>, sets: &[ParticleSet], dst: usize, 
                     }
                 }
             }
-            SetKind::SolidWall { slip: true, .. } => core = Some(pressure(phys)),
+            SetKind::SolidWall { slip: true, .. } => core = Some(solid_pressure(phys)),
             SetKind::Body { solid: true, .. } | SetKind::SolidWall { .. } => {
-                core = Some(pressure(phys));
+                core = Some(solid_pressure(phys));
                 viscous(phys, (mats[a].nu, mats[a].nu), mats[a].eos.c0, Mirror::Source, &mut t);
             }
             SetKind::BoundaryForce { group } | SetKind::Body { solid: false, group, .. } => {
@@ -99,7 +111,7 @@ pub fn force_terms<D: Dim>(phys: &Physics<D>, sets: &[ParticleSet], dst: usize, 
         (SetKind::Body { solid, group, body }, _) => {
             match s.kind {
                 SetKind::Fluid { fluid: a } if solid => {
-                    core = Some(pressure(phys));
+                    core = Some(solid_pressure(phys));
                     viscous(phys, (mats[a].nu, mats[a].nu), mats[a].eos.c0, Mirror::Destination, &mut t);
                 }
                 SetKind::Fluid { .. } => core = Some(ForceCore::BoundaryForce(BoundaryForce { strength: strength(group), inv_h, role: Role::Reaction })),
@@ -118,7 +130,7 @@ pub fn force_terms<D: Dim>(phys: &Physics<D>, sets: &[ParticleSet], dst: usize, 
         }
         // A measured wall (a force gauge names it) feels the reaction of the fluid's pair terms.
         (SetKind::Wall { fluid: b } | SetKind::SolidWall { fluid: b, .. }, SetKind::Fluid { fluid: a }) if d.measured => {
-            core = Some(pressure(phys));
+            core = Some(if d.is_solid() { solid_pressure(phys) } else { pressure(phys) });
             // The same Π as the fluid ← wall binding, so the reaction is exact.
             let c_mean = if matches!(d.kind, SetKind::SolidWall { .. }) { mats[a].eos.c0 } else { 0.5 * (mats[a].eos.c0 + mats[b].eos.c0) };
             if !matches!(d.kind, SetKind::SolidWall { slip: true, .. }) {

@@ -1,0 +1,37 @@
+//! Pressure term between fluid and solid particles (`adami2012` walls, pressure-coupled bodies):
+//! the symmetric term of [`super::pressure`], −m_j (P_i/ρ_i² + P_j/ρ_j²) ∇W_ij, left out for a
+//! *dry* solid particle: one whose extrapolated pressure is not above the free surface's.
+//!
+//! Why. The wall particles of Adami, Hu & Adams (2012) stand for the fluid continued into the wall
+//! (their pressure is the fluid's, extrapolated with the hydrostatic term). Below the free surface
+//! that continuation is a mirror of the fluid. Above it, the mirror of the air beside the wall is
+//! no particle at all, but the wall's particles are still there: the extrapolation gives them the
+//! hydrostatic pressure continued up, negative (−ρg·height above the surface), and the term then
+//! pulls the corner particle of the water into the wall and pushes the one below it out (in a tank
+//! at rest, 0.03 g sideways at the corner, from the first step). Clamping their pressure at zero
+//! is no mirror either: the P_i/ρ_i² half of the term still pushes the fluid away from the wall
+//! (0.05 g; the corner then reached 2.5% of √(gH), validation/walls.md). Leaving the dry particles
+//! out of this term restores the mirror: at rest the fluid next to a wall feels what it feels in
+//! the middle of the tank, to 3·10⁻⁴ g. A particle is dry when its extrapolated pressure is at or
+//! below the background pressure (zero by default, the free surface's): in hydrostatic water the
+//! wall particles below the surface line are wet, those above it dry. They stay in the continuity
+//! equation and the viscous terms, so fluid thrown at a dry wall still compresses against it, and
+//! its pressure (extrapolated onto the wall) then wets it.
+
+use super::{FusedTerm, State};
+use crate::dim::Dim;
+use crate::equations::momentum::pressure_factor;
+
+/// The symmetric pressure term for fluid–solid pairs, zero for a dry solid particle.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct WallPressure;
+
+impl<D: Dim> FusedTerm<D, D::Vector> for WallPressure {
+    fn describe(&self) -> String {
+        "pressure: -Σ m_j (P_i/ρ_i² + P_j/ρ_j²) ∇W, dry solid particles (P ≤ background) left out".into()
+    }
+    #[inline(always)]
+    fn pair(&self, s: &State<'_, D>, i: usize, j: usize, r_ij: D::Vector, _r: f64, fac: f64, acc: &mut D::Vector) {
+        *acc -= r_ij * (fac * s.m[j] * s.wet[i] * s.wet[j] * pressure_factor(s.pr2[i], s.pr2[j]));
+    }
+}
