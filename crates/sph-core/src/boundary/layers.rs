@@ -93,6 +93,25 @@ fn fluid_side(f: impl Fn([f64; 2]) -> f64, fluid: &[[f64; 3]], depth: f64, defau
     }
 }
 
+/// Lattice keys (cell indices on the lattice of spacing `dx` shifted by `origin`) of the fluid points.
+fn occupied(fluid: &[[f64; 3]], origin: &[f64], dx: f64) -> std::collections::HashSet<(i64, i64)> {
+    let key = |a: usize, q: &[f64; 3]| ((q[a] - origin[a]) / dx - 0.5).round() as i64;
+    fluid.iter().map(|q| (key(0, q), key(1, q))).collect()
+}
+
+/// True for a lattice point `q` behind the shape (signed distance `d`, positive on the fluid's
+/// side), at most `depth` deep, or on the shape's line (|d| ≤ 10⁻⁹ dx) where the fill left it
+/// empty: a lattice point exactly on a sloping line (every 5th column under a slope of 1 in 5)
+/// is inside neither the fill's polygon nor the wall, and the hole it leaves beside the wall set
+/// the water next to a staircase floor moving at 4% of √(gH) (tests/walls.rs).
+fn behind(q: [f64; 2], d: f64, depth: f64, dx: f64, filled: &std::collections::HashSet<(i64, i64)>, origin: &[f64]) -> bool {
+    if d.abs() <= 1e-9 * dx {
+        let key = |a: usize| ((q[a] - origin[a]) / dx - 0.5).round() as i64;
+        return !filled.contains(&(key(0), key(1)));
+    }
+    d < 0.0 && d >= -depth
+}
+
 /// Wall particles behind a 2D polyline (vertices `v`), `depth` deep, on the side away from the fluid.
 pub fn polyline(v: &[Vec<f64>], closed: bool, fluid: &[[f64; 3]], origin: &[f64], dx: f64, depth: f64) -> Vec<Vec<f64>> {
     let p: Vec<[f64; 2]> = v.iter().map(|q| [q[0], q[1]]).collect();
@@ -100,12 +119,10 @@ pub fn polyline(v: &[Vec<f64>], closed: bool, fluid: &[[f64; 3]], origin: &[f64]
     let hi = [p.iter().map(|q| q[0]).fold(f64::MIN, f64::max), p.iter().map(|q| q[1]).fold(f64::MIN, f64::max)];
     let f = |q: [f64; 2]| polyline_distance(q, &p, closed);
     let side = fluid_side(f, fluid, depth, 1.0);
+    let filled = occupied(fluid, origin, dx);
     candidates(lo, hi, depth, origin, dx)
         .into_iter()
-        .filter(|&q| {
-            let d = f(q) * side;
-            d < 0.0 && d >= -depth
-        })
+        .filter(|&q| behind(q, f(q) * side, depth, dx, &filled, origin))
         .map(|q| q.to_vec())
         .collect()
 }
@@ -117,12 +134,10 @@ pub fn circle(center: &[f64], radius: f64, fluid: &[[f64; 3]], origin: &[f64], d
     // Positive inside.
     let f = |q: [f64; 2]| radius - ((q[0] - c[0]).powi(2) + (q[1] - c[1]).powi(2)).sqrt();
     let side = fluid_side(f, fluid, depth, 1.0);
+    let filled = occupied(fluid, origin, dx);
     candidates([c[0] - radius, c[1] - radius], [c[0] + radius, c[1] + radius], depth, origin, dx)
         .into_iter()
-        .filter(|&q| {
-            let d = f(q) * side;
-            d < 0.0 && d >= -depth
-        })
+        .filter(|&q| behind(q, f(q) * side, depth, dx, &filled, origin))
         .map(|q| q.to_vec())
         .collect()
 }
