@@ -4,30 +4,50 @@
 //! particles within `depth` of the shape is the fluid's (for a shape no fluid touches, the side
 //! holding most of all the fill particles).
 
-/// Distance from `p` to the segment a→b and the side of p relative to the direction a→b (+1 left).
-fn segment_distance(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> (f64, f64) {
+/// Distance from `p` to the segment a→b, the side of p relative to the direction a→b (+1 left) and
+/// the parameter of the nearest point (0 at a, 1 at b).
+fn segment_distance(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> (f64, f64, f64) {
     let (ex, ey) = (b[0] - a[0], b[1] - a[1]);
     let (px, py) = (p[0] - a[0], p[1] - a[1]);
     let len2 = ex * ex + ey * ey;
     let t = if len2 > 0.0 { ((px * ex + py * ey) / len2).clamp(0.0, 1.0) } else { 0.0 };
     let (dx, dy) = (px - t * ex, py - t * ey);
     let side = if ex * py - ey * px >= 0.0 { 1.0 } else { -1.0 };
-    ((dx * dx + dy * dy).sqrt(), side)
+    ((dx * dx + dy * dy).sqrt(), side, t)
 }
 
-/// Signed distance to a polyline: |d| to the nearest segment, positive on its left.
+/// Signed distance to a polyline: |d| to the nearest segment, positive on its left. Where the
+/// nearest point is a vertex joining two segments, the side is that of the corner: at a left turn
+/// the left side is the wedge left of both segments, at a right turn the union of their left
+/// sides. (Taking the side of one of the two segments put the lattice point below the corner of a
+/// wall and a 1-in-5 floor, nearest to the corner, on the fluid's side: a hole in the wall.)
 fn polyline_distance(p: [f64; 2], v: &[[f64; 2]], closed: bool) -> f64 {
     let n = v.len();
     let segs = if closed { n } else { n - 1 };
-    let mut best = (f64::MAX, 1.0);
+    let mut best = (f64::MAX, 1.0, 0usize, 0.0);
     for s in 0..segs {
-        let (d, side) = segment_distance(p, v[s], v[(s + 1) % n]);
-        // Near a shared vertex both segments give the same side; prefer the strictly nearer one.
+        let (d, side, t) = segment_distance(p, v[s], v[(s + 1) % n]);
         if d < best.0 - 1e-12 * (1.0 + d) {
-            best = (d, side);
+            best = (d, side, s, t);
         }
     }
-    best.0 * best.1
+    let (d, mut side, s, t) = best;
+    // The vertex the nearest point sits on, with its incoming and outgoing segments.
+    let corner = if t <= 0.0 && (closed || s > 0) {
+        Some(((s + segs - 1) % segs, s))
+    } else if t >= 1.0 && (closed || s + 1 < segs) {
+        Some((s, (s + 1) % segs))
+    } else {
+        None
+    };
+    if let Some((s1, s2)) = corner {
+        let (a, b, c) = (v[s1], v[(s1 + 1) % n], v[(s2 + 1) % n]);
+        let cross = |o: [f64; 2], e: [f64; 2], q: [f64; 2]| (e[0] - o[0]) * (q[1] - o[1]) - (e[1] - o[1]) * (q[0] - o[0]);
+        let (left1, left2) = (cross(a, b, p) >= 0.0, cross(b, c, p) >= 0.0);
+        let left = if cross(a, b, c) > 0.0 { left1 && left2 } else { left1 || left2 };
+        side = if left { 1.0 } else { -1.0 };
+    }
+    d * side
 }
 
 /// True when two segments properly cross (touching at shared end points does not count).
