@@ -90,9 +90,10 @@ impl<V: AddAssign> AddAssign for Extrapolation<V> {
 /// from the EOS of the fluid with the largest weight around it, its mass from its fixed volume. A
 /// solid particle with no fluid in reach gets p = 0, ρ = ρ₀ of the first fluid.
 ///
-/// `wet` gets one entry per particle: 0 for a dry solid particle (p at or below the background
-/// pressure of its fluid: above the free surface, or out of the fluid's reach), which the
-/// fluid–solid pressure term leaves out ([`crate::terms::wall_pressure`]); 1 for every other.
+/// `wet` gets one entry per particle: 0 for a dry wall particle of a fixed `adami2012` wall (p at
+/// or below the background pressure of its fluid: above the free surface, or out of the fluid's
+/// reach), which the fluid–wall pressure term leaves out ([`crate::terms::wall_pressure`]); 1 for
+/// every other particle, bodies' solid particles included.
 pub fn solid_pressure<D: Dim, K: Kernel, const PERIODIC: bool>(k: &K, w: &mut World<D>, wet: &mut Vec<f64>) {
     wet.clear();
     wet.resize(w.len(), 1.0);
@@ -151,7 +152,7 @@ pub fn solid_pressure<D: Dim, K: Kernel, const PERIODIC: bool>(k: &K, w: &mut Wo
                 }
                 (pw, eos.density(pw).max(0.1 * eos.rho0), pw <= eos.background)
             };
-            if dry {
+            if dry && !moving {
                 wet[i] = 0.0;
             }
             // The volume m/ρ of a solid particle is fixed (Adami 2012): its mass follows its density.

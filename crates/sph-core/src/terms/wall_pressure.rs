@@ -1,6 +1,7 @@
-//! Pressure term between fluid and solid particles (`adami2012` walls, pressure-coupled bodies):
-//! the symmetric term of [`super::pressure`], −m_j (P_i/ρ_i² + P_j/ρ_j²) ∇W_ij, left out for a
-//! *dry* solid particle: one whose extrapolated pressure is not above the free surface's.
+//! Pressure term between fluid and the particles of fixed `adami2012` walls: the symmetric term of
+//! [`super::pressure`], −m_j (P_i/ρ_i² + P_j/ρ_j²) ∇W_ij, left out for a *dry* wall particle: one
+//! whose extrapolated pressure is not above the free surface's. (Bodies keep the plain term: see
+//! `registry::wall_pressure`.)
 //!
 //! Why. The wall particles of Adami, Hu & Adams (2012) stand for the fluid continued into the wall
 //! (their pressure is the fluid's, extrapolated with the hydrostatic term). Below the free surface
@@ -22,13 +23,13 @@ use super::{FusedTerm, State};
 use crate::dim::Dim;
 use crate::equations::momentum::pressure_factor;
 
-/// The symmetric pressure term for fluid–solid pairs, zero for a dry solid particle.
+/// The symmetric pressure term for fluid–wall pairs, zero for a dry wall particle.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct WallPressure;
 
 impl<D: Dim> FusedTerm<D, D::Vector> for WallPressure {
     fn describe(&self) -> String {
-        "pressure: -Σ m_j (P_i/ρ_i² + P_j/ρ_j²) ∇W, dry solid particles (P ≤ background) left out".into()
+        "pressure: -Σ m_j (P_i/ρ_i² + P_j/ρ_j²) ∇W, dry wall particles (P ≤ background) left out".into()
     }
     #[inline(always)]
     fn pair(&self, s: &State<'_, D>, i: usize, j: usize, r_ij: D::Vector, _r: f64, fac: f64, acc: &mut D::Vector) {
