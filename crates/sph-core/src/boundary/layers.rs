@@ -178,6 +178,40 @@ mod tests {
     }
 
     #[test]
+    fn a_sloping_floor_leaves_no_hole_in_the_lattice() {
+        // The tank of tests/walls.rs: a side wall, a floor sloping 1 in 5, on the lattice of dx 0.02.
+        let dx = 0.02;
+        let line = vec![vec![0.0, 0.8], vec![0.0, 0.0], vec![1.0, 0.2], vec![1.0, 0.8]];
+        let poly = [vec![0.0, 0.0], vec![1.0, 0.2], vec![1.0, 0.5], vec![0.0, 0.5]];
+        let mut fluid = Vec::new();
+        for j in 0..25 {
+            for i in 0..50 {
+                let q = [(i as f64 + 0.5) * dx, (j as f64 + 0.5) * dx, 0.0];
+                if crate::boundary::geometry::inside_polygon(&q[..2], &poly) {
+                    fluid.push(q);
+                }
+            }
+        }
+        let wall = polyline(&line, false, &fluid, &[0.0, 0.0], dx, 4.0 * dx);
+        let has = |pts: &[[f64; 2]], x: f64, y: f64| pts.iter().any(|q| (q[0] - x).abs() < 1e-9 && (q[1] - y).abs() < 1e-9);
+        let w: Vec<[f64; 2]> = wall.iter().map(|q| [q[0], q[1]]).collect();
+        let f: Vec<[f64; 2]> = fluid.iter().map(|q| [q[0], q[1]]).collect();
+        // (0.25, 0.05) lies on the slope's line and outside the fill's polygon: the wall takes it.
+        assert!(!has(&f, 0.25, 0.05) && has(&w, 0.25, 0.05));
+        // (0.01, -0.05) is nearest to the corner vertex (0, 0), below the floor: wall, not fluid side.
+        assert!(has(&w, 0.01, -0.05));
+        // Every lattice point within 3 dx of the fluid under the slope is fluid or wall.
+        for j in -6..25 {
+            for i in 0..50 {
+                let (x, y) = ((i as f64 + 0.5) * dx, (j as f64 + 0.5) * dx);
+                if y > x / 5.0 - 3.0 * dx && y < 0.5 {
+                    assert!(has(&f, x, y) != has(&w, x, y), "({x}, {y}): fluid {} wall {}", has(&f, x, y), has(&w, x, y));
+                }
+            }
+        }
+    }
+
+    #[test]
     fn a_basin_circle_has_its_wall_outside_and_an_obstacle_inside() {
         let inside: Vec<[f64; 3]> = vec![[0.0, 0.3, 0.0], [0.3, 0.0, 0.0], [-0.3, 0.0, 0.0]];
         let basin = circle(&[0.0, 0.0], 0.35, &inside, &[0.0, 0.0], 0.05, 0.15);
