@@ -8,12 +8,13 @@
 //! that continuation is a mirror of the fluid. Above it, the mirror of the air beside the wall is
 //! no particle at all, but the wall's particles are still there: the extrapolation gives them the
 //! hydrostatic pressure continued up, negative (−ρg·height above the surface), and the term then
-//! pulls the corner particle of the water into the wall and pushes the one below it out (in a tank
-//! at rest, 0.03 g sideways at the corner, from the first step). Clamping their pressure at zero
-//! is no mirror either: the P_i/ρ_i² half of the term still pushes the fluid away from the wall
-//! (0.05 g; the corner then reached 2.5% of √(gH), validation/walls.md). Leaving the dry particles
-//! out of this term restores the mirror: at rest the fluid next to a wall feels what it feels in
-//! the middle of the tank, to 3·10⁻⁴ g. A particle is dry when its extrapolated pressure is at or
+//! pulls the corner particle of the water into the wall and pushes the one below it out (in the
+//! still tank, 0.028 g and 0.024 g sideways from the first step; the corner particle then reached
+//! 1.38% of √(gH)). Clamping their pressure at zero is no mirror either: the P_i/ρ_i² half of the
+//! term still pushes the fluid away from the wall (0.054 g; 2.5% of √(gH)). Leaving the dry
+//! particles out of this term restores the mirror: at rest every fluid particle next to a wall
+//! feels what the one in the middle of the tank at its height feels, to 3·10⁻⁴ g, in 2D and at the
+//! vertical edges of a 3D tank (0.40% of √(gH) in the still tank; validation/walls.md). A particle is dry when its extrapolated pressure is at or
 //! below the background pressure (zero by default, the free surface's): in hydrostatic water the
 //! wall particles below the surface line are wet, those above it dry. They stay in the continuity
 //! equation and the viscous terms, so fluid thrown at a dry wall still compresses against it, and
