@@ -90,10 +90,13 @@ impl<V: AddAssign> AddAssign for Extrapolation<V> {
 /// from the EOS of the fluid with the largest weight around it, its mass from its fixed volume. A
 /// solid particle with no fluid in reach gets p = 0, ρ = ρ₀ of the first fluid.
 ///
-/// `wet` gets one entry per particle: 0 for a dry wall particle of a fixed `adami2012` wall (p at
-/// or below the background pressure of its fluid: above the free surface, or out of the fluid's
-/// reach), which the fluid–wall pressure term leaves out ([`crate::terms::wall_pressure`]); 1 for
-/// every other particle, bodies' solid particles included.
+/// `wet` gets one entry per particle: 0 for a dry wall particle of a fixed `adami2012` wall, which
+/// the fluid–wall pressure term leaves out ([`crate::terms::wall_pressure`]); 1 for every other
+/// particle, bodies' solid particles included. Dry: the hydrostatic term takes the particle's
+/// pressure to or below the background pressure p_b while the fluid around it is above p_b
+/// (p_w ≤ p_b < Σ p_f W / Σ W), so the fluid's free surface (p = p_b) lies between the fluid and the
+/// particle; or no fluid is in reach. A wall under suction in a confined flow (the fluid around it
+/// at or below p_b too) stays wet, and without gravity no wall particle is dry.
 pub fn solid_pressure<D: Dim, K: Kernel, const PERIODIC: bool>(k: &K, w: &mut World<D>, wet: &mut Vec<f64>) {
     wet.clear();
     wet.resize(w.len(), 1.0);
@@ -150,7 +153,7 @@ pub fn solid_pressure<D: Dim, K: Kernel, const PERIODIC: bool>(k: &K, w: &mut Wo
                 if let Some(&(sw, s0)) = rest.get(kk).filter(|r| r.0 > 0.0) {
                     eos.rho0 = s0 / sw;
                 }
-                (pw, eos.density(pw).max(0.1 * eos.rho0), pw <= eos.background)
+                (pw, eos.density(pw).max(0.1 * eos.rho0), pw <= eos.background && total.sp > eos.background * total.sw)
             };
             if dry && !moving {
                 wet[i] = 0.0;

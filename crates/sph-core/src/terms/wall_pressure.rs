@@ -1,6 +1,6 @@
 //! Pressure term between fluid and the particles of fixed `adami2012` walls: the symmetric term of
 //! [`super::pressure`], −m_j (P_i/ρ_i² + P_j/ρ_j²) ∇W_ij, left out for a *dry* wall particle: one
-//! whose extrapolated pressure is not above the free surface's. (Bodies keep the plain term: see
+//! beyond the free surface (below). (Bodies keep the plain term: see
 //! `registry::wall_pressure`.)
 //!
 //! Why. The wall particles of Adami, Hu & Adams (2012) stand for the fluid continued into the wall
@@ -14,11 +14,14 @@
 //! term still pushes the fluid away from the wall (0.054 g; 2.5% of √(gH)). Leaving the dry
 //! particles out of this term restores the mirror: at rest every fluid particle next to a wall
 //! feels what the one in the middle of the tank at its height feels, to 3·10⁻⁴ g, in 2D and at the
-//! vertical edges of a 3D tank (0.40% of √(gH) in the still tank; validation/walls.md). A particle is dry when its extrapolated pressure is at or
-//! below the background pressure (zero by default, the free surface's): in hydrostatic water the
-//! wall particles below the surface line are wet, those above it dry. They stay in the continuity
-//! equation and the viscous terms, so fluid thrown at a dry wall still compresses against it, and
-//! its pressure (extrapolated onto the wall) then wets it.
+//! vertical edges of a 3D tank (0.40% of √(gH) in the still tank; validation/walls.md). A particle
+//! is dry when the hydrostatic term takes its extrapolated pressure to or below the background
+//! pressure (zero by default, the free surface's) while the fluid around it is above it: the free
+//! surface lies between the fluid and the particle. In hydrostatic water the wall particles below
+//! the surface line are wet, those above it dry; a wall under suction in a confined flow (the fluid
+//! around it below the background too) stays wet, and without gravity no wall particle is dry. They
+//! stay in the continuity equation and the viscous terms, so fluid thrown at a dry wall still
+//! compresses against it, and its pressure (extrapolated onto the wall) then wets it.
 
 use super::{FusedTerm, State};
 use crate::dim::Dim;
