@@ -108,11 +108,6 @@ impl ParticleSet {
         matches!(self.kind, SetKind::SolidWall { .. } | SetKind::Body { solid: true, .. })
     }
 
-    /// True for `adami2012` wall particles (fixed, pressure extrapolated from the fluid).
-    pub fn is_fixed_solid_wall(&self) -> bool {
-        matches!(self.kind, SetKind::SolidWall { .. })
-    }
-
     /// True when the set moves every step and must be re-sorted into cells (fluid).
     pub fn is_sorted_each_step(&self) -> bool {
         self.is_fluid()
