@@ -90,9 +90,9 @@ impl<V: AddAssign> AddAssign for Extrapolation<V> {
 /// from the EOS of the fluid with the largest weight around it, its mass from its fixed volume. A
 /// solid particle with no fluid in reach gets p = 0, ρ = ρ₀ of the first fluid.
 ///
-/// `wet` gets one entry per particle: 0 for a dry solid particle (of a wall or a body), which the
-/// fluid–solid pressure term leaves out ([`crate::terms::wall_pressure`]); 1 for every other
-/// particle. Dry: the hydrostatic term (with a body's acceleration) takes the particle's
+/// `wet` gets one entry per particle: 0 for a dry particle of a fixed `adami2012` wall, which the
+/// fluid–wall pressure term leaves out ([`crate::terms::wall_pressure`]); 1 for every other
+/// particle, bodies' solid particles included. Dry: the hydrostatic term takes the particle's
 /// pressure to or below the background pressure p_b while the fluid around it is above p_b
 /// (p_w ≤ p_b < Σ p_f W / Σ W), so the fluid's free surface (p = p_b) lies between the fluid and the
 /// particle; or no fluid is in reach. A wall under suction in a confined flow (the fluid around it
@@ -155,7 +155,7 @@ pub fn solid_pressure<D: Dim, K: Kernel, const PERIODIC: bool>(k: &K, w: &mut Wo
                 }
                 (pw, eos.density(pw).max(0.1 * eos.rho0), pw <= eos.background && total.sp > eos.background * total.sw)
             };
-            if dry {
+            if dry && !moving {
                 wet[i] = 0.0;
             }
             // The volume m/ρ of a solid particle is fixed (Adami 2012): its mass follows its density.

@@ -61,8 +61,8 @@ pub struct State<'a, D: Dim> {
     /// Mirrored velocity 2 v_wall − ṽ of wall and solid particles for no-slip viscous terms (empty
     /// when no term needs it).
     pub v_wall: &'a [D::Vector],
-    /// 1 for a particle that takes part in the fluid–solid pressure term, 0 for a dry solid
-    /// particle (above the free surface, [`wall_pressure`]); empty outside the wcsph forces pass.
+    /// 1 for a particle that takes part in the fluid–wall pressure term, 0 for a dry wall particle
+    /// (above the free surface, [`wall_pressure`]); empty outside the wcsph forces pass.
     pub wet: &'a [f64],
 }
 
@@ -80,7 +80,7 @@ pub trait FusedTerm<D: Dim, O>: Copy + Send + Sync + Debug {
 pub enum ForceCore {
     /// Momentum pressure term.
     Pressure(Pressure),
-    /// Momentum pressure term between fluid and solid particles (dry ones left out).
+    /// Momentum pressure term between fluid and `adami2012` wall particles (dry ones left out).
     WallPressure(WallPressure),
     /// Momentum pressure term for several fluids.
     MultiFluidPressure(MultiFluidPressure),

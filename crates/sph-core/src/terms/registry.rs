@@ -6,7 +6,7 @@
 //! |---|---|---|
 //! | fluid ← fluid | pressure, viscosity, artificial viscosity, interface repulsion (unlike fluids) | continuity, density diffusion (same fluid) |
 //! | fluid ← wall | pressure, viscosity (no-slip), artificial viscosity | continuity, density diffusion |
-//! | fluid ← solid (pressure-coupled body, `adami2012` wall) | pressure (dry solid particles left out), viscosity (no-slip), artificial viscosity | continuity |
+//! | fluid ← solid (pressure-coupled body, `adami2012` wall) | pressure (a wall's dry particles left out), viscosity (no-slip), artificial viscosity | continuity |
 //! | fluid ← boundary force particles (fixed or on a body) | boundary force | — |
 //! | solid ← fluid | the reaction: pressure, viscosity, artificial viscosity | — |
 //! | body boundary force particle ← fluid | boundary force reaction | — |
@@ -64,9 +64,11 @@ fn pressure<D: Dim>(phys: &Physics<D>) -> ForceCore {
     }
 }
 
-/// The pressure term between fluid and solid particles (`adami2012` walls, pressure-coupled
-/// bodies): [`WallPressure`] (dry solid particles left out) with one fluid; with several the solids
-/// meet air, not nothing, above the water and keep Monaghan & Rafiee's form.
+/// The pressure term between fluid and `adami2012` wall particles: [`WallPressure`] (dry wall
+/// particles left out) with one fluid; with several the walls meet air, not nothing, above the
+/// water and keep Monaghan & Rafiee's form. Bodies keep the plain term: switching their solid
+/// particles in and out of the term as they pierce the surface broke tests/joints.rs's energy
+/// balance of the raft released in still water (validation/walls.md).
 fn wall_pressure<D: Dim>(phys: &Physics<D>) -> ForceCore {
     if phys.multi_fluid.is_some() {
         ForceCore::MultiFluidPressure(MultiFluidPressure)
@@ -101,7 +103,7 @@ pub fn force_terms<D: Dim>(phys: &Physics<D>, sets: &[ParticleSet], dst: usize, 
             }
             SetKind::SolidWall { slip: true, .. } => core = Some(wall_pressure(phys)),
             SetKind::Body { solid: true, .. } | SetKind::SolidWall { .. } => {
-                core = Some(wall_pressure(phys));
+                core = Some(if s.is_fluid_facing_wall() { wall_pressure(phys) } else { pressure(phys) });
                 viscous(phys, (mats[a].nu, mats[a].nu), mats[a].eos.c0, Mirror::Source, &mut t);
             }
             SetKind::BoundaryForce { group } | SetKind::Body { solid: false, group, .. } => {
@@ -111,7 +113,7 @@ pub fn force_terms<D: Dim>(phys: &Physics<D>, sets: &[ParticleSet], dst: usize, 
         (SetKind::Body { solid, group, body }, _) => {
             match s.kind {
                 SetKind::Fluid { fluid: a } if solid => {
-                    core = Some(wall_pressure(phys));
+                    core = Some(pressure(phys));
                     viscous(phys, (mats[a].nu, mats[a].nu), mats[a].eos.c0, Mirror::Destination, &mut t);
                 }
                 SetKind::Fluid { .. } => core = Some(ForceCore::BoundaryForce(BoundaryForce { strength: strength(group), inv_h, role: Role::Reaction })),
@@ -130,7 +132,7 @@ pub fn force_terms<D: Dim>(phys: &Physics<D>, sets: &[ParticleSet], dst: usize, 
         }
         // A measured wall (a force gauge names it) feels the reaction of the fluid's pair terms.
         (SetKind::Wall { fluid: b } | SetKind::SolidWall { fluid: b, .. }, SetKind::Fluid { fluid: a }) if d.measured => {
-            core = Some(if d.is_solid() { wall_pressure(phys) } else { pressure(phys) });
+            core = Some(if d.is_fluid_facing_wall() { wall_pressure(phys) } else { pressure(phys) });
             // The same Π as the fluid ← wall binding, so the reaction is exact.
             let c_mean = if matches!(d.kind, SetKind::SolidWall { .. }) { mats[a].eos.c0 } else { 0.5 * (mats[a].eos.c0 + mats[b].eos.c0) };
             if !matches!(d.kind, SetKind::SolidWall { slip: true, .. }) {

@@ -1,6 +1,6 @@
-//! Pressure term between fluid and solid particles (`adami2012` walls, the solid particles of
-//! pressure-coupled bodies): the symmetric term of [`super::pressure`], −m_j (P_i/ρ_i² + P_j/ρ_j²)
-//! ∇W_ij, left out for a *dry* solid particle: one beyond the free surface (below).
+//! Pressure term between fluid and the particles of fixed `adami2012` walls: the symmetric term of
+//! [`super::pressure`], −m_j (P_i/ρ_i² + P_j/ρ_j²) ∇W_ij, left out for a *dry* wall particle: one
+//! beyond the free surface (below).
 //!
 //! Why. The wall particles of Adami, Hu & Adams (2012) stand for the fluid continued into the wall
 //! (their pressure is the fluid's, extrapolated with the hydrostatic term). Below the free surface
@@ -20,23 +20,25 @@
 //! the surface line are wet, those above it dry; a wall under suction in a confined flow (the fluid
 //! around it below the background too) stays wet, and without gravity no wall particle is dry. They
 //! stay in the continuity equation and the viscous terms, so fluid thrown at a dry wall still
-//! compresses against it, and its pressure (extrapolated onto the wall) then wets it. The same holds
-//! for a body piercing the surface: floating at density ratio 0.5 (tests/bodies.rs) the box's
-//! draft is −0.58% from Archimedes' and the cylinder's −0.37% (with its dry particles in, −1.06% and
-//! −0.82%). (A first rule, dry whenever p_w ≤ p_b, also dried solid particles beside fluid at
-//! negative pressure: the buoyant cylinder then blew up as it rose through the surface.)
+//! compresses against it, and its pressure (extrapolated onto the wall) then wets it.
+//!
+//! Not for bodies (`registry::wall_pressure`): with their dry solid particles left out the
+//! floating box's and cylinder's drafts came nearer Archimedes' (−0.58%, −0.37% against −1.06%,
+//! −0.82%), but a particle switched in or out of the term as the body moves through the surface
+//! changes the energy: the raft released in still water (tests/joints.rs) lost 0.150 J to the
+//! scheme instead of 0.114 J, too much to check its damper's 0.77 J.
 
 use super::{FusedTerm, State};
 use crate::dim::Dim;
 use crate::equations::momentum::pressure_factor;
 
-/// The symmetric pressure term for fluid–solid pairs, zero for a dry solid particle.
+/// The symmetric pressure term for fluid–wall pairs, zero for a dry wall particle.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct WallPressure;
 
 impl<D: Dim> FusedTerm<D, D::Vector> for WallPressure {
     fn describe(&self) -> String {
-        "pressure: -Σ m_j (P_i/ρ_i² + P_j/ρ_j²) ∇W, dry solid particles (above the free surface) left out".into()
+        "pressure: -Σ m_j (P_i/ρ_i² + P_j/ρ_j²) ∇W, dry wall particles (above the free surface) left out".into()
     }
     #[inline(always)]
     fn pair(&self, s: &State<'_, D>, i: usize, j: usize, r_ij: D::Vector, _r: f64, fac: f64, acc: &mut D::Vector) {
