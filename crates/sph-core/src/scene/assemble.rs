@@ -523,8 +523,8 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>, gaug
             sk.period[a] = if per[a] { D::get(hi, a) - D::get(lo, a) } else { 0.0 };
         }
     }
+    // Its particles start at rest with zero acceleration, as `World::new` left them: nothing to place.
     world.skin = skin;
-    world.place_bodies();
     super::dfsph::check_other_scheme(scene, cx)?;
     let scheme: Box<dyn crate::scheme::Scheme<D>> = match s.scheme {
         SchemeKind::Wcsph => Box::new(Wcsph::new(&world)),
