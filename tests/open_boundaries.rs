@@ -24,6 +24,24 @@ fn totals(sim: &sph_core::Simulation) -> (f64, f64) {
     (t[0].1.mass_created, t[1].1.mass_removed)
 }
 
+/// Net fluid mass that crossed the plane x = `xs` downstream between frames `prev` and `f` (ids
+/// present in both; a particle moves much less than the buffers' depth between them).
+fn net_crossing(prev: &sph_core::Frame, f: &sph_core::Frame, xs: f64) -> f64 {
+    let d = f.dimension;
+    let mut crossed = 0.0;
+    for i in (0..f.len()).filter(|&i| f.kind[i] == 0) {
+        if let Ok(j) = prev.id.binary_search(&f.id[i]) {
+            let (a, b) = (prev.position[j * d], f.position[i * d]);
+            if a < xs && b >= xs {
+                crossed += f.mass[i];
+            } else if a >= xs && b < xs {
+                crossed -= f.mass[i];
+            }
+        }
+    }
+    crossed
+}
+
 #[test]
 fn channel_profile_develops_to_the_parabola_and_mass_flux_balances() {
     let mut sim = case("channel_inlet_2d", &[]);
@@ -48,16 +66,7 @@ fn channel_profile_develops_to_the_parabola_and_mass_flux_balances() {
         let f = sim.frame();
         frames += 1;
         let d = f.dimension;
-        for i in (0..f.len()).filter(|&i| f.kind[i] == 0) {
-            if let Ok(j) = prev.id.binary_search(&f.id[i]) {
-                let (a, b) = (prev.position[j * d], f.position[i * d]);
-                if a < xs && b >= xs {
-                    crossed += f.mass[i];
-                } else if a >= xs && b < xs {
-                    crossed -= f.mass[i];
-                }
-            }
-        }
+        crossed += net_crossing(&prev, &f, xs);
         // Ids ascending and unique (output order), original ids of fluid that stayed unchanged.
         assert!(f.id.windows(2).all(|w| w[0] < w[1]), "ids not unique and ascending");
         let (mut mu, width) = (0.0, 0.5);
@@ -108,6 +117,163 @@ fn channel_profile_develops_to_the_parabola_and_mass_flux_balances() {
     assert!((flux_slab / flux_in - 1.0).abs() < 0.02, "slab flux estimate at x = 2H {flux_slab} against inlet flux {flux_in}");
 }
 
+/// A time-dependent inlet: the channel's inflow pulses, u(t) = U (1 + ½ sin 2πt/T), T = 4 s (an
+/// expression in t). Over two periods, sampled every 0.1 s: the mass created at the inlet follows
+/// the law's ρ H ∫₀ᵗ u dt within one buffer layer, ρ H dx = 50 kg/m (the buffer spawns whole
+/// lattice layers; an inflow stuck at U would be off by up to ρ H U T/(2π) = 637 kg/m, 13 layers);
+/// and the water carries the pulse: in each half of the second period (the first holds the
+/// start-up) the net mass crossing x = 2H is the law's ρ H ∫u dt over it (2637 and 1363 kg/m; a
+/// steady flow would carry 2000 in each) within 5% of the steady half period's 2000 kg/m, 100
+/// kg/m. What differs is the mass the weakly compressible water stores between the inlet and 2H
+/// as the pressure that drives the channel changes with the flow's acceleration (ρ 3H du/dt up to
+/// 2.4 kPa at the inlet, and the pulsating wall shear): measured 2055, 2010, 2065 kg/m at t = 4,
+/// 6, 8 s, a 2.5% swing of the mean density, which the crossings match to the particle (measured
+/// +58 and −68 kg/m against the law).
+#[test]
+fn a_pulsating_inlet_carries_its_law_into_the_channel() {
+    let (period, dx) = (4.0, 0.05);
+    let mut sim = case("channel_inlet_2d", &["inlet[0].velocity=\"1 + 0.5*sin(2*pi*t/4)\""]);
+    let created = |sim: &sph_core::Simulation| sim.open_boundary_totals()[0].1.mass_created;
+    // ρ H ∫₀ᵗ U (1 + ½ sin 2πt/T) dt.
+    let law = |t: f64| RHO * H * U * (t + 0.5 * period / (2.0 * std::f64::consts::PI) * (1.0 - (2.0 * std::f64::consts::PI * t / period).cos()));
+    let (mut t, mut worst, mut prev) = (0.0, 0.0f64, sim.frame());
+    let (mut crossed, mut stored) = ([0.0; 2], Vec::new());
+    while t < 2.0 * period - 1e-9 {
+        t += 0.1;
+        advance(&mut sim, t);
+        let f = sim.frame();
+        worst = worst.max((created(&sim) - law(t)).abs());
+        if t > period + 1e-9 {
+            crossed[if t <= 1.5 * period + 1e-9 { 0 } else { 1 }] += net_crossing(&prev, &f, 2.0 * H);
+        }
+        if ((t / period * 2.0).round() - t / period * 2.0).abs() < 1e-6 {
+            let d = f.dimension;
+            stored.push((0..f.len()).filter(|&i| f.kind[i] == 0 && f.position[i * d] >= 0.0 && f.position[i * d] < 2.0 * H).map(|i| f.mass[i]).sum::<f64>());
+        }
+        prev = f;
+    }
+    let entered = [law(1.5 * period) - law(period), law(2.0 * period) - law(1.5 * period)];
+    let layer = RHO * H * dx;
+    println!(
+        "created mass against ρH∫u dt: worst {worst:.1} kg/m ({:.2} layers); second period's halves: the law {entered:.1?}, crossed x = 2H {crossed:.1?} kg/m ({:+.1}, {:+.1}); mass in [0, 2H] every half period {stored:.1?} kg/m",
+        worst / layer,
+        crossed[0] - entered[0],
+        crossed[1] - entered[1]
+    );
+    assert!(worst <= layer, "the inlet created {worst} kg/m more or less than its law carries in (one layer: {layer})");
+    for k in 0..2 {
+        assert!((crossed[k] - entered[k]).abs() < 0.05 * RHO * H * U * 0.5 * period, "half period {k}: {} kg/m crossed x = 2H, the law carried {} in", crossed[k], entered[k]);
+    }
+}
+
+/// Open boundaries with a free surface: a dam break that flows out of the domain
+/// (`cases/dam_break_outflow_2d.toml` at a/20: the column a = 0.146 m wide, H = 2a high, an outlet
+/// across the floor at x = 4a where the dam-break tank has its far wall). The water leaves: by
+/// t = 1.5 s more than half of it has gone through the outlet (measured 71%; the rest drains as a
+/// thinning layer), the outflow goes on over the last 0.5 s, and what was removed plus what is in
+/// the domain is the initial mass to round-off. Nothing piles up at the outlet: the depth just upstream of
+/// its plane stays below 4H/9 (Ritter's depth at the dam site, the most that the collapsing
+/// column delivers anywhere downstream of it; an outlet that reflected the flow would raise a bore
+/// there, as the far wall of the closed tank does, up to ~H) plus 2 dx. The run stays stable (no
+/// guard stop).
+#[test]
+fn a_dam_break_flows_out_through_an_outlet() {
+    let dx = 0.0073;
+    let (a, l) = (0.146, 0.584);
+    let mut sim = case("dam_break_outflow_2d", &["simulation.dx=0.0073"]);
+    let f0 = sim.frame();
+    let mass0: f64 = (0..f0.len()).filter(|&i| f0.kind[i] == 0).map(|i| f0.mass[i]).sum();
+    let (mut t, mut deepest, mut when) = (0.0, 0.0f64, 0.0);
+    let (mut left, mut left_at_1s) = (mass0, mass0);
+    while t < 1.5 - 1e-9 {
+        t += 0.02;
+        advance(&mut sim, t);
+        let f = sim.frame();
+        let d = f.dimension;
+        let fluid = || (0..f.len()).filter(|&i| f.kind[i] == 0);
+        // Depth just upstream of the outlet plane: the highest particle within 3 dx of it.
+        let depth = fluid().filter(|&i| f.position[i * d] >= l - 3.0 * dx && f.position[i * d] < l).map(|i| f.position[i * d + 1] + 0.5 * dx).fold(0.0, f64::max);
+        if depth > deepest {
+            (deepest, when) = (depth, t);
+        }
+        left = fluid().filter(|&i| f.position[i * d] < l).map(|i| f.mass[i]).sum();
+        if (t - 1.0).abs() < 1e-9 {
+            left_at_1s = left;
+        }
+    }
+    let totals = sim.open_boundary_totals();
+    let removed = totals[0].1.mass_removed;
+    let f = sim.frame();
+    let in_domain: f64 = (0..f.len()).filter(|&i| f.kind[i] == 0).map(|i| f.mass[i]).sum();
+    let ritter = 4.0 * (2.0 * a) / 9.0;
+    println!(
+        "t = 1.5 s: {:.1}% of the water left upstream of the outlet ({:.1}% at t = 1 s), {:.1}% removed; deepest at the outlet {deepest:.4} m (t = {when:.2} s) against 4H/9 = {ritter:.4} m; mass removed + in the domain − initial = {:.2e} kg/m",
+        100.0 * left / mass0,
+        100.0 * left_at_1s / mass0,
+        100.0 * removed / mass0,
+        removed + in_domain - mass0
+    );
+    assert!((removed + in_domain - mass0).abs() < 1e-9 * mass0, "mass not conserved: {removed} removed + {in_domain} left vs {mass0}");
+    assert!(removed > 0.5 * mass0, "only {:.1}% of the water left through the outlet by t = 1.5 s", 100.0 * removed / mass0);
+    assert!(left < 0.9 * left_at_1s, "the outflow stalled: {left} kg/m upstream at t = 1.5 s, {left_at_1s} at t = 1 s");
+    assert!(deepest < ritter + 2.0 * dx, "the water piled up at the outlet: {deepest} m deep at t = {when} s (4H/9 = {ritter} m)");
+}
+
+/// Open boundaries in 3D (rectangular patches): a square duct, 0.2 m × 0.2 m inside adami2012
+/// walls, fluid entering through an inlet rectangle at U = 0.5 m/s (uniform) and leaving through
+/// an outlet rectangle 1 m downstream, ν = 0.01 m²/s (Re = U·0.2/ν = 10), 8 particles across,
+/// started from rest. Over t = 1.5-2.5 s (not yet steady: the viscous time a²/ν is 4 s, but the
+/// pressure waves that balance the fluxes take a few tenths of a second): the mass created at the inlet is ρ U A, 20 kg/s,
+/// within 1% (the buffer's lattice carries it exactly, up to one layer of 8 × 8 particles,
+/// 0.16 kg, in 1 s); the mass removed at the outlet equals it within 2%; ids stay unique.
+/// Measured: 20.000 kg/s in, 19.625 out (−1.9%: the duct's water is still being compressed by
+/// the pressure that builds up for the viscous drop, so the balance is near its bound).
+#[test]
+fn a_duct_flows_through_rectangular_open_boundaries_in_3d() {
+    let text = r#"
+[simulation]
+dimension = 3
+dx = 0.025
+h_over_dx = 2.0
+end_time = 2.5
+output_interval = 0.5
+[[fluid]]
+name = "water"
+density = 1000.0
+viscosity = 0.01
+reference_speed = 1.0
+[[fill]]
+box = { min = [0.0, 0.0, 0.0], max = [1.1, 0.2, 0.2] }
+hydrostatic = false
+[[boundary]]
+box = { min = [-0.2, 0.0, 0.0], max = [1.3, 0.2, 0.2] }
+open = ["left", "right"]
+[[inlet]]
+rectangle = [[0.0, 0.0, 0.0], [0.0, 0.2, 0.0], [0.0, 0.0, 0.2]]
+normal = [1.0, 0.0, 0.0]
+velocity = 0.5
+[[outlet]]
+rectangle = [[1.0, 0.0, 0.0], [1.0, 0.2, 0.0], [1.0, 0.0, 0.2]]
+normal = [1.0, 0.0, 0.0]
+"#;
+    let mut sim = scene(text, &[]);
+    let totals = |sim: &sph_core::Simulation| {
+        let t = sim.open_boundary_totals();
+        (t[0].1.mass_created, t[1].1.mass_removed)
+    };
+    advance(&mut sim, 1.5);
+    let (in0, out0) = totals(&sim);
+    advance(&mut sim, 2.5);
+    let (in1, out1) = totals(&sim);
+    let (flux_in, flux_out) = (in1 - in0, out1 - out0);
+    let nominal = 1000.0 * 0.5 * 0.2 * 0.2;
+    let f = sim.frame();
+    println!("3D duct, t = 1.5-2.5 s: flux in {flux_in:.3} kg/s (ρUA = {nominal}), out {flux_out:.3} kg/s; {} particles", f.len());
+    assert!(f.id.windows(2).all(|w| w[0] < w[1]), "ids not unique and ascending");
+    assert!((flux_in / nominal - 1.0).abs() < 0.01, "inlet flux {flux_in} against ρUA = {nominal}");
+    assert!((flux_out / flux_in - 1.0).abs() < 0.02, "outlet flux {flux_out} against inlet flux {flux_in}");
+}
+
 #[test]
 fn channel_frames_are_identical_on_1_and_2_threads() {
     let run = |threads: usize| {
@@ -153,7 +319,14 @@ fn bad_open_boundaries_are_refused_naming_the_key() {
     refused("velocity = 1.0 ", "velocity = [-1.0, 0.0] ", "inlet[0].velocity");
     refused("velocity = 1.0 ", "velocity = 20.0 ", "inlet[0].velocity");
     refused("velocity = 1.0 ", "velocity = [1.0, 0.0, 0.0] ", "inlet[0].velocity");
+    // In time: flowing out after t = 1 s, past c₀/3 = 5 m/s by t = 1.25 s, an unknown variable.
+    refused("velocity = 1.0 ", "velocity = \"1 - t\" ", "inlet[0].velocity");
     refused("velocity = 1.0 ", "velocity = \"4*t\" ", "inlet[0].velocity");
+    refused("velocity = 1.0 ", "velocity = \"1 + s\" ", "inlet[0].velocity");
+    refused("velocity = 1.0 ", "velocity = 1.0\ntime_factor = [[0.0, 0.0], [1.0, -1.0]] ", "inlet[0].time_factor");
+    refused("velocity = 1.0 ", "velocity = 1.0\ntime_factor = [[1.0, 0.0], [0.5, 1.0]] ", "inlet[0].time_factor");
+    refused("velocity = 1.0 ", "velocity = 1.0\ntime_factor = [] ", "inlet[0].time_factor");
+    refused("velocity = 1.0 ", "velocity = 1.0\ntime_factor = [[0.0, 0.0], [0.1, 6.0]] ", "inlet[0].velocity");
     refused("velocity = 1.0 ", "velocity = 1.0\nlayers = 1 ", "inlet[0].layers");
     refused("segment = [[0.0, 0.0], [0.0, 1.0]]", "segment = [[0.0, -0.2], [0.0, 1.0]]", "inlet[0]");
     refused("segment = [[3.0, 0.0], [3.0, 1.0]]", "segment = [[3.0, 0.0], [3.0, 1.0]]\nvelocity = -0.5", "outlet[0].velocity");

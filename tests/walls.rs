@@ -4,12 +4,12 @@
 //! floor and a circular basin; the wall side of a polyline or circle is found from the fluid.
 //!
 //! Criteria (the walls issue): every frame, rms speed < 0.1% of √(gH) and max speed < 1% of √(gH);
-//! floor pressure within 1% of ρgH. Measured (1 m × 0.5 m, dx 0.02, h = 2 dx, 5 s): rms ≤ 0.085%;
-//! max 1.38% at t = 0.1 s (one particle at a top corner of the water, where the free surface
-//! meets the wall, settling), ≤ 0.2% from t = 0.3 s on. So the max criterion is met from 0.3 s
-//! and missed by 0.4 points in the first frames; the test asserts 1% from t = 0.3 s and 1.5%
-//! before (stated in the README). With `dynamic_particles` walls the same tank reaches 2.2% and
-//! with the 2009 boundary force particles 67% (validation/walls.md).
+//! floor pressure within 1% of ρgH. Measured (1 m × 0.5 m, dx 0.02, h = 2 dx, 5 s): rms ≤ 0.029%,
+//! max ≤ 0.40% (at a top corner of the water, t = 0.1-0.2 s); floor 1.0039 ρgH. The wall particles
+//! above the free surface are left out of the pressure term (`terms/wall_pressure.rs`): with them
+//! in, their negative extrapolated pressure threw the corner particle at 1.38% of √(gH). With
+//! `dynamic_particles` walls the same tank reaches 2.2% and with the 2009 boundary force particles
+//! 67% (validation/walls.md).
 
 mod common;
 use common::*;
@@ -23,7 +23,7 @@ fn speeds(f: &Frame) -> (f64, f64) {
     (rms, v.iter().cloned().fold(0.0, f64::max))
 }
 
-/// Limits in % of √(gH): rms always, max from `settle` on, max before.
+/// Limits in % of √(gH): rms always, max from `settle` on, `early` before.
 struct Limits {
     rms: f64,
     max: f64,
@@ -31,8 +31,8 @@ struct Limits {
     early: f64,
 }
 
-/// The walls issue's criteria: rms < 0.1%, max < 1% (here from t = 0.3 s, 1.5% before).
-const CRITERIA: Limits = Limits { rms: 0.1, max: 1.0, settle: 0.3, early: 1.5 };
+/// The walls issue's criteria: rms < 0.1%, max < 1%, at every frame.
+const CRITERIA: Limits = Limits { rms: 0.1, max: 1.0, settle: 0.0, early: 1.0 };
 
 /// Run a scene to `t_end`, checking every `every` s against `lim`. Returns the largest (rms, max)
 /// seen, in % of √(gH).
@@ -74,11 +74,14 @@ fn still_tank_with_wall_particles_stays_at_rest_and_the_floor_feels_rho_g_h() {
     assert!((g[2][0] - 0.5).abs() < 0.005, "elevation {} m vs 0.5", g[2][0]);
 }
 
-/// 3D, 10 × 10 × 8 particles (dx 0.04, h = 2 dx): NOT at the 2D standard. Measured: rms 0.75-0.84%
-/// at t = 0.1-0.2 s falling to 0.19% at 1 s, max 4.0% at t = 0.2 s (particles at the vertical
-/// edges where two walls meet the free surface), 0.57% at 1 s. The test holds it to those figures
-/// (rms < 1%, max < 5%, and < 1.5% after 0.6 s) so a regression shows; the 1%/0.1% criteria are
-/// missed in 3D (README).
+/// 3D, 10 × 10 × 8 particles (dx 0.04, h = 2 dx): NOT at the 2D standard. Measured: rms 0.21-0.29%
+/// at t = 0.1-0.3 s falling to 0.11% at 1 s, max 1.19% at t = 0.2 s (the top of a vertical edge,
+/// where two walls meet the free surface), ≤ 0.80% from 0.4 s. The rms is the coarse lattice's (8
+/// particles deep): at the start every particle feels what the one at the tank's centre at its height feels, to
+/// 3·10⁻⁴ g, and at dx 0.02 (16 deep)
+/// the same tank stays within rms 0.096%, max 0.73% (0.5 s, validation/walls.md). Held to those
+/// figures (rms < 0.4%, max < 1.5%, and < 1% from 0.6 s) so a regression shows; the 1%/0.1%
+/// criteria are missed at this resolution (README).
 #[test]
 fn still_tank_in_3d_stays_at_rest() {
     let mut sim = scene(
@@ -102,14 +105,14 @@ open = ["front"]
 "#,
         &[],
     );
-    stays_at_rest(&mut sim, 0.32, 1.0, 0.1, &Limits { rms: 1.0, max: 1.5, settle: 0.6, early: 5.0 }, "still tank 3D");
+    stays_at_rest(&mut sim, 0.32, 1.0, 0.1, &Limits { rms: 0.4, max: 1.0, settle: 0.6, early: 1.5 }, "still tank 3D");
 }
 
 /// A floor sloping 1 in 5 under the water (polyline walls on the fluid's lattice, a staircase at
-/// dx): NOT at the flat-floor standard. Measured (dx 0.02, h = 2 dx): max 4.0% of √(gH) at
-/// t = 0.1 s next to the slope, below 1.1% from 0.5 s; rms 0.2-0.6%. Held to those figures (rms
-/// < 1%, max < 5%, < 1.5% after 0.5 s); the criteria are missed on a staircase slope (README). The
-/// circular basin below meets them.
+/// dx), at the flat-floor standard. Measured (dx 0.02, h = 2 dx, 2 s): rms ≤ 0.034%, max ≤ 0.40%
+/// (a top corner). It was 4.0% and rms 0.64% while the lattice had holes: every 5th column a
+/// lattice point on the slope's line belonged to neither the fill nor the wall, and the point
+/// under the corner of the side wall and the slope was left out of the wall (boundary/layers.rs).
 #[test]
 fn tank_with_a_sloping_floor_stays_at_rest() {
     let mut sim = scene(
@@ -132,7 +135,7 @@ polyline = [[0.0, 0.8], [0.0, 0.0], [1.0, 0.2], [1.0, 0.8]]
 "#,
         &[],
     );
-    stays_at_rest(&mut sim, 0.5, 2.0, 0.1, &Limits { rms: 1.0, max: 1.5, settle: 0.5, early: 5.0 }, "sloping floor");
+    stays_at_rest(&mut sim, 0.5, 2.0, 0.1, &CRITERIA, "sloping floor");
 }
 
 #[test]

@@ -185,6 +185,11 @@ class Simulation:
         name, length, extension [m], rate [m/s], tension [N], dissipated_power [W]. Empty without
         [[joint]]/[[spring]]."""
     @property
+    def open_boundaries(self) -> list[dict[str, Any]]:
+        """What crossed each open boundary since the start: dicts with name ("inlet[0]", ...),
+        created, removed (particles), mass_created, mass_removed [kg, per metre in 2D]; empty in a
+        closed scene."""
+    @property
     def skin(self) -> dict[str, Any] | None:
         """The skin ([[skin]]): particles, links, anchors (counts), mass [kg], stiffness [N/m],
         kinetic_energy, elastic_energy [J], max_stretch (largest relative stretch of a skin

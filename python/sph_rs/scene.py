@@ -260,8 +260,9 @@ class Scene:
     def add_inlet(self, normal: Sequence[float], velocity: Any, **keys: Any) -> Scene:
         """Append an ``[[inlet]]`` (open boundary, docs/scenes.md): ``segment`` (2D, two points) or
         ``rectangle`` (3D, three corners), ``normal`` (the flow direction, into the fluid),
-        ``velocity`` (a speed along the normal, an expression, or a vector [m/s]) and optional
-        ``pressure`` [Pa] or ``"extrapolated"``, ``layers``."""
+        ``velocity`` (a speed along the normal, an expression in x, y, z and time t, or a vector
+        [m/s]) and optional ``pressure`` [Pa] or ``"extrapolated"``, ``layers``, ``time_factor``
+        (``[[t, factor], ...]``, piecewise linear, multiplying the velocity)."""
         self.inlet.append({"normal": _plain(normal), "velocity": _plain(velocity), **_plain(keys)})
         return self
 

@@ -4,6 +4,7 @@ particle count changes as fluid enters and leaves; the arrays follow the count, 
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 import sph_rs
 
@@ -29,3 +30,20 @@ def test_channel_round_trips_and_counts_change() -> None:
     assert np.all(np.diff(ids) > 0)
     assert ids.max() > ids0.max()  # particles created at the inlet took fresh ids
     assert sim.n_particles != n0 or not np.array_equal(ids, ids0)
+
+
+def test_a_ramped_inlet_creates_the_mass_its_time_factor_carries_in() -> None:
+    # The inlet's speed ramps from 0 to 1 m/s over 0.4 s (time_factor), then holds: by t = 0.5 s
+    # the mass created is ρ H ∫ f dt = 1000 (0.2 + 0.1) = 300 kg/m, to one buffer layer
+    # (ρ H dx = 100 kg/m: the buffer spawns whole lattice layers). Without the ramp it would be
+    # 500 kg/m.
+    s = channel()
+    s.inlet[0]["time_factor"] = [[0.0, 0.0], [0.4, 1.0]]
+    s.fill[0]["velocity"] = [0.0, 0.0]
+    assert sph_rs.Scene.from_toml(s.to_toml()) == s
+    sim = s.build()
+    sim.run(until=0.5, progress=False)
+    (inlet, outlet) = sim.open_boundaries
+    assert inlet["name"] == "inlet[0]" and outlet["name"] == "outlet[0]"
+    assert abs(inlet["mass_created"] - 300.0) <= 100.0, inlet
+    assert inlet["mass_created"] == pytest.approx(10.0 * inlet["created"])  # ρ dx² = 10 kg/m each

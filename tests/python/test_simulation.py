@@ -179,7 +179,11 @@ def test_unstable_raises(tmp_path):
 CHILD = textwrap.dedent(
     """
     import sys, sph_rs
-    sim = sph_rs.Simulation.from_toml(sys.argv[1], overrides={"simulation.end_time": 1000.0})
+    import tqdm.auto  # imported here, so the interrupt below lands in the stepping, not the import
+    # α = 0.02: the bare tank (no dissipation at all) grows an instability and stops the run
+    # (density error 10%) at t = 8.1 s, which a slow machine reached before the interrupt.
+    overrides = {"simulation.end_time": 1000.0, "simulation.artificial_viscosity": 0.02}
+    sim = sph_rs.Simulation.from_toml(sys.argv[1], overrides=overrides)
     try:
         print("started", flush=True)
         sim.run(progress=True, out=sys.argv[2])

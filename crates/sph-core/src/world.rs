@@ -220,15 +220,15 @@ impl<D: Dim> World<D> {
         }
     }
 
-    /// Open boundaries, at the end of a step: buffer state imposed or extrapolated, inlet
-    /// particles created, particles past an outlet removed; the set ranges after the fluid set
-    /// shift and the fluid set is re-sorted when its count changed.
-    pub fn update_open_boundaries(&mut self) {
+    /// Open boundaries, at the end of a step (its end time `t`): buffer state imposed or
+    /// extrapolated, inlet particles created, particles past an outlet removed; the set ranges
+    /// after the fluid set shift and the fluid set is re-sorted when its count changed.
+    pub fn update_open_boundaries(&mut self, t: f64) {
         let Some(mut ob) = self.open.take() else { return };
         let k = ob.set;
         let range = self.sets[k].range.clone();
         let (kind, h) = (self.physics.kernel, self.physics.h);
-        let changed = crate::with_kernel!(kind, h, D::N, |kern| ob.update(&kern, &mut self.particles, range.clone(), &self.grids[k], &self.lattice, &self.periodic));
+        let changed = crate::with_kernel!(kind, h, D::N, |kern| ob.update(&kern, t, &mut self.particles, range.clone(), &self.grids[k], &self.lattice, &self.periodic));
         let delta = changed.created as isize - changed.removed as isize;
         if changed.created + changed.removed > 0 {
             let shift = |i: usize| (i as isize + delta) as usize;

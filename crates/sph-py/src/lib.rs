@@ -6,6 +6,7 @@ mod convert;
 mod errors;
 mod frame;
 mod progress;
+mod reports;
 mod simulation;
 mod study;
 

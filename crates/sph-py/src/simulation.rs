@@ -2,10 +2,11 @@
 //! chunks of about `CHUNK` wall time; between chunks the binding re-attaches to update the
 //! progress bar and to check for signals (Ctrl-C), so an interrupt lands between two steps.
 
-use crate::convert::{self, json_to_py};
+use crate::convert;
 use crate::errors::{core_error, instability_error, scene_error, OutputError};
 use crate::frame::PyFrame;
 use crate::progress::Bar;
+use crate::reports;
 use numpy::{PyArray1, PyArray2, PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -415,22 +416,7 @@ impl PySimulation {
     /// dt, n_fluid, kinetic, potential, internal, total, momentum_x, momentum_y, momentum_z,
     /// max_speed, max_density_error (SI units; energies per metre in 2D).
     fn diagnostics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let d = self.sim.diagnostics();
-        let v = serde_json::to_value(&d).map_err(|e| OutputError::new_err(e.to_string()))?;
-        let all = json_to_py(py, &v, true)?.cast_into::<PyDict>()?;
-        // In the column order of diagnostics.csv, then anything the header lacks.
-        let out = PyDict::new(py);
-        for col in sph_core::diagnostics::Diagnostics::CSV_HEADER.split(',') {
-            if let Some(x) = all.get_item(col)? {
-                out.set_item(col, x)?;
-            }
-        }
-        for (k, x) in all.iter() {
-            if !out.contains(&k)? {
-                out.set_item(k, x)?;
-            }
-        }
-        Ok(out.into_any())
+        reports::diagnostics(py, &self.sim)
     }
 
     /// The rigid bodies' state: a list (scene order) of dicts with keys name, motion ("free" or
@@ -439,16 +425,7 @@ impl PySimulation {
     /// force (from fluid and contacts, gravity excluded) and torque.
     #[getter]
     fn bodies<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
-        let out = PyList::empty(py);
-        for b in self.sim.bodies() {
-            let v = serde_json::to_value(&b).map_err(|e| OutputError::new_err(e.to_string()))?;
-            let d = json_to_py(py, &v, false)?;
-            if let Ok(dict) = d.cast::<PyDict>() {
-                dict.set_item("mass", b.mass)?;
-            }
-            out.append(d)?;
-        }
-        Ok(out)
+        reports::bodies(py, &self.sim)
     }
 
     /// The fluids as assembled, in scene order: a list of dicts ("name", "density" [kg/m³],
@@ -456,22 +433,13 @@ impl PySimulation {
     /// "viscosity" [m²/s], "particles"); `materials[i]` indexes it.
     #[getter]
     fn fluids<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
-        let out = PyList::empty(py);
-        for f in self.sim.fluids() {
-            let v = serde_json::to_value(&f).map_err(|e| OutputError::new_err(e.to_string()))?;
-            out.append(json_to_py(py, &v, false)?)?;
-        }
-        Ok(out)
+        reports::fluids(py, &self.sim)
     }
 
     /// Samples at the scene's gauges: a dict gauge name → list of values (force gauges: the fluid's
     /// force on the wall [N, per metre in 2D], one value per axis; elevation gauges: [elevation m]).
     fn sample_gauges<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let out = PyDict::new(py);
-        for (g, v) in self.sim.gauges.iter().zip(self.sim.sample_gauges()) {
-            out.set_item(&g.name, v)?;
-        }
-        Ok(out)
+        reports::gauges(py, &self.sim)
     }
 
     /// The scene's joints and springs: a list of dicts, one per `[[joint]]` ("kind": "joint",
@@ -482,34 +450,7 @@ impl PySimulation {
     /// "tension" [N], "dissipated_power" [W]); empty without them.
     #[getter]
     fn joints<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
-        let out = PyList::empty(py);
-        let (jr, sr) = self.sim.joints();
-        for j in jr {
-            let d = PyDict::new(py);
-            d.set_item("kind", "joint")?;
-            d.set_item("name", &j.name)?;
-            d.set_item("angle", j.angle)?;
-            d.set_item("angular_velocity", j.angular_velocity)?;
-            d.set_item("force", (j.force.x, j.force.y))?;
-            d.set_item("torque", j.torque.z)?;
-            d.set_item("power", j.power)?;
-            d.set_item("residual", j.residual_length.max(j.residual_angle))?;
-            d.set_item("damper_torque", j.damper_torque)?;
-            d.set_item("damper_power", j.damper_power)?;
-            out.append(d)?;
-        }
-        for s in sr {
-            let d = PyDict::new(py);
-            d.set_item("kind", "spring")?;
-            d.set_item("name", &s.name)?;
-            d.set_item("length", s.length)?;
-            d.set_item("extension", s.extension)?;
-            d.set_item("rate", s.rate)?;
-            d.set_item("tension", s.tension)?;
-            d.set_item("dissipated_power", s.dissipated)?;
-            out.append(d)?;
-        }
-        Ok(out)
+        reports::joints(py, &self.sim)
     }
 
     /// The skin (`[[skin]]`) now: a dict with "particles", "links", "anchors" (counts), "mass"
@@ -517,17 +458,16 @@ impl PySimulation {
     /// (largest |ℓ − ℓ₀|/ℓ₀ of a skin–skin spring); None without a skin.
     #[getter]
     fn skin<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
-        let Some(s) = self.sim.skin() else { return Ok(None) };
-        let d = PyDict::new(py);
-        d.set_item("particles", s.particles)?;
-        d.set_item("links", s.links)?;
-        d.set_item("anchors", s.anchors)?;
-        d.set_item("mass", s.mass)?;
-        d.set_item("stiffness", s.stiffness)?;
-        d.set_item("kinetic_energy", s.kinetic)?;
-        d.set_item("elastic_energy", s.elastic)?;
-        d.set_item("max_stretch", s.max_stretch)?;
-        Ok(Some(d))
+        reports::skin(py, &self.sim)
+    }
+
+    /// What crossed each open boundary since the start: a list (inlets, then outlets, in scene
+    /// order) of dicts with "name" ("inlet[0]", "outlet[0]", ...), "created" and "removed"
+    /// (particles), "mass_created" and "mass_removed" [kg, per metre in 2D]; empty in a closed
+    /// scene.
+    #[getter]
+    fn open_boundaries<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
+        reports::open_boundaries(py, &self.sim)
     }
 
     /// The assembled pipeline, one line per entry: the scheme, the particle sets, and each stage
@@ -539,15 +479,7 @@ impl PySimulation {
     /// Samples at the scene's probes: a dict probe name → {"pressure", "density", "velocity"}
     /// (Shepard-interpolated over fluid particles; None where no fluid particle is within reach).
     fn sample_probes<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let out = PyDict::new(py);
-        for (p, s) in self.sim.probes.iter().zip(self.sim.sample_probes()) {
-            let d = PyDict::new(py);
-            d.set_item("pressure", s.pressure)?;
-            d.set_item("density", s.density)?;
-            d.set_item("velocity", s.velocity)?;
-            out.set_item(&p.name, d)?;
-        }
-        Ok(out)
+        reports::probes(py, &self.sim)
     }
 
     /// The current state as a `Frame` (the same read-only arrays as the attributes).

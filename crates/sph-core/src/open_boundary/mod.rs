@@ -29,7 +29,7 @@ mod snapshot;
 mod zone;
 
 pub use extrapolate::Sources;
-pub use zone::{Place, Zone, ZoneKind};
+pub use zone::{InflowLaw, Place, Zone, ZoneKind};
 
 use crate::dim::Dim;
 use crate::kernel::Kernel;
@@ -101,8 +101,11 @@ impl<D: Dim> OpenBoundaries<D> {
             .iter()
             .map(|z| match z.kind {
                 ZoneKind::Inlet { density } => format!(
-                    "{}: buffer {} m deep, velocity prescribed per column, density {}; particles created at the plane (Tafuni et al. 2018)",
-                    z.name, z.depth, v(density)
+                    "{}: buffer {} m deep, velocity prescribed per column{}, density {}; particles created at the plane (Tafuni et al. 2018)",
+                    z.name,
+                    z.depth,
+                    if z.law.is_some() { " (varying in time)" } else { "" },
+                    v(density)
                 ),
                 ZoneKind::Outlet { density, velocity } => format!(
                     "{}: buffer {} m deep, velocity {}, density {}; particles removed past the buffer",
@@ -152,12 +155,16 @@ impl<D: Dim> OpenBoundaries<D> {
         });
     }
 
-    /// After a step: impose or extrapolate the buffer state, create inlet particles, remove the
-    /// particles past the buffers. The set's grid must be the one of the step (positions moved
+    /// After a step, at the step's end time `t`: impose or extrapolate the buffer state (inlet
+    /// velocities from their law at `t`), create inlet particles, remove the particles past the
+    /// buffers. The set's grid must be the one of the step (positions moved
     /// by at most half a step since). Returns what changed in count; when anything did, the set's
     /// range in `ranges` has grown or shrunk and the caller must rebuild the grid.
     #[allow(clippy::too_many_arguments)]
-    pub fn update<K: Kernel>(&mut self, k: &K, ps: &mut Particles<D>, range: Range<usize>, grid: &SetGrid, lattice: &Lattice, periodic: &Periodic<D>) -> Changed {
+    pub fn update<K: Kernel>(&mut self, k: &K, t: f64, ps: &mut Particles<D>, range: Range<usize>, grid: &SetGrid, lattice: &Lattice, periodic: &Periodic<D>) -> Changed {
+        for z in &mut self.zones {
+            z.set_time(t);
+        }
         self.classify(ps, range.clone());
         let base = range.start;
         // Buffer particles and their ghosts.

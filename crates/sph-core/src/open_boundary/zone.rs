@@ -2,6 +2,7 @@
 //! outward normal, and the buffer of `layers` particle layers behind it.
 
 use crate::dim::Dim;
+use std::sync::Arc;
 
 /// Inflow or outflow, with what each imposes (Tafuni et al. 2018, §3: each buffer quantity is
 /// either prescribed or extrapolated from the fluid).
@@ -46,6 +47,25 @@ pub struct Zone<D: Dim> {
     /// Inlets: the prescribed velocity of each lattice column of the patch (tangential cells of
     /// one spacing, first tangent fastest; see [`Zone::column`]); empty for outlets.
     pub inflow: Vec<D::Vector>,
+    /// Inlets whose velocity depends on time: the law that sets [`Zone::inflow`] at each step
+    /// ([`Zone::set_time`]); `None`: the inflow is fixed.
+    pub law: Option<InflowLaw<D>>,
+}
+
+/// A time-dependent inflow: the velocity of each lattice column as a function of position and
+/// time, evaluated at the column's centre in the buffer layer next to the plane.
+#[derive(Clone)]
+pub struct InflowLaw<D: Dim> {
+    /// Where each column's velocity is evaluated [m] (one per entry of [`Zone::inflow`]).
+    pub columns: Vec<D::Vector>,
+    /// Velocity [m/s] at (position, time t [s]).
+    pub velocity: Arc<dyn Fn(&[f64], f64) -> D::Vector + Send + Sync>,
+}
+
+impl<D: Dim> std::fmt::Debug for InflowLaw<D> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "InflowLaw {{ columns: {} }}", self.columns.len())
+    }
 }
 
 /// Where a position lies relative to a zone.
@@ -106,6 +126,20 @@ impl<D: Dim> Zone<D> {
         col
     }
 
+    /// Inlets with a time-dependent velocity: set each column's inflow to the law at time `t`. A
+    /// velocity that would point out of the fluid (the scene checks it does not, at 1000 times up
+    /// to `end_time`; a run taken further is not checked) is clamped to its tangential part: an
+    /// inlet does not suck fluid back.
+    pub fn set_time(&mut self, t: f64) {
+        let Some(law) = &self.law else { return };
+        let inward = self.normal * -1.0;
+        for (v, &x) in self.inflow.iter_mut().zip(&law.columns) {
+            let u = (law.velocity)(&D::to_vec(x), t);
+            let un = D::dot(u, inward);
+            *v = if un < 0.0 { u - inward * un } else { u };
+        }
+    }
+
     /// True for inlets.
     pub fn is_inlet(&self) -> bool {
         matches!(self.kind, ZoneKind::Inlet { .. })
@@ -160,6 +194,7 @@ mod tests {
             depth: 0.3,
             margin: 0.01,
             inflow: Vec::new(),
+            law: None,
         };
         assert_eq!(z.place(DVec2::new(0.9, 0.2)), Place::Fluid);
         assert_eq!(z.place(DVec2::new(1.1, 0.2)), Place::Buffer);

@@ -117,6 +117,12 @@ impl ParticleSet {
         matches!(self.kind, SetKind::SolidWall { .. } | SetKind::Body { solid: true, .. } | SetKind::Skin { .. })
     }
 
+    /// True for `adami2012` wall particles (fixed, pressure extrapolated from the fluid), whose dry
+    /// particles leave the fluid's pressure term ([`crate::terms::wall_pressure`]).
+    pub fn is_fluid_facing_wall(&self) -> bool {
+        matches!(self.kind, SetKind::SolidWall { .. })
+    }
+
     /// True when the set moves every step and must be re-sorted into cells (fluid).
     pub fn is_sorted_each_step(&self) -> bool {
         self.is_fluid()

@@ -3,15 +3,17 @@
 //! rejection names its key.
 
 use super::validate::{vector, Ctx};
+use super::value::FieldFn;
 use super::{Scene, SchemeKind, Value};
 use crate::dim::Dim;
 use crate::equations::eos::Tait;
 use crate::error::SceneError;
-use crate::open_boundary::{Place, Zone, ZoneKind};
+use crate::open_boundary::{InflowLaw, Place, Zone, ZoneKind};
 use serde::{Deserialize, Serialize};
+use std::sync::Arc;
 
-/// A velocity: a speed along the boundary's flow direction (number or expression of position), or
-/// a vector of numbers or expressions.
+/// A velocity: a speed along the boundary's flow direction (number or expression of position and,
+/// for inlets, time), or a vector of numbers or expressions.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 #[serde(untagged)]
 pub enum VelocityCfg {
@@ -41,12 +43,29 @@ pub struct InletCfg {
     pub rectangle: Option<Vec<Vec<f64>>>,
     /// Flow direction through the plane: into the fluid (normalised; ⟂ to the patch).
     pub normal: Vec<f64>,
-    /// Inflow velocity [m/s]: a speed along `normal` (number or expression in x, y, z) or a vector.
+    /// Inflow velocity [m/s]: a speed along `normal` (number or expression in x, y, z and time t)
+    /// or a vector.
     pub velocity: VelocityCfg,
     /// Buffer pressure [Pa] (number) or `"extrapolated"` (default).
     pub pressure: Option<PressureCfg>,
     /// Buffer layers (default ⌈support/dx⌉; fewer would leave the fluid's kernel incomplete).
     pub layers: Option<usize>,
+    /// A factor of time multiplying `velocity`: (t [s], factor) points, piecewise linear between
+    /// them, held at the first and last value outside (a measured hydrograph, a ramp from rest).
+    pub time_factor: Option<Vec<[f64; 2]>>,
+}
+
+/// The piecewise-linear factor of `time_factor` at `t` (points sorted by time, at least one).
+fn table_at(points: &[[f64; 2]], t: f64) -> f64 {
+    let k = points.partition_point(|q| q[0] <= t);
+    if k == 0 {
+        points[0][1]
+    } else if k == points.len() {
+        points[k - 1][1]
+    } else {
+        let (a, b) = (points[k - 1], points[k]);
+        a[1] + (t - a[0]) / (b[0] - a[0]) * (b[1] - a[1])
+    }
 }
 
 /// `[[outlet]]`: a plane patch where fluid leaves.
@@ -150,7 +169,7 @@ pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, dx: f64, support: f64, eos:
         }
         // Internally the normal points from the fluid into the buffer.
         let normal = if inflow { n * -1.0 } else { n };
-        Ok(Zone { name: key.to_string(), kind: ZoneKind::Inlet { density: None }, origin: corners[0], normal, tangents, depth: layers as f64 * dx, margin: 0.5 * dx, inflow: Vec::new() })
+        Ok(Zone { name: key.to_string(), kind: ZoneKind::Inlet { density: None }, origin: corners[0], normal, tangents, depth: layers as f64 * dx, margin: 0.5 * dx, inflow: Vec::new(), law: None })
     };
     let pressure = |key: &str, p: &Option<PressureCfg>, default: Option<f64>| -> Result<Option<f64>, SceneError> {
         match p {
@@ -166,33 +185,70 @@ pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, dx: f64, support: f64, eos:
         z.kind = ZoneKind::Inlet { density: pressure(&format!("{key}.pressure"), &c.pressure, None)? };
         let vkey = format!("{key}.velocity");
         let inflow = z.normal * -1.0;
-        let comps: Vec<Box<dyn Fn(&[f64]) -> f64>> = match &c.velocity {
+        let comps: Vec<(FieldFn, bool)> = match &c.velocity {
             VelocityCfg::Vector(v) if v.len() != D::N => return Err(cx.err(&vkey, format!("needs {} components, got {}", D::N, v.len()))),
-            VelocityCfg::Vector(v) => v.iter().enumerate().map(|(k, c)| c.compile().map_err(|e| cx.err(&format!("{vkey}[{k}]"), e))).collect::<Result<_, _>>()?,
+            VelocityCfg::Vector(v) => v.iter().enumerate().map(|(k, c)| c.compile_xt().map_err(|e| cx.err(&format!("{vkey}[{k}]"), e))).collect::<Result<_, _>>()?,
             VelocityCfg::Speed(s) => {
-                let f = s.compile().map_err(|e| cx.err(&vkey, e))?;
-                let f: std::rc::Rc<dyn Fn(&[f64]) -> f64> = std::rc::Rc::from(f);
+                let (f, timed) = s.compile_xt().map_err(|e| cx.err(&vkey, e))?;
                 (0..D::N)
                     .map(|a| {
                         let (f, na) = (f.clone(), D::get(inflow, a));
-                        Box::new(move |p: &[f64]| f(p) * na) as Box<dyn Fn(&[f64]) -> f64>
+                        (Arc::new(move |p: &[f64], t: f64| f(p, t) * na) as FieldFn, timed)
                     })
                     .collect()
             }
         };
+        let fkey = format!("{key}.time_factor");
+        let factor = match &c.time_factor {
+            None => None,
+            Some(pts) if pts.is_empty() => return Err(cx.err(&fkey, "needs at least one [t, factor] point")),
+            Some(pts) => {
+                if let Some(q) = pts.iter().find(|q| !q[0].is_finite() || !q[1].is_finite() || q[1] < 0.0) {
+                    return Err(cx.err(&fkey, format!("points are [t s, factor ≥ 0], finite; got {q:?} (a negative factor would reverse the inlet)")));
+                }
+                if let Some(w) = pts.windows(2).find(|w| w[1][0] <= w[0][0]) {
+                    return Err(cx.err(&fkey, format!("times must increase; {} s follows {} s", w[1][0], w[0][0])));
+                }
+                Some(pts.clone())
+            }
+        };
+        let timed = comps.iter().any(|c| c.1) || factor.is_some();
+        let knots: Vec<f64> = factor.iter().flatten().map(|q| q[0]).filter(|&t| t >= 0.0).collect();
+        let velocity = move |p: &[f64], t: f64| -> D::Vector {
+            let f = factor.as_deref().map_or(1.0, |pts| table_at(pts, t));
+            D::from_slice(&comps.iter().map(|c| (c.0)(p, t) * f).collect::<Vec<f64>>())
+        };
+        // A constant inflow must flow in everywhere; one that varies in time may start from rest
+        // (or pause), so it must not flow out at any of 1000 times up to the end time (and the
+        // time factor's points).
+        let times: Vec<f64> = if timed { (0..=1000).map(|k| scene.simulation.end_time * k as f64 / 1000.0).chain(knots).collect() } else { vec![0.0] };
+        let check = |p: &[f64], vmax: &mut f64| -> Result<(), SceneError> {
+            for &t in &times {
+                let vv = velocity(p, t);
+                let v = D::to_vec(vv);
+                let at = if timed { format!(" at t = {t} s") } else { String::new() };
+                if v.iter().any(|c| !c.is_finite()) {
+                    return Err(cx.err(&vkey, format!("is not finite at {p:?}{at}")));
+                }
+                let un = D::dot(vv, inflow);
+                if un < 0.0 || (un == 0.0 && !timed) {
+                    return Err(cx.err(&vkey, format!("must flow in (along {key}.normal) at every buffer particle; at {p:?}{at} it is {v:?}")));
+                }
+                *vmax = vmax.max(D::norm2(vv).sqrt());
+            }
+            Ok(())
+        };
         let mut seeds = InletSeeds { x: Vec::new(), v: Vec::new() };
         let mut vmax: f64 = 0.0;
-        for x in z.lattice(dx) {
+        let counts = z.counts(dx);
+        let columns = counts.iter().product::<usize>();
+        for (n, x) in z.lattice(dx).into_iter().enumerate() {
             let p = D::to_vec(x);
-            let v: Vec<f64> = comps.iter().map(|f| f(&p)).collect();
-            if v.iter().any(|c| !c.is_finite()) {
-                return Err(cx.err(&vkey, format!("is not finite at {p:?}")));
+            // The law is checked over time at the columns of the first layer (the others' values).
+            if n < columns || !timed {
+                check(&p, &mut vmax)?;
             }
-            let vv = D::from_slice(&v);
-            if D::dot(vv, inflow) <= 0.0 {
-                return Err(cx.err(&vkey, format!("must flow in (along {key}.normal) at every buffer particle; at {p:?} it is {v:?}")));
-            }
-            vmax = vmax.max(D::norm2(vv).sqrt());
+            let v = D::to_vec(velocity(&p, 0.0));
             let mut a = [0.0; 3];
             a[..D::N].copy_from_slice(&p);
             let mut b = [0.0; 3];
@@ -207,8 +263,11 @@ pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, dx: f64, support: f64, eos:
             ));
         }
         // The first layer's velocities are the columns' (the lattice runs columns fastest).
-        let counts = z.counts(dx);
-        z.inflow = seeds.v[..counts.iter().product::<usize>()].iter().map(|v| D::from_slice(&v[..D::N])).collect();
+        z.inflow = seeds.v[..columns].iter().map(|v| D::from_slice(&v[..D::N])).collect();
+        if timed {
+            let at: Vec<D::Vector> = seeds.x[..columns].iter().map(|x| D::from_slice(&x[..D::N])).collect();
+            z.law = Some(InflowLaw { columns: at, velocity: Arc::new(velocity) });
+        }
         inlets.push((key, seeds));
         zones.push(z);
     }

@@ -1,6 +1,11 @@
-//! Numbers or expressions of position in scenes (initial velocity and pressure fields).
+//! Numbers or expressions of position in scenes (initial velocity and pressure fields), and of
+//! position and time (inlet velocities).
 
 use serde::{Deserialize, Serialize};
+use std::sync::Arc;
+
+/// A compiled function of position (x, y, z) and time t.
+pub type FieldFn = Arc<dyn Fn(&[f64], f64) -> f64 + Send + Sync>;
 
 /// A number, or an expression of position `x`, `y`, `z` (constants `pi`, `e`).
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
@@ -15,11 +20,21 @@ pub enum Value {
 impl Value {
     /// Compile into a function of position; errors carry the parser's message.
     pub fn compile(&self) -> Result<Box<dyn Fn(&[f64]) -> f64>, String> {
+        let (f, _) = self.compile_vars(false)?;
+        Ok(Box::new(move |p: &[f64]| f(p, 0.0)))
+    }
+
+    /// Compile into a function of position and time `t`, and whether it depends on `t`.
+    pub fn compile_xt(&self) -> Result<(FieldFn, bool), String> {
+        self.compile_vars(true)
+    }
+
+    fn compile_vars(&self, with_t: bool) -> Result<(FieldFn, bool), String> {
         use exmex::Express;
         match self {
             Value::Number(v) => {
                 let v = *v;
-                Ok(Box::new(move |_| v))
+                Ok((Arc::new(move |_: &[f64], _| v), false))
             }
             Value::Expr(s) => {
                 // `pi` and `e` as whole words become exmex's PI and E.
@@ -46,13 +61,19 @@ impl Value {
                         "x" => slots.push(0),
                         "y" => slots.push(1),
                         "z" => slots.push(2),
+                        "t" if with_t => slots.push(3),
+                        other if with_t => return Err(format!("unknown variable `{other}` in `{s}` (use x, y, z, t, pi)")),
                         other => return Err(format!("unknown variable `{other}` in `{s}` (use x, y, z, pi)")),
                     }
                 }
-                Ok(Box::new(move |p: &[f64]| {
-                    let args: Vec<f64> = slots.iter().map(|&k| p.get(k).copied().unwrap_or(0.0)).collect();
-                    ex.eval(&args).unwrap_or(f64::NAN)
-                }))
+                let timed = slots.contains(&3);
+                Ok((
+                    Arc::new(move |p: &[f64], t: f64| {
+                        let args: Vec<f64> = slots.iter().map(|&k| if k == 3 { t } else { p.get(k).copied().unwrap_or(0.0) }).collect();
+                        ex.eval(&args).unwrap_or(f64::NAN)
+                    }),
+                    timed,
+                ))
             }
         }
     }

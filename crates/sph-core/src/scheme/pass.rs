@@ -131,6 +131,7 @@ impl<D: Dim> CoreTerm<D, D::Vector> for ForceCore {
     fn describe(&self) -> String {
         match self {
             ForceCore::Pressure(t) => FusedTerm::<D, D::Vector>::describe(t),
+            ForceCore::WallPressure(t) => FusedTerm::<D, D::Vector>::describe(t),
             ForceCore::MultiFluidPressure(t) => FusedTerm::<D, D::Vector>::describe(t),
             ForceCore::BoundaryForce(t) => FusedTerm::<D, D::Vector>::describe(t),
         }
@@ -138,6 +139,7 @@ impl<D: Dim> CoreTerm<D, D::Vector> for ForceCore {
     fn walk<K: Kernel, X: Inline<D, D::Vector>, const PERIODIC: bool, const BUF: bool>(&self, k: &K, w: &Walk<'_, D>, s: &State<'_, D>, dst: Range<usize>, src: &Source<'_>, extra: &X, with_w: bool, pairs: &mut Pairs<D>, out: &mut [D::Vector]) {
         match self {
             ForceCore::Pressure(t) => walk::<D, K, _, X, _, PERIODIC, BUF>(k, w, s, dst, src, t, extra, with_w, pairs, out),
+            ForceCore::WallPressure(t) => walk::<D, K, _, X, _, PERIODIC, BUF>(k, w, s, dst, src, t, extra, with_w, pairs, out),
             ForceCore::MultiFluidPressure(t) => walk::<D, K, _, X, _, PERIODIC, BUF>(k, w, s, dst, src, t, extra, with_w, pairs, out),
             ForceCore::BoundaryForce(t) => walk::<D, K, _, X, _, PERIODIC, BUF>(k, w, s, dst, src, t, extra, with_w, pairs, out),
         }

@@ -27,7 +27,7 @@ pub fn neighbour_sums<D: Dim, K: Kernel, O: Copy + Default + Send + Sync, const 
 ) -> Vec<O> {
     let range = walk.sets[dst].range.clone();
     let mut out = vec![O::default(); range.len()];
-    let state = State::<D> { x, v: &[], rho: &[], m: &[], pr2: &[], vol: &[], v_wall: &[] };
+    let state = State::<D> { x, v: &[], rho: &[], m: &[], pr2: &[], vol: &[], v_wall: &[], wet: &[] };
     out.par_chunks_mut(BLOCK).enumerate().for_each_init(Pairs::<D>::default, |pairs, (c, block)| {
         let i0 = range.start + c * BLOCK;
         let dst_r = i0..i0 + block.len();
@@ -89,7 +89,17 @@ impl<V: AddAssign> AddAssign for Extrapolation<V> {
 /// body; a_w is the particle's rigid acceleration, which `Body::place` leaves in `a`. Its density
 /// from the EOS of the fluid with the largest weight around it, its mass from its fixed volume. A
 /// solid particle with no fluid in reach gets p = 0, ρ = ρ₀ of the first fluid.
-pub fn solid_pressure<D: Dim, K: Kernel, const PERIODIC: bool>(k: &K, w: &mut World<D>) {
+///
+/// `wet` gets one entry per particle: 0 for a dry particle of a fixed `adami2012` wall, which the
+/// fluid–wall pressure term leaves out ([`crate::terms::wall_pressure`]); 1 for every other
+/// particle, bodies' solid particles included. Dry: the hydrostatic term takes the particle's
+/// pressure to or below the background pressure p_b while the fluid around it is above p_b
+/// (p_w ≤ p_b < Σ p_f W / Σ W), so the fluid's free surface (p = p_b) lies between the fluid and the
+/// particle; or no fluid is in reach. A wall under suction in a confined flow (the fluid around it
+/// at or below p_b too) stays wet, and without gravity no wall particle is dry.
+pub fn solid_pressure<D: Dim, K: Kernel, const PERIODIC: bool>(k: &K, w: &mut World<D>, wet: &mut Vec<f64>) {
+    wet.clear();
+    wet.resize(w.len(), 1.0);
     let g = w.physics.gravity.unwrap_or_default();
     let fluids: Vec<usize> = w.fluid_sets().collect();
     for s in 0..w.sets.len() {
@@ -131,8 +141,8 @@ pub fn solid_pressure<D: Dim, K: Kernel, const PERIODIC: bool>(k: &K, w: &mut Wo
                     best = (sums[kk].sw, fi);
                 }
             }
-            let (pw, rw) = if total.sw == 0.0 {
-                (0.0, w.physics.materials[0].eos.rho0)
+            let (pw, rw, dry) = if total.sw == 0.0 {
+                (0.0, w.physics.materials[0].eos.rho0, true)
             } else {
                 let SetKind::Fluid { fluid } = w.sets[fluids[best.1]].kind else { unreachable!("fluid sets") };
                 let a_w = if moving { w.particles.a[i] } else { D::Vector::default() };
@@ -143,8 +153,11 @@ pub fn solid_pressure<D: Dim, K: Kernel, const PERIODIC: bool>(k: &K, w: &mut Wo
                 if let Some(&(sw, s0)) = rest.get(kk).filter(|r| r.0 > 0.0) {
                     eos.rho0 = s0 / sw;
                 }
-                (pw, eos.density(pw).max(0.1 * eos.rho0))
+                (pw, eos.density(pw).max(0.1 * eos.rho0), pw <= eos.background && total.sp > eos.background * total.sw)
             };
+            if dry && !moving {
+                wet[i] = 0.0;
+            }
             // The volume m/ρ of a solid particle is fixed (Adami 2012): its mass follows its density.
             let ps = &mut w.particles;
             ps.m[i] *= rw / ps.rho[i];

@@ -40,6 +40,8 @@ pub struct Wcsph<D: Dim> {
     pr2: Vec<f64>,
     vol: Vec<f64>,
     v_wall: Vec<D::Vector>,
+    /// Per particle: 0 for a dry solid particle (left out of the fluid–solid pressure term), 1 else.
+    wet: Vec<f64>,
 }
 
 impl<D: Dim> Wcsph<D> {
@@ -58,6 +60,7 @@ impl<D: Dim> Wcsph<D> {
             pr2: Vec::new(),
             vol: Vec::new(),
             v_wall: Vec::new(),
+            wet: Vec::new(),
         }
     }
 
@@ -67,7 +70,7 @@ impl<D: Dim> Wcsph<D> {
         stages::equation_of_state(w);
         let (kind, h, per) = (w.physics.kernel, w.physics.h, w.periodic.any);
         if self.solids {
-            with_kernel!(kind, h, D::N, |k| if per { stages::solid_pressure::<D, _, true>(&k, w) } else { stages::solid_pressure::<D, _, false>(&k, w) });
+            with_kernel!(kind, h, D::N, |k| if per { stages::solid_pressure::<D, _, true>(&k, w, &mut self.wet) } else { stages::solid_pressure::<D, _, false>(&k, w, &mut self.wet) });
         }
         let ps = &w.particles;
         self.pr2.clear();
@@ -82,7 +85,7 @@ impl<D: Dim> Wcsph<D> {
         let mut a = std::mem::take(&mut w.particles.a);
         {
             let ps = &w.particles;
-            let state = State { x: &ps.x, v: &ps.v, rho: &ps.rho, m: &ps.m, pr2: &self.pr2, vol: &[], v_wall: &self.v_wall };
+            let state = State { x: &ps.x, v: &ps.v, rho: &ps.rho, m: &ps.m, pr2: &self.pr2, vol: &[], v_wall: &self.v_wall, wet: &self.wet };
             let walk = w.walk();
             with_kernel!(kind, h, D::N, |k| if per {
                 pass::run::<D, _, D::Vector, ForceCore, true>(&k, &walk, &state, &self.forces, &mut a)
@@ -120,7 +123,7 @@ impl<D: Dim> Wcsph<D> {
         let mut drho = std::mem::take(&mut w.particles.drho);
         {
             let ps = &w.particles;
-            let state = State { x: &ps.x, v: &ps.v, rho: &ps.rho, m: &ps.m, pr2: &[], vol: &self.vol, v_wall: &[] };
+            let state = State { x: &ps.x, v: &ps.v, rho: &ps.rho, m: &ps.m, pr2: &[], vol: &self.vol, v_wall: &[], wet: &[] };
             let walk = w.walk();
             with_kernel!(kind, h, D::N, |k| if per {
                 pass::run::<D, _, f64, RateCore, true>(&k, &walk, &state, &self.rates, &mut drho)
@@ -322,7 +325,7 @@ impl<D: Dim> Scheme<D> for Wcsph<D> {
             w.particles.x.par_iter_mut().zip(shift.par_iter()).for_each(|(x, s)| *x += *s);
             w.wrap_periodic();
         }
-        w.update_open_boundaries();
+        w.update_open_boundaries(w.time + dt);
         w.time += dt;
         w.steps += 1;
         w.dt = dt;
@@ -334,7 +337,7 @@ impl<D: Dim> Scheme<D> for Wcsph<D> {
         // Nothing to save: the passes come from the scene and the rest is scratch that every
         // step rewrites before reading. Every field named, no `..`, so that a new field does not
         // compile until it is saved here or marked as such.
-        let Wcsph { forces: _, rates: _, wall_velocity: _, volumes: _, solids: _, pr2: _, vol: _, v_wall: _ } = self;
+        let Wcsph { forces: _, rates: _, wall_velocity: _, volumes: _, solids: _, pr2: _, vol: _, v_wall: _, wet: _ } = self;
     }
 
     fn boxed(&self) -> Box<dyn Scheme<D>> {

@@ -26,6 +26,7 @@ pub mod interface_repulsion;
 pub mod laminar_viscosity;
 pub mod multi_fluid_pressure;
 pub mod pressure;
+pub mod wall_pressure;
 pub mod registry;
 pub mod volume_continuity;
 pub mod tracer_diffusion;
@@ -37,6 +38,7 @@ pub use continuity::Continuity;
 pub use inline::{ForceInline, Inlinable, Inline, RateInline};
 pub use multi_fluid_pressure::MultiFluidPressure;
 pub use pressure::Pressure;
+pub use wall_pressure::WallPressure;
 pub use volume_continuity::VolumeContinuity;
 use std::fmt::Debug;
 use std::ops::Range;
@@ -59,6 +61,9 @@ pub struct State<'a, D: Dim> {
     /// Mirrored velocity 2 v_wall − ṽ of wall and solid particles for no-slip viscous terms (empty
     /// when no term needs it).
     pub v_wall: &'a [D::Vector],
+    /// 1 for a particle that takes part in the fluid–wall pressure term, 0 for a dry wall particle
+    /// (above the free surface, [`wall_pressure`]); empty outside the wcsph forces pass.
+    pub wet: &'a [f64],
 }
 
 /// A term fused into the neighbour walk: its pair contribution is inlined into the walk's loop.
@@ -75,6 +80,8 @@ pub trait FusedTerm<D: Dim, O>: Copy + Send + Sync + Debug {
 pub enum ForceCore {
     /// Momentum pressure term.
     Pressure(Pressure),
+    /// Momentum pressure term between fluid and `adami2012` wall particles (dry ones left out).
+    WallPressure(WallPressure),
     /// Momentum pressure term for several fluids.
     MultiFluidPressure(MultiFluidPressure),
     /// Boundary force particles (fluid, reaction or contact).

@@ -6,7 +6,7 @@
 //! |---|---|---|
 //! | fluid ← fluid | pressure, viscosity, artificial viscosity, interface repulsion (unlike fluids) | continuity, density diffusion (same fluid) |
 //! | fluid ← wall | pressure, viscosity (no-slip), artificial viscosity | continuity, density diffusion |
-//! | fluid ← solid (pressure-coupled body, `adami2012` wall) | pressure, viscosity (no-slip), artificial viscosity | continuity |
+//! | fluid ← solid (pressure-coupled body, `adami2012` wall) | pressure (a wall's dry particles left out), viscosity (no-slip), artificial viscosity | continuity |
 //! | fluid ← boundary force particles (fixed or on a body) | boundary force | — |
 //! | solid ← fluid | the reaction: pressure, viscosity, artificial viscosity | — |
 //! | fluid ← skin, skin ← fluid | as fluid ← solid and solid ← fluid | continuity (fluid) |
@@ -28,6 +28,7 @@ use super::laminar_viscosity::LaminarViscosity;
 use super::interface_repulsion::InterfaceRepulsion;
 use super::multi_fluid_pressure::MultiFluidPressure;
 use super::pressure::Pressure;
+use super::wall_pressure::WallPressure;
 use super::volume_continuity::VolumeContinuity;
 use super::{ForceCore, Mirror, PairTerm, RateCore};
 use crate::dim::Dim;
@@ -64,6 +65,19 @@ fn pressure<D: Dim>(phys: &Physics<D>) -> ForceCore {
     }
 }
 
+/// The pressure term between fluid and `adami2012` wall particles: [`WallPressure`] (dry wall
+/// particles left out) with one fluid; with several the walls meet air, not nothing, above the
+/// water and keep Monaghan & Rafiee's form. Bodies keep the plain term: switching their solid
+/// particles in and out of the term as they pierce the surface broke tests/joints.rs's energy
+/// balance of the raft released in still water (validation/walls.md).
+fn wall_pressure<D: Dim>(phys: &Physics<D>) -> ForceCore {
+    if phys.multi_fluid.is_some() {
+        ForceCore::MultiFluidPressure(MultiFluidPressure)
+    } else {
+        ForceCore::WallPressure(WallPressure)
+    }
+}
+
 /// The terms of one binding: the core term fused into the walk, and the optional terms.
 pub type Terms<D, O, C> = (Option<C>, Vec<Box<dyn PairTerm<D, O>>>);
 
@@ -88,9 +102,9 @@ pub fn force_terms<D: Dim>(phys: &Physics<D>, sets: &[ParticleSet], dst: usize, 
                     }
                 }
             }
-            SetKind::SolidWall { slip: true, .. } => core = Some(pressure(phys)),
+            SetKind::SolidWall { slip: true, .. } => core = Some(wall_pressure(phys)),
             SetKind::Body { solid: true, .. } | SetKind::SolidWall { .. } | SetKind::Skin { .. } => {
-                core = Some(pressure(phys));
+                core = Some(if s.is_fluid_facing_wall() { wall_pressure(phys) } else { pressure(phys) });
                 viscous(phys, (mats[a].nu, mats[a].nu), mats[a].eos.c0, Mirror::Source, &mut t);
             }
             SetKind::BoundaryForce { group } | SetKind::Body { solid: false, group, .. } => {
@@ -127,7 +141,7 @@ pub fn force_terms<D: Dim>(phys: &Physics<D>, sets: &[ParticleSet], dst: usize, 
         (SetKind::Skin { .. }, _) => {}
         // A measured wall (a force gauge names it) feels the reaction of the fluid's pair terms.
         (SetKind::Wall { fluid: b } | SetKind::SolidWall { fluid: b, .. }, SetKind::Fluid { fluid: a }) if d.measured => {
-            core = Some(pressure(phys));
+            core = Some(if d.is_fluid_facing_wall() { wall_pressure(phys) } else { pressure(phys) });
             // The same Π as the fluid ← wall binding, so the reaction is exact.
             let c_mean = if matches!(d.kind, SetKind::SolidWall { .. }) { mats[a].eos.c0 } else { 0.5 * (mats[a].eos.c0 + mats[b].eos.c0) };
             if !matches!(d.kind, SetKind::SolidWall { slip: true, .. }) {
