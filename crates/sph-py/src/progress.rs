@@ -19,13 +19,17 @@ impl<'py> Bar<'py> {
         kw.set_item("dynamic_ncols", true)?;
         kw.set_item("bar_format", "{desc}: {percentage:3.0f}%|{bar}| t = {n:.4g}/{total:.4g} s [{elapsed}<{remaining}{postfix}]")?;
         // tqdm.auto picks the notebook widget inside Jupyter; without ipywidgets that fails, so
-        // fall back to the plain text bar.
+        // fall back to the plain text bar. Only an ordinary error falls back: a Ctrl-C that lands
+        // while tqdm is imported (a KeyboardInterrupt) propagates, or it would be lost.
         let bar = match py
             .import("tqdm.auto")
             .and_then(|m| m.getattr("tqdm")?.call((), Some(&kw)))
         {
             Ok(b) => b,
-            Err(_) => py.import("tqdm")?.getattr("tqdm")?.call((), Some(&kw))?,
+            Err(e) if e.is_instance_of::<pyo3::exceptions::PyException>(py) => {
+                py.import("tqdm")?.getattr("tqdm")?.call((), Some(&kw))?
+            }
+            Err(e) => return Err(e),
         };
         Ok(Self { bar, shown: from })
     }

@@ -299,26 +299,28 @@ impl PySimulation {
             match r {
                 Ok(_) => break Ok(()),
                 Err(Error::Interrupted) => {
-                    if let Some(b) = &mut bar {
-                        let p = sph_core::Progress {
-                            time: self.sim.time(),
-                            end_time: end,
-                            steps: self.sim.steps(),
-                            dt: sph_core::with_world!(&self.sim.world, |w| w.dt),
-                            particles: self.sim.n_particles(),
-                        };
-                        let work =
-                            sph_core::with_world!(&self.sim.world, |w| w.particle_steps) - work0;
-                        if let Err(e) =
+                    let shown = match &mut bar {
+                        Some(b) => {
+                            let p = sph_core::Progress {
+                                time: self.sim.time(),
+                                end_time: end,
+                                steps: self.sim.steps(),
+                                dt: sph_core::with_world!(&self.sim.world, |w| w.dt),
+                                particles: self.sim.n_particles(),
+                            };
+                            let work =
+                                sph_core::with_world!(&self.sim.world, |w| w.particle_steps) - work0;
                             b.update(&p, work as f64 / start.elapsed().as_secs_f64().max(1e-9))
-                        {
-                            break Err(e);
                         }
-                    }
-                    if let Err(e) = py.check_signals() {
-                        // A real interrupt (not a pause between chunks): checkpoint it.
-                        if let Some(o) = key.as_ref().and_then(|k| self.outputs.get(k)) {
-                            let _ = self.sim.write_checkpoint(o, "interrupted");
+                        None => Ok(()),
+                    };
+                    // A Ctrl-C raises in the bar's Python code or here, between chunks.
+                    if let Err(e) = shown.and_then(|_| py.check_signals()) {
+                        if e.is_instance_of::<pyo3::exceptions::PyKeyboardInterrupt>(py) {
+                            // A real interrupt (not a pause between chunks): checkpoint it.
+                            if let Some(o) = key.as_ref().and_then(|k| self.outputs.get(k)) {
+                                let _ = self.sim.write_checkpoint(o, "interrupted");
+                            }
                         }
                         break Err(e);
                     }
