@@ -172,20 +172,20 @@ fn speed(t: &[f64], x: &[f64], lo: f64, hi: f64) -> (f64, usize) {
 }
 
 /// CI band of the mean front Froude number at H/dx = 20 (target 0.45-0.50 at full resolution,
-/// validation/lock_exchange.py). Why it is wider below: at this resolution the artificial
-/// viscosity the run needs (α = 0.01) is a kinematic viscosity ν ≈ α h c₀/8 = 1.75e-4 m²/s, so
-/// Re = U H/ν ≈ 180, where viscous drag on the no-slip floor and lid slows both fronts (measured
-/// at H/dx = 20: Fr 0.35 at α = 0.02, 0.44 at α = 0.005, which went unstable). A Froude number
-/// above the inviscid 0.5 is never physical, so the upper bound stays.
+/// validation/lock_exchange.py). Why it is wider below: the front's position (the third-outermost
+/// particle) is noisy at this resolution, and viscous drag on the floor and lid slows the fronts
+/// as the artificial viscosity grows (measured at H/dx = 20: Fr 0.35 at α = 0.02, 0.40 at α = 0.01
+/// with δ-SPH, 0.456 at the case's α = 0.002). A Froude number above the inviscid 0.5 is never
+/// physical, so the upper bound stays.
 const FR_CI: (f64, f64) = (0.35, 0.50);
 
 /// Lock exchange (`cases/lock_exchange_2d.toml`: brine S = 0.065 with β = 0.77, Δρ/ρ = 0.050,
 /// H = 0.2 m, full-depth lock in a closed tank 6H long) at CI resolution H/dx = 20: the fronts'
 /// speed, as Fr = U/√(g'H), while each front is 0.5H-1.15H from the gate (after the initial
-/// acceleration, t > 2√(H/g') = 1.3 s). The run stops at t = 2.3 s: later the heavy nose's
-/// leading particle sinks through the floor (id 59, at t ≈ 2.4 s; the guard then stops the run
-/// with a density error), a defect of the walls under a lone heavy particle not fixed here, so
-/// CI does not reach the 1H-2H window of the validation script.
+/// acceleration, t > 2√(H/g') = 1.3 s); the run stops at t = 2.3 s, once both fronts are past the
+/// window. Measured with the case's α 0.002 and δ-SPH (2026-12-22): heavy 0.438, light 0.474,
+/// mean 0.456 (inside the full-resolution target 0.45-0.50). Before, at α 0.01 without δ-SPH,
+/// the heavy nose's leading particle sank through the floor at t ≈ 2.4 s and the mean was 0.43.
 #[test]
 fn lock_exchange_front_froude_number() {
     let (h, s0, gate) = (0.2, 0.065, 0.6);
@@ -208,4 +208,96 @@ fn lock_exchange_front_froude_number() {
     println!("heavy front Fr {fh:.3} ({nh} samples), light front Fr {fl:.3} ({nl} samples), mean {fm:.3}; theory 0.5, lab 0.46-0.48, target 0.45-0.50");
     assert!(nh >= 5 && nl >= 5, "the fronts must cross the window 0.5H-1.15H ({nh}, {nl} samples)");
     assert!((FR_CI.0..=FR_CI.1).contains(&fm), "mean front Froude number {fm:.3} outside the CI band {FR_CI:?}");
+}
+
+/// A still two-layer tank stratified by salinity alone (one fluid; brine S = 0.065 with β = 0.77
+/// under fresh water, Δρ/ρ = 0.05), 0.4 m × 0.2 m, closed by a lid, dx 0.01, no viscosity, after
+/// 1 s: the rms speed in units of √(g'H), and per layer (fresh, brine) the mean density error
+/// ρ/ρ₀ᵢ − 1 with its hydrostatic value p/(ρ₀ᵢ c₀²). `diffusion`: δ-SPH (Fourtakas 2019, δ 0.1).
+fn stratified_tank(diffusion: bool) -> (f64, [(f64, f64); 2]) {
+    let dd = if diffusion { r#"density_diffusion = { model = "fourtakas2019", delta = 0.1 }"# } else { "" };
+    let text = format!(
+        r#"
+[simulation]
+dimension = 2
+dx = 0.01
+h_over_dx = 2.0
+end_time = 1.0
+gravity = [0.0, -9.81]
+{dd}
+
+[[fluid]]
+name = "water"
+density = 1000.0
+sound_speed = 7.0
+
+[[tracer]]
+name = "salinity"
+diffusivity = 0.0
+density_coefficient = 0.77
+
+[[fill]]
+box = {{ min = [0.0, 0.0], max = [0.4, 0.1] }}
+tracers = {{ salinity = 0.065 }}
+
+[[fill]]
+box = {{ min = [0.0, 0.1], max = [0.4, 0.2] }}
+
+[[boundary]]
+box = {{ min = [0.0, 0.0], max = [0.4, 0.2] }}
+"#
+    );
+    let mut sim = scene(&text, &[]);
+    advance(&mut sim, 1.0);
+    let f = sim.frame();
+    let s = f.tracer("salinity").unwrap();
+    let u_ref = (9.81 * 0.77 * 0.065 * 0.2f64).sqrt();
+    let (mut v2, mut n) = (0.0, 0.0);
+    let mut err = [(0.0, 0.0, 0.0); 2];
+    for i in (0..f.len()).filter(|&i| f.kind[i] == 0) {
+        let (y, vx, vy) = (f.position[2 * i + 1], f.velocity[2 * i], f.velocity[2 * i + 1]);
+        v2 += vx * vx + vy * vy;
+        n += 1.0;
+        let brine = s[i] > 0.5 * 0.065;
+        let rho0 = 1000.0 * (1.0 + 0.77 * s[i]);
+        // Hydrostatic pressure below the lid (p = 0 there): fresh over 0.1 m, then brine.
+        let p = if brine { 1000.0 * 9.81 * 0.1 + 1000.0 * (1.0 + 0.77 * 0.065) * 9.81 * (0.1 - y) } else { 1000.0 * 9.81 * (0.2 - y) };
+        let e = &mut err[brine as usize];
+        e.0 += f.density[i] / rho0 - 1.0;
+        e.1 += p / (rho0 * 49.0);
+        e.2 += 1.0;
+    }
+    ((v2 / n).sqrt() / u_ref, [(err[0].0 / err[0].2, err[0].1 / err[0].2), (err[1].0 / err[1].2, err[1].1 / err[1].2)])
+}
+
+/// The salinity-stratified tank above stays at rest, with and without δ-SPH density diffusion.
+///
+/// The fill: each particle of the lower (brine) fill starts with the weight of both layers above
+/// it; until 2026-12-22 a fill of one fluid counted only its own depth, so the brine started 1.7%
+/// too light for its load and the tank sloshed (rms 0.19 √(g'H) after 1 s).
+///
+/// Diffusion: the term acts on the density error ρ − ρ₀ᵢ, not on ρ, so the stratification is no
+/// density error. Diffusing ρ itself (as the term did before 2026-12-22) carried the brine's 5%
+/// into the fresh layer and the run went unstable within the second. Measured: each layer's mean
+/// density error within 0.06% (fresh) and 0.20% (brine) of the hydrostatic one; bound 0.5%.
+///
+/// The lid: under it the extrapolated wall pressure falls below the background pressure, as above
+/// a free surface, and the lid's wall particles counted as dry (left out of the pressure term)
+/// until the same date; the fluid under it then stirred at rms 0.24 √(g'H) after 1 s. A wall
+/// particle whose support the fluid and walls fill is now never dry (stages::solid_pressure).
+/// Measured rms speed after 1 s: 1.4e-2 (no diffusion) and 9.1e-3 √(g'H) (diffusion), the rest
+/// of it at the lid's corners; without any wall particle dry: 1.1e-3. Bound 3e-2 √(g'H): eight
+/// times below the dry lid's, and 1% of √(gH) = 1.4 m/s (the still-tank criterion) is 4.5e-2.
+#[test]
+fn a_salinity_stratified_tank_under_a_lid_stays_at_rest() {
+    for diffusion in [false, true] {
+        let (rms, err) = stratified_tank(diffusion);
+        println!("density diffusion {diffusion}: rms speed {rms:.2e} √(g'H)");
+        assert!(rms < 3e-2, "the stratified tank moves (diffusion {diffusion}): rms speed {rms:.2e} √(g'H)");
+        for (k, name) in ["fresh", "brine"].iter().enumerate() {
+            let (got, want) = err[k];
+            println!("  {name}: mean ρ/ρ₀ − 1 = {:.4}%, hydrostatic {:.4}%", 100.0 * got, 100.0 * want);
+            assert!((got - want).abs() < 0.005, "{name} layer's density error {:.3}% against the hydrostatic {:.3}% (diffusion {diffusion})", 100.0 * got, 100.0 * want);
+        }
+    }
 }

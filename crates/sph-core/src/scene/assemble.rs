@@ -349,10 +349,19 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>, gaug
         tops[sd.fill] = tops[sd.fill].max(height(&sd.x) + 0.5 * dx);
     }
     let top_all = tops.iter().cloned().fold(f64::MIN, f64::max);
-    let rho0_of_fill = |f: &super::FillCfg| match &f.fluid {
-        None => scene.fluid[0].density,
-        Some(n) => scene.fluid.iter().find(|m| &m.name == n).map_or(0.0, |m| m.density),
+    // A fill's rest density: its fluid's, times the factor of its tracers (salt water).
+    let rho0_of_fill = |k: usize, f: &super::FillCfg| {
+        tracer_setup.factor(k)
+            * match &f.fluid {
+                None => scene.fluid[0].density,
+                Some(n) => scene.fluid.iter().find(|m| &m.name == n).map_or(0.0, |m| m.density),
+            }
     };
+    // Stacked layers whose rest densities differ: several fluids, or one fluid whose fills a
+    // tracer makes denser (brine under fresh water). Each particle then carries the weight of
+    // every fill above it, not only of its own fill.
+    let stacked = multi_fluid.is_some() || (scene.fill.len() > 1 && tracer_setup.sets_density());
+    let column: Vec<(&super::geometry::Region, f64)> = regions.iter().zip(scene.fill.iter()).enumerate().map(|(k, (r, f))| (r, rho0_of_fill(k, f))).collect();
     let (mut particle_fill, mut particle_rho0) = (Vec::new(), Vec::new());
     for (f, mat) in materials.iter().enumerate() {
         let start = ps.len();
@@ -363,10 +372,9 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>, gaug
             particle_rho0.push(mat.eos.rho0);
             let rho = if let Some(p) = sd.p {
                 eos.density(p)
-            } else if fill_hydro[sd.fill] && multi_fluid.is_some() {
-                // Stacked fluids: the weight of every fluid above (layers, a bubble).
-                let fills: Vec<(&super::geometry::Region, f64)> = regions.iter().zip(scene.fill.iter()).map(|(r, f)| (r, rho0_of_fill(f))).collect();
-                eos.density(eos.background + super::multi_fluid::column_pressure(&sd.x[..D::N], &up, g_mag, top_all, dx, &fills))
+            } else if fill_hydro[sd.fill] && stacked {
+                // Stacked layers: the weight of every fill above (layers, a bubble).
+                eos.density(eos.background + super::multi_fluid::column_pressure(&sd.x[..D::N], &up, g_mag, top_all, dx, &column))
             } else if fill_hydro[sd.fill] {
                 eos.density(eos.background + eos.rho0 * g_mag * (tops[sd.fill] - height(&sd.x)))
             } else {

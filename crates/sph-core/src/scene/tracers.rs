@@ -84,6 +84,11 @@ impl Setup {
         Ok(Setup { tracers, fill_values })
     }
 
+    /// True when a tracer changes the rest density.
+    pub fn sets_density(&self) -> bool {
+        sets_density(&self.tracers)
+    }
+
     /// Rest-density factor 1 + Σ β C of fill `fill`'s particles.
     pub fn factor(&self, fill: usize) -> f64 {
         density_factor(&self.tracers, |k| self.fill_values[fill][k])

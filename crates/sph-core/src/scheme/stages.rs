@@ -27,7 +27,7 @@ pub fn neighbour_sums<D: Dim, K: Kernel, O: Copy + Default + Send + Sync, const 
 ) -> Vec<O> {
     let range = walk.sets[dst].range.clone();
     let mut out = vec![O::default(); range.len()];
-    let state = State::<D> { x, v: &[], rho: &[], m: &[], pr2: &[], vol: &[], v_wall: &[], wet: &[] };
+    let state = State::<D> { x, v: &[], rho: &[], m: &[], pr2: &[], vol: &[], v_wall: &[], wet: &[], rho0: &[] };
     out.par_chunks_mut(BLOCK).enumerate().for_each_init(Pairs::<D>::default, |pairs, (c, block)| {
         let i0 = range.start + c * BLOCK;
         let dst_r = i0..i0 + block.len();
@@ -67,19 +67,39 @@ pub fn equation_of_state<D: Dim>(w: &mut World<D>) {
     }
 }
 
-/// Accumulator of the solid-pressure extrapolation: Σ W, Σ p W, Σ ρ r W per fluid.
+/// Accumulator of the solid-pressure extrapolation: Σ W, Σ p W, Σ ρ r W per fluid, and the fluid's
+/// share Σ V W of the particle's kernel support.
 #[derive(Clone, Copy, Default)]
 struct Extrapolation<V> {
     sw: f64,
     sp: f64,
     sr: V,
+    sv: f64,
+    /// Σ V W r̂_wf: towards the particle from the fluid around it.
+    sd: V,
 }
+
+/// A fixed wall particle whose kernel support fluid and fixed walls fill (Σ_j V_j W, its own
+/// V W(0) included) to at least `FULL_SUPPORT`, with the fluid's share at least `FLUID_SHARE`,
+/// has no free surface next to it (a lid, a corner under water): it is never dry. Measured on
+/// lattices (h = 2 dx): 1.00 under a lid and in its corners (fluid share 0.1–0.3 on the first
+/// layer); 0.79 and below for a side wall's first-layer particles at and above a free surface; its
+/// inner layers reach 0.95, but the fluid's share there is 0.02.
+const FULL_SUPPORT: f64 = 0.9;
+/// See [`FULL_SUPPORT`].
+const FLUID_SHARE: f64 = 0.05;
+/// A lid's inner layers (fluid share below [`FLUID_SHARE`]) count as full when the fluid around
+/// them lies within about 25° of straight below (the cosine of the mean direction to it); a side
+/// wall's particles above a free surface see the fluid diagonally below, at 45° or more.
+const OVER_FLUID: f64 = 0.9;
 
 impl<V: AddAssign> AddAssign for Extrapolation<V> {
     fn add_assign(&mut self, o: Self) {
         self.sw += o.sw;
         self.sp += o.sp;
         self.sr += o.sr;
+        self.sv += o.sv;
+        self.sd += o.sd;
     }
 }
 
@@ -96,27 +116,50 @@ impl<V: AddAssign> AddAssign for Extrapolation<V> {
 /// pressure to or below the background pressure p_b while the fluid around it is above p_b
 /// (p_w ≤ p_b < Σ p_f W / Σ W), so the fluid's free surface (p = p_b) lies between the fluid and the
 /// particle; or no fluid is in reach. A wall under suction in a confined flow (the fluid around it
-/// at or below p_b too) stays wet, and without gravity no wall particle is dry.
-pub fn solid_pressure<D: Dim, K: Kernel, const PERIODIC: bool>(k: &K, w: &mut World<D>, wet: &mut Vec<f64>) {
+/// at or below p_b too) stays wet, and without gravity no wall particle is dry. Nor is a particle
+/// whose kernel support the fluid and the fixed walls fill ([`FULL_SUPPORT`]): under a lid the
+/// extrapolated pressure also falls below p_b, but no free surface lies there, and leaving the lid
+/// out let the fluid under it stir at 0.4 m/s in a still, closed tank (tests/tracers.rs).
+/// `wall_fill[s]` caches, per particle of fixed-wall set `s`, the walls' share Σ_w V_w W of its
+/// support (fixed walls do not move; recomputed when the set's size changes).
+pub fn solid_pressure<D: Dim, K: Kernel, const PERIODIC: bool>(k: &K, w: &mut World<D>, wet: &mut Vec<f64>, wall_fill: &mut Vec<Vec<f64>>) {
     wet.clear();
     wet.resize(w.len(), 1.0);
     let g = w.physics.gravity.unwrap_or_default();
     let fluids: Vec<usize> = w.fluid_sets().collect();
+    let fixed: Vec<usize> = (0..w.sets.len()).filter(|&s| matches!(w.sets[s].kind, SetKind::SolidWall { .. })).collect();
+    wall_fill.resize(w.sets.len(), Vec::new());
     for s in 0..w.sets.len() {
         if !w.sets[s].is_solid() {
             continue;
         }
         // Fixed walls do not accelerate; a body's particles carry their rigid acceleration in `a`.
         let moving = !matches!(w.sets[s].kind, SetKind::SolidWall { .. });
+        if !moving && g != D::Vector::default() && wall_fill[s].len() != w.sets[s].range.len() {
+            let (m, rho) = (&w.particles.m, &w.particles.rho);
+            let mut fill = neighbour_sums::<D, K, f64, PERIODIC>(k, &w.walk(), &w.particles.x, s, &fixed, |acc, _i, j, wv, _fac, _r| {
+                *acc += m[j] / rho[j] * wv;
+            });
+            // The neighbour sums leave the particle itself out: add its own V W(0).
+            for (f, i) in fill.iter_mut().zip(w.sets[s].range.clone()) {
+                *f += m[i] / rho[i] * k.w(0.0);
+            }
+            wall_fill[s] = fill;
+        }
         // One sum per fluid set, to pick the dominant fluid's EOS.
         let per_fluid: Vec<Vec<Extrapolation<D::Vector>>> = fluids
             .iter()
             .map(|&f| {
-                let (p, rho) = (&w.particles.p, &w.particles.rho);
+                let (p, rho, m) = (&w.particles.p, &w.particles.rho, &w.particles.m);
                 neighbour_sums::<D, K, Extrapolation<D::Vector>, PERIODIC>(k, &w.walk(), &w.particles.x, s, &[f], |acc, _i, j, wv, _fac, r_ij| {
                     acc.sw += wv;
                     acc.sp += p[j] * wv;
                     acc.sr += r_ij * (rho[j] * wv);
+                    acc.sv += m[j] / rho[j] * wv;
+                    let r = D::norm2(r_ij).sqrt();
+                    if r > 0.0 {
+                        acc.sd += r_ij * (m[j] / rho[j] * wv / r);
+                    }
                 })
             })
             .collect();
@@ -155,7 +198,13 @@ pub fn solid_pressure<D: Dim, K: Kernel, const PERIODIC: bool>(k: &K, w: &mut Wo
                 }
                 (pw, eos.density(pw).max(0.1 * eos.rho0), pw <= eos.background && total.sp > eos.background * total.sw)
             };
-            if dry && !moving {
+            let full = wall_fill[s].get(kk).is_some_and(|&sw| {
+                // Over the fluid (a lid's layers): the fluid around lies straight below.
+                let (d, gn) = (D::norm2(total.sd).sqrt(), D::norm2(g).sqrt());
+                let over = d > 0.0 && gn > 0.0 && -D::dot(total.sd, g) / (d * gn) >= OVER_FLUID;
+                sw + total.sv >= FULL_SUPPORT && (total.sv >= FLUID_SHARE || over)
+            });
+            if dry && !moving && !full {
                 wet[i] = 0.0;
             }
             // The volume m/ρ of a solid particle is fixed (Adami 2012): its mass follows its density.

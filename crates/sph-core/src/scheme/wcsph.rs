@@ -42,6 +42,8 @@ pub struct Wcsph<D: Dim> {
     v_wall: Vec<D::Vector>,
     /// Per particle: 0 for a dry solid particle (left out of the fluid–solid pressure term), 1 else.
     wet: Vec<f64>,
+    /// Per fixed-wall set: the walls' share of each particle's kernel support (stages::solid_pressure).
+    wall_fill: Vec<Vec<f64>>,
 }
 
 impl<D: Dim> Wcsph<D> {
@@ -61,6 +63,7 @@ impl<D: Dim> Wcsph<D> {
             vol: Vec::new(),
             v_wall: Vec::new(),
             wet: Vec::new(),
+            wall_fill: Vec::new(),
         }
     }
 
@@ -70,7 +73,7 @@ impl<D: Dim> Wcsph<D> {
         stages::equation_of_state(w);
         let (kind, h, per) = (w.physics.kernel, w.physics.h, w.periodic.any);
         if self.solids {
-            with_kernel!(kind, h, D::N, |k| if per { stages::solid_pressure::<D, _, true>(&k, w, &mut self.wet) } else { stages::solid_pressure::<D, _, false>(&k, w, &mut self.wet) });
+            with_kernel!(kind, h, D::N, |k| if per { stages::solid_pressure::<D, _, true>(&k, w, &mut self.wet, &mut self.wall_fill) } else { stages::solid_pressure::<D, _, false>(&k, w, &mut self.wet, &mut self.wall_fill) });
         }
         let ps = &w.particles;
         self.pr2.clear();
@@ -85,7 +88,7 @@ impl<D: Dim> Wcsph<D> {
         let mut a = std::mem::take(&mut w.particles.a);
         {
             let ps = &w.particles;
-            let state = State { x: &ps.x, v: &ps.v, rho: &ps.rho, m: &ps.m, pr2: &self.pr2, vol: &[], v_wall: &self.v_wall, wet: &self.wet };
+            let state = State { x: &ps.x, v: &ps.v, rho: &ps.rho, m: &ps.m, pr2: &self.pr2, vol: &[], v_wall: &self.v_wall, wet: &self.wet, rho0: &[] };
             let walk = w.walk();
             with_kernel!(kind, h, D::N, |k| if per {
                 pass::run::<D, _, D::Vector, ForceCore, true>(&k, &walk, &state, &self.forces, &mut a)
@@ -123,7 +126,7 @@ impl<D: Dim> Wcsph<D> {
         let mut drho = std::mem::take(&mut w.particles.drho);
         {
             let ps = &w.particles;
-            let state = State { x: &ps.x, v: &ps.v, rho: &ps.rho, m: &ps.m, pr2: &[], vol: &self.vol, v_wall: &[], wet: &[] };
+            let state = State { x: &ps.x, v: &ps.v, rho: &ps.rho, m: &ps.m, pr2: &[], vol: &self.vol, v_wall: &[], wet: &[], rho0: &ps.rho0 };
             let walk = w.walk();
             with_kernel!(kind, h, D::N, |k| if per {
                 pass::run::<D, _, f64, RateCore, true>(&k, &walk, &state, &self.rates, &mut drho)
@@ -337,7 +340,7 @@ impl<D: Dim> Scheme<D> for Wcsph<D> {
         // Nothing to save: the passes come from the scene and the rest is scratch that every
         // step rewrites before reading. Every field named, no `..`, so that a new field does not
         // compile until it is saved here or marked as such.
-        let Wcsph { forces: _, rates: _, wall_velocity: _, volumes: _, solids: _, pr2: _, vol: _, v_wall: _, wet: _ } = self;
+        let Wcsph { forces: _, rates: _, wall_velocity: _, volumes: _, solids: _, pr2: _, vol: _, v_wall: _, wet: _, wall_fill: _ } = self;
     }
 
     fn boxed(&self) -> Box<dyn Scheme<D>> {

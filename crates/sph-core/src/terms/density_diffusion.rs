@@ -1,6 +1,8 @@
 //! δ-SPH density diffusion in the continuity equation (Molteni & Colagrossi 2009, CPC 180, 861;
 //! with the hydrostatic correction of Fourtakas et al. 2019, Comput. Fluids 190, 346; formulas in
-//! [`crate::equations::density_diffusion`]): dρ_i/dt += δ h c₀ Σ_j V_j ψ_ij·∇_i W_ij.
+//! [`crate::equations::density_diffusion`]): dρ_i/dt += δ h c₀ Σ_j V_j ψ_ij·∇_i W_ij. Where a
+//! tracer sets the rest density per particle, ψ_ij is built from ρ − ρ₀ (the density error), so a
+//! salinity stratification is not diffused away.
 
 use super::{Inlinable, PairTerm, State};
 use crate::dim::Dim;
@@ -29,6 +31,12 @@ impl<D: Dim> DensityDiffusion<D> {
     #[inline(always)]
     pub fn pair(&self, s: &State<'_, D>, i: usize, j: usize, r_ij: D::Vector, r: f64, fac: f64) -> f64 {
         let mut drho_ij = s.rho[i] - s.rho[j];
+        if !s.rho0.is_empty() {
+            // A tracer sets the rest density per particle (brine and fresh water in one fluid):
+            // diffuse the departure from it, ρ − ρ₀, not ρ, or the diffusion would carry the
+            // brine's density into the fresh water as if it were a density error.
+            drho_ij -= s.rho0[i] - s.rho0[j];
+        }
         if let Some(g) = self.hydrostatic {
             // Fourtakas 2019: remove the hydrostatic density difference ρ₀ g·r_ij / c₀².
             drho_ij -= D::dot(g, r_ij);

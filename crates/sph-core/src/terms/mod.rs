@@ -64,6 +64,9 @@ pub struct State<'a, D: Dim> {
     /// 1 for a particle that takes part in the fluid–wall pressure term, 0 for a dry wall particle
     /// (above the free surface, [`wall_pressure`]); empty outside the wcsph forces pass.
     pub wet: &'a [f64],
+    /// Rest density ρ₀ per particle where a tracer sets it ([`crate::tracer`]; the rates pass),
+    /// else empty.
+    pub rho0: &'a [f64],
 }
 
 /// A term fused into the neighbour walk: its pair contribution is inlined into the walk's loop.

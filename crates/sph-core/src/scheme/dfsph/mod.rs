@@ -210,7 +210,7 @@ impl<D: Dim> Dfsph<D> {
         let mut a = std::mem::take(&mut w.particles.a);
         {
             let ps = &w.particles;
-            let state = State { x: &ps.x, v: &ps.v, rho: &ps.rho, m: &ps.m, pr2: &[], vol: &[], v_wall: &self.v_wall, wet: &[] };
+            let state = State { x: &ps.x, v: &ps.v, rho: &ps.rho, m: &ps.m, pr2: &[], vol: &[], v_wall: &self.v_wall, wet: &[], rho0: &[] };
             let walk = w.walk();
             with_kernel!(kind, h, D::N, |k| if per {
                 pass::run::<D, _, D::Vector, ForceCore, true>(&k, &walk, &state, &self.forces, &mut a)

@@ -105,7 +105,7 @@ impl<V> Hood<V> {
 pub fn build<D: Dim, K: Kernel, const PERIODIC: bool>(k: &K, w: &World<D>, walls: &[usize], vol: &[f64], rho0: &[f64]) -> Hood<D::Vector> {
     let walk = w.walk();
     let fluids: Vec<usize> = w.fluid_sets().collect();
-    let state = State::<D> { x: &w.particles.x, v: &[], rho: &[], m: &[], pr2: &[], vol: &[], v_wall: &[], wet: &[] };
+    let state = State::<D> { x: &w.particles.x, v: &[], rho: &[], m: &[], pr2: &[], vol: &[], v_wall: &[], wet: &[], rho0: &[] };
     let w0 = k.w(0.0);
     // Fluid index of each fluid particle (its position in `idx`: fluid sets in order).
     let mut pos = vec![u32::MAX; w.len()];
