@@ -300,18 +300,7 @@ impl PySimulation {
                 Ok(_) => break Ok(()),
                 Err(Error::Interrupted) => {
                     let shown = match &mut bar {
-                        Some(b) => {
-                            let p = sph_core::Progress {
-                                time: self.sim.time(),
-                                end_time: end,
-                                steps: self.sim.steps(),
-                                dt: sph_core::with_world!(&self.sim.world, |w| w.dt),
-                                particles: self.sim.n_particles(),
-                            };
-                            let work =
-                                sph_core::with_world!(&self.sim.world, |w| w.particle_steps) - work0;
-                            b.update(&p, work as f64 / start.elapsed().as_secs_f64().max(1e-9))
-                        }
+                        Some(b) => show_progress(&self.sim, b, end, work0, start),
                         None => Ok(()),
                     };
                     // A Ctrl-C raises in the bar's Python code or here, between chunks.
@@ -330,15 +319,7 @@ impl PySimulation {
         };
         if let Some(b) = &mut bar {
             if outcome.is_ok() {
-                let p = sph_core::Progress {
-                    time: self.sim.time(),
-                    end_time: end,
-                    steps: self.sim.steps(),
-                    dt: sph_core::with_world!(&self.sim.world, |w| w.dt),
-                    particles: self.sim.n_particles(),
-                };
-                let work = sph_core::with_world!(&self.sim.world, |w| w.particle_steps) - work0;
-                let _ = b.update(&p, work as f64 / start.elapsed().as_secs_f64().max(1e-9));
+                let _ = show_progress(&self.sim, b, end, work0, start);
             }
             b.close();
         }
@@ -650,4 +631,18 @@ impl PySimulation {
             self.sim.end_time()
         )
     }
+}
+
+/// Update the progress bar with the simulation's time and steps toward `end`, and the rate of
+/// particle-steps since `start` (`work0` of them done before it).
+fn show_progress(sim: &sph_core::Simulation, bar: &mut Bar<'_>, end: f64, work0: u64, start: Instant) -> PyResult<()> {
+    let p = sph_core::Progress {
+        time: sim.time(),
+        end_time: end,
+        steps: sim.steps(),
+        dt: sph_core::with_world!(&sim.world, |w| w.dt),
+        particles: sim.n_particles(),
+    };
+    let work = sph_core::with_world!(&sim.world, |w| w.particle_steps) - work0;
+    bar.update(&p, work as f64 / start.elapsed().as_secs_f64().max(1e-9))
 }
