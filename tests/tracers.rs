@@ -193,9 +193,12 @@ fn lock_exchange_front_froude_number() {
     let mut sim = case("lock_exchange_2d", &["simulation.end_time=2.3"]);
     let (mut t, mut xh, mut xl) = (Vec::new(), Vec::new(), Vec::new());
     let mut next = 0.0;
+    let mut lowest = f64::MAX;
     while next <= 2.3 + 1e-9 {
         advance(&mut sim, next);
-        let (a, b) = fronts(&sim.frame(), s0, gate);
+        let f = sim.frame();
+        lowest = (0..f.len()).filter(|&i| f.kind[i] == 0).map(|i| f.position[2 * i + 1]).fold(lowest, f64::min);
+        let (a, b) = fronts(&f, s0, gate);
         t.push(sim.time());
         xh.push(a);
         xl.push(b);
@@ -207,6 +210,10 @@ fn lock_exchange_front_froude_number() {
     let fm = 0.5 * (fh + fl);
     println!("heavy front Fr {fh:.3} ({nh} samples), light front Fr {fl:.3} ({nl} samples), mean {fm:.3}; theory 0.5, lab 0.46-0.48, target 0.45-0.50");
     assert!(nh >= 5 && nl >= 5, "the fronts must cross the window 0.5H-1.15H ({nh}, {nl} samples)");
+    // No fluid particle below the floor's surface y = 0 (the fill starts at dx/2 = 5 mm; measured
+    // lowest 2.8 mm to t = 2.3 s, 3.0 mm to 4 s; without δ-SPH the heavy nose's lead particle went through).
+    println!("lowest fluid particle {:.1} mm above the floor", 1e3 * lowest);
+    assert!(lowest > 0.0, "a fluid particle went below the floor (y = {lowest:.4} m)");
     assert!((FR_CI.0..=FR_CI.1).contains(&fm), "mean front Froude number {fm:.3} outside the CI band {FR_CI:?}");
 }
 
