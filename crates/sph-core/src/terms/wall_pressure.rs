@@ -18,8 +18,10 @@
 //! pressure (zero by default, the free surface's) while the fluid around it is above it: the free
 //! surface lies between the fluid and the particle. In hydrostatic water the wall particles below
 //! the surface line are wet, those above it dry; a wall under suction in a confined flow (the fluid
-//! around it below the background too) stays wet, and without gravity no wall particle is dry. They
-//! stay in the continuity equation and the viscous terms, so fluid thrown at a dry wall still
+//! around it below the background too) stays wet, and without gravity no wall particle is dry. Nor
+//! is a particle whose kernel support fluid and walls fill, such as a lid's (its extrapolated
+//! pressure is below the background too, but no free surface lies there; `stages::solid_pressure`).
+//! Dry particles stay in the continuity equation and the viscous terms, so fluid thrown at a dry wall still
 //! compresses against it, and its pressure (extrapolated onto the wall) then wets it.
 //!
 //! Not for bodies (`registry::wall_pressure`): with their dry solid particles left out the
