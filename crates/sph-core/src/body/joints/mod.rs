@@ -103,9 +103,12 @@ pub enum JointError {
     /// or act only on bodies of infinite mass.
     #[error("singular constraint system (redundant or immovable constraints) between joints: {}", .0.join(", "))]
     Singular(Vec<String>),
-    /// The joint (or spring) involves a body that is not planar.
-    #[error("joint '{0}': only planar (2D) bodies are supported")]
+    /// The joint (or spring) links a planar (2D) body to a 3D one.
+    #[error("joint '{0}': links a planar (2D) body to a 3D one")]
     NotPlanar(String),
+    /// A 3D joint's axis is zero or not finite.
+    #[error("joint '{0}': its axis must be a non-zero vector")]
+    BadAxis(String),
     /// A body index is out of range, or both ends are the world / the same body.
     #[error("joint '{0}': bad body indices")]
     BadBodies(String),
@@ -222,9 +225,17 @@ pub struct Joint {
     s_a: DVec3,
     /// Anchor in b's body frame (world point if b is the world).
     s_b: DVec3,
-    /// Slider axis in a's body frame (world if a is the world).
+    /// Slider axis in a's body frame (world if a is the world); in 3D also the hinge's (or the
+    /// weld's reference) axis.
     axis_a: DVec3,
-    /// θ_b − θ_a at creation.
+    /// Whether the joint is planar (both ends planar bodies or the world): its rows are the
+    /// planar solver's (x, y, θ); else the 3D rows of a revolute joint.
+    planar: bool,
+    /// 3D: two unit vectors ⊥ the axis, in a's frame (world if a is the world).
+    perp_a: [DVec3; 2],
+    /// 3D: the axis and the same two vectors at creation, in b's frame.
+    frame_b: [DVec3; 3],
+    /// θ_b − θ_a at creation (planar; 0 in 3D, whose angle is measured from the pose at creation).
     theta_ref: f64,
     /// Length scale for the point rows' tolerance \[m\].
     size: f64,
@@ -309,21 +320,32 @@ fn check_ends(bodies: &[Body], name: &str, a: Option<usize>, b: Option<usize>) -
     if bad(a) || bad(b) || a == b {
         return Err(JointError::BadBodies(name.into()));
     }
-    for i in [a, b].into_iter().flatten() {
-        if !bodies[i].planar {
-            return Err(JointError::NotPlanar(name.into()));
-        }
+    let planar: Vec<bool> = [a, b].into_iter().flatten().map(|i| bodies[i].planar).collect();
+    if planar.windows(2).any(|p| p[0] != p[1]) {
+        return Err(JointError::NotPlanar(name.into()));
     }
     Ok(())
 }
 
-/// Body-frame offset of world point `p` on end `e` (the point itself for the world), z dropped.
-fn local_offset(bodies: &[Body], e: Option<usize>, p: DVec3) -> DVec3 {
-    let s = match e {
-        Some(i) => bodies[i].orientation.inverse() * (p - bodies[i].position),
-        None => p,
-    };
-    DVec3::new(s.x, s.y, 0.0)
+/// Body-frame offset of world point `p` on end `e` (the point itself for the world), z dropped
+/// when `planar`.
+fn local_offset(bodies: &[Body], e: Option<usize>, p: DVec3, planar: bool) -> DVec3 {
+    let s = local_vector(bodies, e, p - e.map_or(DVec3::ZERO, |i| bodies[i].position));
+    if planar {
+        DVec3::new(s.x, s.y, 0.0)
+    } else {
+        s
+    }
+}
+
+/// A world vector in the body frame of end `e` (unchanged for the world).
+fn local_vector(bodies: &[Body], e: Option<usize>, v: DVec3) -> DVec3 {
+    e.map_or(v, |i| bodies[i].orientation.inverse() * v)
+}
+
+/// Whether a joint between `a` and `b` is planar (its bodies are; the world is either).
+fn is_planar(bodies: &[Body], a: Option<usize>, b: Option<usize>) -> bool {
+    [a, b].into_iter().flatten().all(|i| bodies[i].planar)
 }
 
 /// Planar angle of end `e` (0 for the world).
@@ -348,22 +370,35 @@ impl Constraints {
         Self::default()
     }
 
-    fn add_joint(&mut self, bodies: &[Body], name: &str, kind: JointKind, a: Option<usize>, b: Option<usize>, anchor: DVec3) -> Result<usize, JointError> {
+    #[allow(clippy::too_many_arguments)]
+    fn add_joint(&mut self, bodies: &[Body], name: &str, kind: JointKind, a: Option<usize>, b: Option<usize>, anchor: DVec3, axis: DVec3) -> Result<usize, JointError> {
         check_ends(bodies, name, a, b)?;
-        let (s_a, s_b) = (local_offset(bodies, a, anchor), local_offset(bodies, b, anchor));
-        let axis_a = match kind {
-            JointKind::Slider { axis } => {
-                let n = match a {
-                    Some(i) => bodies[i].orientation.inverse() * axis,
-                    None => axis,
-                };
-                DVec3::new(n.x, n.y, 0.0).normalize()
+        let planar = is_planar(bodies, a, b);
+        let (s_a, s_b) = (local_offset(bodies, a, anchor, planar), local_offset(bodies, b, anchor, planar));
+        let (mut perp_a, mut frame_b) = ([DVec3::ZERO; 2], [DVec3::ZERO; 3]);
+        let axis_a = if planar {
+            match kind {
+                JointKind::Slider { axis } => {
+                    let n = local_vector(bodies, a, axis);
+                    DVec3::new(n.x, n.y, 0.0).normalize()
+                }
+                _ => DVec3::X,
             }
-            _ => DVec3::X,
+        } else {
+            let n = axis;
+            if !(n.is_finite() && n.length() > 0.0) {
+                return Err(JointError::BadAxis(name.into()));
+            }
+            let n = n.normalize();
+            let t1 = n.any_orthonormal_vector();
+            let t2 = n.cross(t1);
+            perp_a = [local_vector(bodies, a, t1), local_vector(bodies, a, t2)];
+            frame_b = [n, t1, t2].map(|v| local_vector(bodies, b, v));
+            local_vector(bodies, a, n)
         };
         let arm = |e: Option<usize>, s: DVec3| if e.is_some() { s.length() } else { 0.0 };
         let size = arm(a, s_a).max(arm(b, s_b)).max([a, b].into_iter().flatten().map(|i| bodies[i].radius).fold(0.0, f64::max));
-        let theta_ref = wrap(end_angle(bodies, b) - end_angle(bodies, a));
+        let theta_ref = if planar { wrap(end_angle(bodies, b) - end_angle(bodies, a)) } else { 0.0 };
         self.joints.push(Joint {
             name: name.into(),
             kind,
@@ -373,6 +408,9 @@ impl Constraints {
             s_a,
             s_b,
             axis_a,
+            planar,
+            perp_a,
+            frame_b,
             theta_ref,
             size: if size > 0.0 { size } else { 1.0 },
             lambda: Vec::new(),
@@ -389,19 +427,26 @@ impl Constraints {
 
     /// A hinge (pin) between `a` and `b` (`None` = world) at the world point `anchor` (the bodies'
     /// current state, normally t = 0, fixes the anchor in each body frame). Returns its index.
+    /// Between 3D bodies it turns about the world z axis; [`Constraints::revolute`] names the axis.
     pub fn hinge(&mut self, bodies: &[Body], name: &str, a: Option<usize>, b: Option<usize>, anchor: DVec3) -> Result<usize, JointError> {
-        self.add_joint(bodies, name, JointKind::Hinge, a, b, anchor)
+        self.add_joint(bodies, name, JointKind::Hinge, a, b, anchor, DVec3::Z)
+    }
+
+    /// A revolute joint (3D hinge) about `axis` (a world direction at creation; it turns with a)
+    /// through `anchor`; between planar bodies the axis is z whatever is given.
+    pub fn revolute(&mut self, bodies: &[Body], name: &str, a: Option<usize>, b: Option<usize>, anchor: DVec3, axis: DVec3) -> Result<usize, JointError> {
+        self.add_joint(bodies, name, JointKind::Hinge, a, b, anchor, axis)
     }
 
     /// A weld (fixed joint) between `a` and `b` at `anchor`, as [`Constraints::hinge`].
     pub fn weld(&mut self, bodies: &[Body], name: &str, a: Option<usize>, b: Option<usize>, anchor: DVec3) -> Result<usize, JointError> {
-        self.add_joint(bodies, name, JointKind::Weld, a, b, anchor)
+        self.add_joint(bodies, name, JointKind::Weld, a, b, anchor, DVec3::Z)
     }
 
     /// A slider: the point of b at `anchor` moves along `axis` (world, at creation; it turns with
     /// a), with no relative rotation.
     pub fn slider(&mut self, bodies: &[Body], name: &str, a: Option<usize>, b: Option<usize>, anchor: DVec3, axis: DVec3) -> Result<usize, JointError> {
-        self.add_joint(bodies, name, JointKind::Slider { axis }, a, b, anchor)
+        self.add_joint(bodies, name, JointKind::Slider { axis }, a, b, anchor, axis)
     }
 
     /// Prescribe the relative angle of joint `joint`: θ_b − θ_a − θ_ref = φ(t).
@@ -420,9 +465,11 @@ impl Constraints {
     #[allow(clippy::too_many_arguments)]
     pub fn spring(&mut self, bodies: &[Body], name: &str, a: Option<usize>, pa: DVec3, b: Option<usize>, pb: DVec3, rest: Option<f64>, k: f64, c: f64) -> Result<usize, JointError> {
         check_ends(bodies, name, a, b)?;
-        let (s_a, s_b) = (local_offset(bodies, a, pa), local_offset(bodies, b, pb));
-        let rest = rest.unwrap_or_else(|| (DVec3::new(pb.x, pb.y, 0.0) - DVec3::new(pa.x, pa.y, 0.0)).length());
-        self.springs.push(Spring { name: name.into(), a, b, s_a, s_b, rest, stiffness: k, damping: c, tension_only: false });
+        let planar = is_planar(bodies, a, b);
+        let (s_a, s_b) = (local_offset(bodies, a, pa, planar), local_offset(bodies, b, pb, planar));
+        let flat = |p: DVec3| if planar { DVec3::new(p.x, p.y, 0.0) } else { p };
+        let rest = rest.unwrap_or_else(|| (flat(pb) - flat(pa)).length());
+        self.springs.push(Spring { name: name.into(), a, b, s_a, s_b, planar, rest, stiffness: k, damping: c, tension_only: false });
         Ok(self.springs.len() - 1)
     }
 

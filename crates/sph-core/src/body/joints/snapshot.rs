@@ -15,7 +15,7 @@ impl Constraints {
         // marked as built from the scene (`_`).
         let Constraints { joints: _, springs: _, rule: _, dt: _ } = self;
         for j in &self.joints {
-            let super::Joint { name: _, kind: _, a: _, b: _, gait: _, s_a: _, s_b: _, axis_a: _, theta_ref: _, size: _, lambda: _, power: _, projection_work: _, impulse: _, angle: _, damper: _, damper_power: _, damper_torque: _ } = j;
+            let super::Joint { name: _, kind: _, a: _, b: _, gait: _, s_a: _, s_b: _, axis_a: _, planar: _, perp_a: _, frame_b: _, theta_ref: _, size: _, lambda: _, power: _, projection_work: _, impulse: _, angle: _, damper: _, damper_power: _, damper_torque: _ } = j;
         }
         let flat = |f: &dyn Fn(&super::Joint) -> &Vec<f64>| -> (Vec<u64>, Vec<f64>) {
             (self.joints.iter().map(|j| f(j).len() as u64).collect(), self.joints.iter().flat_map(|j| f(j).iter().copied()).collect())

@@ -1,7 +1,7 @@
 //! The constrained kick, the projection and the reports.
 
-use super::rows::{held, inv_mass, set_velocity, spin_row, velocity, Row, RowKind};
-use super::{end_angle, wrap, Constraints, JointError, JointReport, Projection, VelocityRule};
+use super::rows::{held, inv_mass, join, set_velocity, spin_rows, velocity, Gen, InvMass, Row, RowKind};
+use super::{wrap, Constraints, JointError, JointReport, Projection, VelocityRule};
 use crate::body::{Body, Dynamics};
 use glam::{DQuat, DVec3};
 
@@ -32,17 +32,20 @@ impl Constraints {
             super::check_ends(bodies, &j.name, j.a, j.b)?;
         }
         let (t_half, t1) = (t0 + 0.5 * dt, t0 + dt);
-        let w: Vec<[f64; 3]> = bodies.iter().map(|b| inv_mass(b, t0)).collect();
-        let mut u = vec![[0.0; 3]; n];
-        let mut f = vec![[0.0; 3]; n];
+        let w: Vec<InvMass> = bodies.iter().map(|b| inv_mass(b, t0)).collect();
+        let mut u: Vec<Gen> = vec![[0.0; 6]; n];
+        let mut f: Vec<Gen> = vec![[0.0; 6]; n];
         for (i, b) in bodies.iter().enumerate() {
             if !involved[i] || held(b, t0) {
                 continue;
             }
             let v = velocity(b);
-            if let Dynamics::Free { mass, inertia, .. } = b.dynamics {
+            if let Dynamics::Free { mass, .. } = b.dynamics {
                 u[i] = v.map(|x| damp * x);
-                f[i] = [b.force.x / mass + gravity.x, b.force.y / mass + gravity.y, b.torque.z / inertia[2]];
+                // F/m + g and M⁻¹T (the gyroscopic Ω × L part left out, as Body::kick does).
+                let lin = b.force / mass + gravity;
+                let lin = if b.planar { DVec3::new(lin.x, lin.y, 0.0) } else { lin };
+                f[i] = join(lin, w[i].ang * b.torque);
             } else {
                 u[i] = v;
             }
@@ -54,19 +57,24 @@ impl Constraints {
         let n_hard = rows.len();
         for (ji, j) in self.joints.iter().enumerate() {
             let Some(d) = j.damper else { continue };
+            let axis = j.world_axis(bodies);
             if d.stiffness != 0.0 {
-                let rel = wrap(end_angle(bodies, j.b) - end_angle(bodies, j.a) - j.theta_ref);
+                let rel = j.relative_angle(bodies);
                 let tau = -d.stiffness * (j.angle + wrap(rel - j.angle) - d.rest_angle);
                 spring_torque[ji] = tau;
                 for (e, sign) in [(j.a, -1.0), (j.b, 1.0)] {
                     if let Some(i) = e {
-                        f[i][2] += sign * tau * w[i][2];
+                        let a = w[i].ang * (axis * (sign * tau));
+                        for m in 0..3 {
+                            f[i][3 + m] += a[m];
+                        }
                     }
                 }
             }
             if d.damping > 0.0 {
-                let jac = vec![(j.a, [0.0, 0.0, -1.0]), (j.b, [0.0, 0.0, 1.0])];
-                rows.push(Row { joint: ji, kind: RowKind::Angle, c: 0.0, jac, rate: 0.0, gait: false, scale: 1.0, soft: 2.0 / (d.damping * dt) });
+                let mut row = Row::turn(ji, 0.0, j.a, j.b, axis);
+                row.soft = 2.0 / (d.damping * dt);
+                rows.push(row);
             }
         }
         let r: Vec<f64> = rows
@@ -93,22 +101,22 @@ impl Constraints {
             })
             .collect();
         let lambda = self.solve(&rows, &w, &r)?;
-        let mut du = vec![[0.0; 3]; n];
+        let mut du: Vec<Gen> = vec![[0.0; 6]; n];
         Self::apply(&rows, &w, &lambda, &mut du);
-        let mean: Vec<[f64; 3]> = (0..n).map(|i| std::array::from_fn(|m| u[i][m] + 0.5 * dt * (f[i][m] + du[i][m]))).collect();
+        let mean: Vec<Gen> = (0..n).map(|i| std::array::from_fn(|m| u[i][m] + 0.5 * dt * (f[i][m] + du[i][m]))).collect();
         for (i, b) in bodies.iter_mut().enumerate() {
             if !involved[i] {
                 continue;
             }
             if held(b, t0) {
-                set_velocity(b, [0.0; 3]);
+                set_velocity(b, [0.0; 6]);
                 b.acceleration = DVec3::ZERO;
                 b.angular_acceleration = DVec3::ZERO;
             } else if let Dynamics::Free { .. } = b.dynamics {
-                let a: [f64; 3] = std::array::from_fn(|m| f[i][m] + du[i][m]);
+                let a: Gen = std::array::from_fn(|m| f[i][m] + du[i][m]);
                 set_velocity(b, std::array::from_fn(|m| u[i][m] + dt * a[m]));
-                b.acceleration = DVec3::new(a[0], a[1], 0.0);
-                b.angular_acceleration = DVec3::new(0.0, 0.0, a[2]);
+                b.acceleration = DVec3::new(a[0], a[1], a[2]);
+                b.angular_acceleration = DVec3::new(a[3], a[4], a[5]);
             }
         }
         for (j, tau) in self.joints.iter_mut().zip(&spring_torque) {
@@ -149,22 +157,28 @@ impl Constraints {
             super::check_ends(bodies, &j.name, j.a, j.b)?;
         }
         let n = bodies.len();
-        let w: Vec<[f64; 3]> = bodies.iter().map(|b| inv_mass(b, t)).collect();
+        let w: Vec<InvMass> = bodies.iter().map(|b| inv_mass(b, t)).collect();
         let residual = |rows: &[Row]| rows.iter().map(|r| r.c.abs() / r.scale).fold(0.0, f64::max);
         let groups = self.free_groups(&w);
-        let spin_before: Vec<f64> = groups.iter().map(|g| spin_row(bodies, g, 0).dot(&bodies.iter().map(velocity).collect::<Vec<_>>())).collect();
+        let u0: Vec<Gen> = bodies.iter().map(velocity).collect();
+        let spin_before: Vec<Vec<f64>> = groups.iter().map(|g| spin_rows(bodies, g, 0).iter().map(|r| r.dot(&u0)).collect()).collect();
         let mut rows = self.rows(bodies, t);
         let mut res = residual(&rows);
         let mut it = 0;
         while res >= TOL && it < MAX_ITER {
             let minus_c: Vec<f64> = rows.iter().map(|r| -r.c).collect();
             let dl = self.solve(&rows, &w, &minus_c)?;
-            let mut dq = vec![[0.0; 3]; n];
+            let mut dq: Vec<Gen> = vec![[0.0; 6]; n];
             Self::apply(&rows, &w, &dl, &mut dq);
             for (b, d) in bodies.iter_mut().zip(&dq) {
                 if d.iter().any(|x| *x != 0.0) {
-                    b.position += DVec3::new(d[0], d[1], 0.0);
-                    b.orientation = (DQuat::from_rotation_z(d[2]) * b.orientation).normalize();
+                    if b.planar {
+                        b.position += DVec3::new(d[0], d[1], 0.0);
+                        b.orientation = (DQuat::from_rotation_z(d[5]) * b.orientation).normalize();
+                    } else {
+                        b.position += DVec3::new(d[0], d[1], d[2]);
+                        b.orientation = (DQuat::from_scaled_axis(DVec3::new(d[3], d[4], d[5])) * b.orientation).normalize();
+                    }
                 }
             }
             it += 1;
@@ -179,23 +193,24 @@ impl Constraints {
         if res > 1e-6 {
             return Err(JointError::NoConvergence(res));
         }
-        let u: Vec<[f64; 3]> = bodies.iter().map(velocity).collect();
+        let u: Vec<Gen> = bodies.iter().map(velocity).collect();
         for (g, l) in groups.iter().zip(&spin_before) {
-            let mut row = spin_row(bodies, g, usize::MAX);
-            row.rate = *l;
-            rows.push(row);
+            for (mut row, l) in spin_rows(bodies, g, usize::MAX).into_iter().zip(l) {
+                row.rate = *l;
+                rows.push(row);
+            }
         }
         let r: Vec<f64> = rows.iter().map(|row| row.rate - row.dot(&u)).collect();
         let mu = self.solve(&rows, &w, &r)?;
-        let mut du = vec![[0.0; 3]; n];
+        let mut du: Vec<Gen> = vec![[0.0; 6]; n];
         Self::apply(&rows, &w, &mu, &mut du);
         for (i, b) in bodies.iter_mut().enumerate() {
-            if w[i] != [0.0; 3] {
+            if !w[i].is_zero() {
                 set_velocity(b, std::array::from_fn(|m| u[i][m] + du[i][m]));
             }
         }
         // Work of the velocity projection's impulses, μ_i J_i (u + u')/2, per joint.
-        let mean: Vec<[f64; 3]> = (0..n).map(|i| std::array::from_fn(|m| u[i][m] + 0.5 * du[i][m])).collect();
+        let mean: Vec<Gen> = (0..n).map(|i| std::array::from_fn(|m| u[i][m] + 0.5 * du[i][m])).collect();
         for j in &mut self.joints {
             j.projection_work = 0.0;
             j.impulse.clear();
@@ -207,7 +222,7 @@ impl Constraints {
             }
         }
         for j in &mut self.joints {
-            let rel = wrap(end_angle(bodies, j.b) - end_angle(bodies, j.a) - j.theta_ref);
+            let rel = j.relative_angle(bodies);
             j.angle += wrap(rel - j.angle);
         }
         Ok(Projection { iterations: it, residual: res })
@@ -220,12 +235,12 @@ impl Constraints {
             .iter()
             .enumerate()
             .map(|(ji, j)| {
-                let rel = wrap(end_angle(bodies, j.b) - end_angle(bodies, j.a) - j.theta_ref);
-                let w = |e: Option<usize>| e.map_or(0.0, |i| bodies[i].omega.z);
+                let rel = j.relative_angle(bodies);
+                let w = |e: Option<usize>| e.map_or(DVec3::ZERO, |i| bodies[i].omega);
                 let mut rep = JointReport {
                     name: j.name.clone(),
                     angle: j.angle + wrap(rel - j.angle),
-                    angular_velocity: w(j.b) - w(j.a),
+                    angular_velocity: (w(j.b) - w(j.a)).dot(j.world_axis(bodies)),
                     force: DVec3::ZERO,
                     torque: DVec3::ZERO,
                     power: j.power,
@@ -243,12 +258,12 @@ impl Constraints {
                     let jb = row.jac[1].1;
                     match row.kind {
                         RowKind::Point => {
-                            rep.force += DVec3::new(jb[0], jb[1], 0.0) * l;
+                            rep.force += DVec3::new(jb[0], jb[1], jb[2]) * l;
                             sq += row.c * row.c;
                         }
                         RowKind::Angle => {
-                            rep.torque.z += l;
-                            rep.residual_angle = row.c.abs();
+                            rep.torque += DVec3::new(jb[3], jb[4], jb[5]) * l;
+                            rep.residual_angle = rep.residual_angle.max(row.c.abs());
                         }
                     }
                 }

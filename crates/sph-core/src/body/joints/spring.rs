@@ -25,10 +25,13 @@ pub struct SpringRate {
     pub hinge: bool,
 }
 
-/// 1/m and 1/I_z of a free body (0, 0 for the world or a prescribed body).
+/// 1/m and 1/I of a free body: I_z when planar, the smallest principal moment in 3D (an upper
+/// bound of the inverse inertia about any axis); (0, 0) for the world or a prescribed body.
 fn inverse(bodies: &[Body], e: Option<usize>) -> (f64, f64) {
-    match e.map(|i| &bodies[i].dynamics) {
-        Some(Dynamics::Free { mass, inertia, .. }) => (1.0 / mass, 1.0 / inertia[2]),
+    match e.map(|i| &bodies[i]) {
+        Some(Body { dynamics: Dynamics::Free { mass, inertia, .. }, planar, .. }) => {
+            (1.0 / mass, 1.0 / if *planar { inertia[2] } else { inertia.iter().copied().fold(f64::MAX, f64::min) })
+        }
         _ => (0.0, 0.0),
     }
 }
@@ -47,6 +50,8 @@ pub struct Spring {
     pub(super) s_a: DVec3,
     /// End on b, body frame (world point if b is None).
     pub(super) s_b: DVec3,
+    /// Planar ends (forces in the plane, torque about z only).
+    pub(super) planar: bool,
     /// Rest length ℓ₀ \[m\].
     pub rest: f64,
     /// Stiffness k [N/m] (per metre of depth in 2D).
@@ -74,16 +79,17 @@ pub struct SpringReport {
     pub dissipated: f64,
 }
 
-/// World position and velocity of a point fixed on end `e`, with its arm from the centre.
-fn end(bodies: &[Body], e: Option<usize>, s: DVec3) -> (DVec3, DVec3, DVec3) {
+/// World position and velocity of a point fixed on end `e`, with its arm from the centre (z
+/// dropped when `planar`).
+fn end(bodies: &[Body], e: Option<usize>, s: DVec3, planar: bool) -> (DVec3, DVec3, DVec3) {
+    let flat = |v: DVec3| if planar { DVec3::new(v.x, v.y, 0.0) } else { v };
     match e {
         Some(i) => {
             let b = &bodies[i];
-            let arm = b.orientation * s;
-            let arm = DVec3::new(arm.x, arm.y, 0.0);
+            let arm = flat(b.orientation * s);
             let p = b.position + arm;
             let v = b.velocity + b.omega.cross(arm);
-            (DVec3::new(p.x, p.y, 0.0), DVec3::new(v.x, v.y, 0.0), arm)
+            (flat(p), flat(v), arm)
         }
         None => (s, DVec3::ZERO, DVec3::ZERO),
     }
@@ -121,14 +127,14 @@ impl Constraints {
         best
     }
 
-    /// Add every spring's force F = ±T n and torque arm × F (z only) to the bodies' `force` and
+    /// Add every spring's force F = ±T n and torque arm × F (z only when planar) to the bodies' `force` and
     /// `torque` (call after the fluid forces are gathered, before [`Constraints::solve_kick`]).
     /// Evaluated at the bodies' current (mid-step) positions and velocities.
     pub fn add_spring_forces(&self, bodies: &mut [Body]) -> Vec<SpringReport> {
         let mut out = Vec::with_capacity(self.springs.len());
         for s in &self.springs {
-            let (pa, va, arm_a) = end(bodies, s.a, s.s_a);
-            let (pb, vb, arm_b) = end(bodies, s.b, s.s_b);
+            let (pa, va, arm_a) = end(bodies, s.a, s.s_a, s.planar);
+            let (pb, vb, arm_b) = end(bodies, s.b, s.s_b, s.planar);
             let d = pb - pa;
             let len = d.length();
             let n = if len > 0.0 { d / len } else { DVec3::ZERO };
@@ -141,7 +147,11 @@ impl Constraints {
             for (e, f, arm) in [(s.a, fa, arm_a), (s.b, -fa, arm_b)] {
                 if let Some(i) = e {
                     bodies[i].force += f;
-                    bodies[i].torque.z += arm.cross(f).z;
+                    if s.planar {
+                        bodies[i].torque.z += arm.cross(f).z;
+                    } else {
+                        bodies[i].torque += arm.cross(f);
+                    }
                 }
             }
             let dissipated = if tension == 0.0 { 0.0 } else { s.damping * rate * rate };

@@ -230,7 +230,6 @@ fn redundant_or_immovable_joints_are_reported_by_name() {
     assert_eq!(e, JointError::Singular(vec!["stuck".into()]));
 
     let mut b3 = vec![Body::new("3d".into(), Dynamics::Free { mass: 1.0, inertia: [1.0; 3], fixed_until: 0.0 }, 0, vec![], &[], DVec3::ZERO, false)];
-    assert_eq!(Constraints::new().hinge(&b3, "h", None, Some(0), DVec3::X).unwrap_err(), JointError::NotPlanar("h".into()));
     assert_eq!(Constraints::new().hinge(&b3, "h", Some(0), Some(0), DVec3::X).unwrap_err(), JointError::BadBodies("h".into()));
     b3.clear();
 }

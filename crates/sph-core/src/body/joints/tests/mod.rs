@@ -343,3 +343,4 @@ fn reversibility() {
 }
 
 mod kinds;
+mod spatial;
