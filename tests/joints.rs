@@ -246,13 +246,54 @@ fn bad_joints_name_their_key() {
         let e = scene_error(&with(extra));
         assert!(e.contains(key) && e.contains(msg) && e.contains("s.toml:"), "{extra}\n→ {e}");
     }
-    let e3 = scene_error(
-        "[simulation]\ndimension = 3\ndx = 0.05\nend_time = 1.0\ndt = 1e-3\n[[body]]\nname = \"a\"\nsphere = { center = [0.0, 0.0, 0.0], radius = 0.2 }\nmass = 1.0\n\
-         [[joint]]\ntype = \"hinge\"\nbodies = [\"a\"]\nanchor = [0.0, 0.0, 0.0]\n",
-    );
-    assert!(e3.contains("joint[0]") && e3.contains("3D joints are not supported"), "{e3}");
+    // 3D: a hinge needs its axis; a zero axis, a 2D hinge's axis and a 3D skin are refused.
+    let ball = "[simulation]\ndimension = 3\ndx = 0.05\nend_time = 1.0\ndt = 1e-3\n[[body]]\nname = \"a\"\nsphere = { center = [0.0, 0.0, 0.0], radius = 0.2 }\nmass = 1.0\n\
+                [[joint]]\ntype = \"hinge\"\nbodies = [\"a\"]\nanchor = [0.0, 0.0, 0.2]\n";
+    let e3 = scene_error(ball);
+    assert!(e3.contains("joint[0]") && e3.contains("a hinge in 3D needs axis = [x, y, z]"), "{e3}");
+    let e0 = scene_error(&format!("{ball}axis = [0.0, 0.0, 0.0]\n"));
+    assert!(e0.contains("joint[0].axis") && e0.contains("must not be zero"), "{e0}");
+    let e2 = scene_error(&with("[[joint]]\ntype = \"hinge\"\nbodies = [\"lower\"]\nanchor = [0.0, -1.0]\naxis = [0.0, 1.0]\n"));
+    assert!(e2.contains("joint[2].axis") && e2.contains("a 2D hinge turns about z"), "{e2}");
+    let far = scene_error(&format!("{}axis = [1.0, 0.0, 0.0]\n", ball.replace("anchor = [0.0, 0.0, 0.2]", "anchor = [0.0, 0.0, 2.0]")));
+    assert!(far.contains("joint[0].anchor") && far.contains("more than one body size away"), "{far}");
     let nodt = scene_error(&base.replace("dt = 1.0e-3\n", ""));
     assert!(nodt.contains("simulation.dt"), "{nodt}");
+}
+
+/// (angle of the pivot, angle of the knee, residual) of a case's joints after each of `n` steps.
+fn joint_history(sim: &mut Simulation, n: usize) -> Vec<(f64, f64, f64)> {
+    (0..n)
+        .map(|_| {
+            let t = sim.time() + 1e-3;
+            sim.step_toward(t).unwrap();
+            let j = sim.joints().0;
+            (j[0].angle, j[1].angle, j.iter().map(|x| x.residual_length.max(x.residual_angle)).fold(0.0, f64::max))
+        })
+        .collect()
+}
+
+#[test]
+fn three_d_compound_pendulum_swings_as_the_planar_one() {
+    // cases/compound_pendulum_3d.toml is the 2D case turned into 3D with its hinge axes along
+    // (1, 1, 0)/√2: the joint angles must follow the 2D run's, the bars must stay in the plane
+    // normal to the axis, and the hinges must hold to round-off.
+    let (mut flat, mut solid) = (case("compound_pendulum_2d", &[]), case("compound_pendulum_3d", &[]));
+    let pipeline = solid.pipeline().join("\n");
+    assert!(pipeline.contains("joint pivot: hinge upper at [0.0, 0.0, 0.0] axis [0.7071, 0.7071, 0.0000] (to the world)"), "{pipeline}");
+    let (a, b) = (joint_history(&mut flat, 3000), joint_history(&mut solid, 3000));
+    let off = a.iter().zip(&b).map(|(p, q)| (p.0 - q.0).abs().max((p.1 - q.1).abs())).fold(0.0, f64::max);
+    let residual = b.iter().map(|q| q.2).fold(0.0, f64::max);
+    let swing = a.iter().map(|p| p.0.abs()).fold(0.0, f64::max);
+    let n = std::f64::consts::FRAC_1_SQRT_2;
+    let out_of_plane = solid.bodies().iter().map(|s| (s.position[0] + s.position[1]).abs() * n).fold(0.0, f64::max);
+    let j = &solid.joints().0[0];
+    println!("3D compound pendulum against the 2D case, 3 s: joint angles within {off:.2e} rad (swing {swing:.3} rad), residual {residual:.1e}, bars {out_of_plane:.1e} m off their plane; pivot torque about the axis {:.2e} N m, axis {:?}", j.torque.dot(j.axis), j.axis);
+    assert!(off < 1e-9 && swing > 0.2, "{off:e} {swing}");
+    assert!(residual < 1e-10, "{residual:e}");
+    assert!(out_of_plane < 1e-10, "{out_of_plane:e}");
+    // A free hinge applies no torque about its axis.
+    assert!(j.torque.dot(j.axis).abs() < 1e-9, "{:?}", j.torque);
 }
 
 #[test]

@@ -70,8 +70,15 @@ pub fn joints<'py>(py: Python<'py>, sim: &Simulation) -> PyResult<Bound<'py, PyL
         d.set_item("name", &j.name)?;
         d.set_item("angle", j.angle)?;
         d.set_item("angular_velocity", j.angular_velocity)?;
-        d.set_item("force", (j.force.x, j.force.y))?;
-        d.set_item("torque", j.torque.z)?;
+        if sim.dimension() == 3 {
+            d.set_item("force", j.force.to_array())?;
+            d.set_item("torque", j.torque.dot(j.axis))?;
+            d.set_item("torque_vector", j.torque.to_array())?;
+            d.set_item("axis", j.axis.to_array())?;
+        } else {
+            d.set_item("force", (j.force.x, j.force.y))?;
+            d.set_item("torque", j.torque.z)?;
+        }
         d.set_item("power", j.power)?;
         d.set_item("residual", j.residual_length.max(j.residual_angle))?;
         d.set_item("damper_torque", j.damper_torque)?;

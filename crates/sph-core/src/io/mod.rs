@@ -29,6 +29,10 @@ pub const BODY_HEADER: &str = "time,body,x,y,z,vx,vy,vz,angle,omega_x,omega_y,om
 /// Columns of `joints.csv`: one row per `[[joint]]` per frame.
 pub const JOINT_HEADER: &str = "time,joint,angle,angular_velocity,fx,fy,torque,power,residual,damper_torque,damper_power";
 
+/// Columns of `joints.csv` in 3D: the force's z, and the torque about the axis (`torque`) then
+/// its world components (the moment that holds the axis as well).
+pub const JOINT_HEADER_3D: &str = "time,joint,angle,angular_velocity,fx,fy,fz,torque,torque_x,torque_y,torque_z,power,residual,damper_torque,damper_power";
+
 /// Columns of `springs.csv`: one row per `[[spring]]` per frame.
 pub const SPRING_HEADER: &str = "time,spring,length,extension,rate,tension,dissipated_power";
 
@@ -129,7 +133,7 @@ impl Output {
             writeln!(f, "{header}")?;
             Ok(Some(f))
         };
-        let joints = csv("joints.csv", JOINT_HEADER, !jr.is_empty())?;
+        let joints = csv("joints.csv", if sim.dimension() == 3 { JOINT_HEADER_3D } else { JOINT_HEADER }, !jr.is_empty())?;
         let springs = csv("springs.csv", SPRING_HEADER, !sr.is_empty())?;
         let mut xdmf = xdmf::XdmfWriter::create(&dir.join("particles.xdmf"), "particles.h5", sim.dimension())?;
         xdmf.scalars = sim.tracer_names();
@@ -194,11 +198,13 @@ impl Output {
             if let Some(f) = &mut self.joints {
                 for j in &jr {
                     let res = j.residual_length.max(j.residual_angle);
-                    writeln!(
-                        f,
-                        "{t:.9e},{},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{res:.3e},{:.9e},{:.9e}",
-                        j.name, j.angle, j.angular_velocity, j.force.x, j.force.y, j.torque.z, j.power, j.damper_torque, j.damper_power
-                    )?;
+                    let (fo, tq) = (j.force, j.torque);
+                    let forces = if sim.dimension() == 3 {
+                        format!("{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e}", fo.x, fo.y, fo.z, tq.dot(j.axis), tq.x, tq.y, tq.z)
+                    } else {
+                        format!("{:.9e},{:.9e},{:.9e}", fo.x, fo.y, tq.z)
+                    };
+                    writeln!(f, "{t:.9e},{},{:.9e},{:.9e},{forces},{:.9e},{res:.3e},{:.9e},{:.9e}", j.name, j.angle, j.angular_velocity, j.power, j.damper_torque, j.damper_power)?;
                 }
                 f.flush()?;
             }

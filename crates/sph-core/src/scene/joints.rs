@@ -1,4 +1,4 @@
-//! `[[joint]]` and `[[spring]]` (planar links between rigid bodies): the serde types, their
+//! `[[joint]]` and `[[spring]]` (links between rigid bodies, 2D and 3D): the serde types, their
 //! validation, and their assembly into the [`Linked`] constraint hook around the Lagrange-multiplier
 //! solver of [`crate::body::joints`] (Kajtar & Monaghan 2008, "SPH simulations of swimming linked
 //! bodies", J. Comput. Phys. 227). Errors name the file, line and key.
@@ -26,7 +26,8 @@ pub enum JointType {
     Slider,
 }
 
-/// `[[joint]]`: a planar joint between two bodies, or between one body and the world.
+/// `[[joint]]`: a joint between two bodies, or between one body and the world (2D: in the plane;
+/// 3D: a hinge turns about its `axis`).
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct JointCfg {
@@ -39,7 +40,8 @@ pub struct JointCfg {
     pub bodies: Vec<String>,
     /// World point [m] at t = 0 where the bodies are joined (fixed in each body from then on).
     pub anchor: Vec<f64>,
-    /// Slider axis (world direction at t = 0; it turns with the first body). Sliders only.
+    /// Slider axis, or in 3D a hinge's rotation axis (world direction at t = 0; it turns with
+    /// the first body). Sliders, and hinges in 3D (required there).
     pub axis: Option<Vec<f64>>,
     /// Prescribed relative angle θ_b − θ_a − θ₀ (θ₀ at t = 0) [rad]. Hinges only.
     pub gait: Option<GaitCfg>,
@@ -217,10 +219,10 @@ fn hinge_damper(cx: &Ctx, key: &str, j: &JointCfg) -> Result<Option<joints::Hing
 }
 
 /// True when `p` lies within one body size (the largest side of its bounding box) of `shape`.
-fn near(shape: &Shape, p: DVec3) -> bool {
+fn near<D: Dim>(shape: &Shape, p: DVec3) -> bool {
     let (lo, hi) = shape.bounds();
-    let size = (0..2).map(|a| hi[a] - lo[a]).fold(0.0, f64::max);
-    shape.contains(&[p.x, p.y], size)
+    let size = (0..D::N).map(|a| hi[a] - lo[a]).fold(0.0, f64::max);
+    shape.contains(&p.to_array()[..D::N], size)
 }
 
 /// The error for a solver refusal of joint `i` (singular names its joints).
@@ -244,10 +246,6 @@ pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, shapes: &[Shape], bodies: &
     if scene.joint.is_empty() && scene.spring.is_empty() {
         return Ok(None);
     }
-    if D::N != 2 {
-        let key = if scene.joint.is_empty() { "spring[0]" } else { "joint[0]" };
-        return Err(cx.err(key, "joints and springs need simulation.dimension = 2: 3D joints are not supported"));
-    }
     let mut c = joints::Constraints::new();
     let mut lines = Vec::new();
     let mut names: Vec<String> = Vec::new();
@@ -260,7 +258,7 @@ pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, shapes: &[Shape], bodies: &
         names.push(name.clone());
         let idx = ends(cx, &format!("{key}.bodies"), &j.bodies, bodies)?;
         let anchor = crate::body::to3::<D>(vector::<D>(cx, &format!("{key}.anchor"), &j.anchor)?);
-        if !idx.iter().any(|&b| near(&shapes[b], anchor)) {
+        if !idx.iter().any(|&b| near::<D>(&shapes[b], anchor)) {
             return Err(cx.err(
                 &format!("{key}.anchor"),
                 format!("{:?} is more than one body size away from {}: the anchor is the world point at t = 0 where the bodies are joined", j.anchor, j.bodies.join(" and ")),
@@ -279,25 +277,37 @@ pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, shapes: &[Shape], bodies: &
                 "neither end can move (the world, a prescribed body, or a body held by fixed_until): the joint has nothing to act on; joints on held bodies are not supported",
             ));
         }
-        if j.axis.is_some() && j.kind != JointType::Slider {
-            return Err(cx.err(&format!("{key}.axis"), "applies to sliders only"));
+        let takes_axis = j.kind == JointType::Slider || (j.kind == JointType::Hinge && D::N == 3);
+        if j.axis.is_some() && !takes_axis {
+            let why = if j.kind == JointType::Hinge { "a 2D hinge turns about z: axis applies to sliders and 3D hinges" } else { "applies to sliders (and hinges in 3D) only" };
+            return Err(cx.err(&format!("{key}.axis"), why));
         }
+        let axis = match &j.axis {
+            Some(ax) => {
+                let ax = crate::body::to3::<D>(vector::<D>(cx, &format!("{key}.axis"), ax)?);
+                if !(ax.length() > 0.0) {
+                    return Err(cx.err(&format!("{key}.axis"), "must not be zero"));
+                }
+                Some(ax.normalize())
+            }
+            None if takes_axis => {
+                let what = if j.kind == JointType::Slider { format!("a slider needs axis = [{}]", if D::N == 3 { "x, y, z" } else { "x, y" }) } else { "a hinge in 3D needs axis = [x, y, z], the direction it turns about".to_string() };
+                return Err(cx.err(&key, what));
+            }
+            None => None,
+        };
         if j.gait.is_some() && j.kind != JointType::Hinge {
             return Err(cx.err(&format!("{key}.gait"), format!("a gait drives a hinge's angle; a {} has no free angle to drive", if j.kind == JointType::Weld { "weld" } else { "slider" })));
         }
         let damper = hinge_damper(cx, &key, j)?;
         let fail = |e: JointError| cx.err(&key, e.to_string());
         let k = match j.kind {
-            JointType::Hinge => c.hinge(bodies, &name, a, b, anchor).map_err(fail)?,
+            JointType::Hinge => match axis {
+                Some(ax) => c.revolute(bodies, &name, a, b, anchor, ax).map_err(fail)?,
+                None => c.hinge(bodies, &name, a, b, anchor).map_err(fail)?,
+            },
             JointType::Weld => c.weld(bodies, &name, a, b, anchor).map_err(fail)?,
-            JointType::Slider => {
-                let Some(ax) = &j.axis else { return Err(cx.err(&key, "a slider needs axis = [x, y]")) };
-                let ax = crate::body::to3::<D>(vector::<D>(cx, &format!("{key}.axis"), ax)?);
-                if ax.length() == 0.0 {
-                    return Err(cx.err(&format!("{key}.axis"), "must not be zero"));
-                }
-                c.slider(bodies, &name, a, b, anchor, ax.normalize()).map_err(fail)?
-            }
+            JointType::Slider => c.slider(bodies, &name, a, b, anchor, axis.unwrap_or(DVec3::X)).map_err(fail)?,
         };
         let kind = match j.kind {
             JointType::Hinge => "hinge",
@@ -305,6 +315,9 @@ pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, shapes: &[Shape], bodies: &
             JointType::Slider => "slider",
         };
         let mut line = format!("joint {name}: {kind} {} at {:?}", j.bodies.join("–"), j.anchor);
+        if let (Some(ax), true) = (axis, D::N == 3 || j.kind == JointType::Slider) {
+            line.push_str(&format!(" axis [{}]", ax.to_array()[..D::N].iter().map(|x| format!("{x:.4}")).collect::<Vec<_>>().join(", ")));
+        }
         if idx.len() == 1 {
             line.push_str(" (to the world)");
         }

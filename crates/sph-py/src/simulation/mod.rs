@@ -341,7 +341,8 @@ impl PySimulation {
 
     /// The scene's joints and springs: a list of dicts, one per `[[joint]]` ("kind": "joint",
     /// "name", "angle" [rad, relative to t = 0], "angular_velocity" [rad/s], "force" [N, on the
-    /// second body, (x, y)], "torque" [N m], "power" [W], "residual" [m or rad], "damper_torque"
+    /// second body, (x, y); 3D: (x, y, z)], "torque" [N m, about the joint's axis; 3D adds
+    /// "torque_vector" (x, y, z) and "axis"], "power" [W], "residual" [m or rad], "damper_torque"
     /// [N m] and "damper_power" [W] of a hinge's spring–damper, 0 without one) then one per
     /// `[[spring]]` ("kind": "spring", "name", "length", "extension" [m], "rate" [m/s],
     /// "tension" [N], "dissipated_power" [W]); empty without them.

@@ -262,18 +262,21 @@ pub struct Joint {
 pub struct JointReport {
     /// Joint name.
     pub name: String,
-    /// Relative angle θ_b − θ_a − θ_ref \[rad\], unwrapped.
+    /// Relative angle θ_b − θ_a − θ_ref \[rad\] about the axis, unwrapped.
     pub angle: f64,
-    /// ω_b − ω_a [rad/s].
+    /// (ω_b − ω_a)·axis [rad/s].
     pub angular_velocity: f64,
     /// Constraint force on body b (on the world if b is the world) over the last step \[N\] (per
     /// metre in 2D): (λ + μ/dt) on the point rows, λ the kick's multiplier, μ the impulse of the
     /// velocity projection that ended the step. λ alone is O(dt) off the continuous multiplier
     /// (the projection carries the rest); the sum is the mean force of the step.
     pub force: DVec3,
-    /// Joint torque on body b from the angle row, (λ + μ/dt) as `force` (the gait's motor torque;
-    /// 0 for a free hinge) [N m].
+    /// Joint torque on body b from the rotation rows, (λ + μ/dt) as `force` [N m]: along the
+    /// axis the gait's motor torque (0 for a free hinge); in 3D also the moment perpendicular to
+    /// the axis that keeps the axes aligned.
     pub torque: DVec3,
+    /// The joint's axis in the world frame now (ẑ in 2D): `torque·axis` is the motor torque.
+    pub axis: DVec3,
     /// Power the joint put into the bodies during the last kick, Σ λ_i J_i (u⁻ + u⁺)/2
     /// = torque·(ω_b − ω_a) + force·(relative anchor velocity), the velocities averaged over the
     /// kick (so Σ power dt is exactly the kinetic energy the kicks gave) \[W\].

@@ -243,6 +243,7 @@ impl Constraints {
                     angular_velocity: (w(j.b) - w(j.a)).dot(j.world_axis(bodies)),
                     force: DVec3::ZERO,
                     torque: DVec3::ZERO,
+                    axis: j.world_axis(bodies),
                     power: j.power,
                     projection_work: j.projection_work,
                     residual_length: 0.0,
