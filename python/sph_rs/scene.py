@@ -225,10 +225,10 @@ class Scene:
         return self
 
     def add_joint(self, name: str, type: str, bodies: Sequence[str], anchor: Sequence[float], **keys: Any) -> Scene:
-        """Append a ``[[joint]]`` (2D): ``name``, ``type`` (``"hinge"``, ``"weld"``, ``"slider"``),
+        """Append a ``[[joint]]`` (2D or 3D): ``name``, ``type`` (``"hinge"``, ``"weld"``, ``"slider"``),
         ``bodies`` (two body names, or one for a joint to the world), ``anchor`` [m] at t = 0, and
-        optional ``axis`` (sliders) and ``gait`` (hinges; a dict, e.g. ``{"type": "sinusoid",
-        "amplitude": 0.5, "frequency": 1.0}``)."""
+        optional ``axis`` (sliders; in 3D also a hinge's rotation axis, required there) and
+        ``gait`` (hinges; a dict, e.g. ``{"type": "sinusoid", "amplitude": 0.5, "frequency": 1.0}``)."""
         self.joint.append({"name": name, "type": type, "bodies": list(bodies), "anchor": _plain(anchor), **_plain(keys)})
         return self
 

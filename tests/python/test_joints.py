@@ -95,3 +95,24 @@ def test_step_by_backwards_retraces_a_hinged_pair_with_a_skin():
     assert moved > 0.05 and abs(sim.positions - x0).max() < 1e-12 and abs(sim.time) < 1e-12
     with pytest.raises(ValueError):
         sim.step_by(0.0)
+
+
+def test_three_d_hinge_from_the_builder():
+    # A bar hanging from a 3D hinge about x, started swinging at 1 rad/s: sim.joints gives the
+    # force and torque as 3-vectors, the torque about the axis (0 for a free hinge) and the axis;
+    # joints.csv has the 3D columns; a 3D hinge without an axis is refused by key.
+    s = sph_rs.Scene(dimension=3, dx=0.02, end_time=0.2, dt=1e-3, gravity=[0.0, 0.0, -9.81])
+    s.add_body("bar", box=([-0.02, -0.02, -0.5], [0.02, 0.02, 0.0]), mass=1.0, angular_velocity=[1.0, 0.0, 0.0], velocity=[0.0, 0.25, 0.0])
+    s.add_joint("pivot", "hinge", ["bar"], [0.0, 0.0, 0.0], axis=[1.0, 0.0, 0.0])
+    assert sph_rs.Scene.from_toml(s.to_toml()) == s
+    sim = s.build()
+    sim.run(progress=False)
+    (j,) = sim.joints
+    assert len(j["force"]) == 3 and len(j["torque_vector"]) == 3 and j["axis"] == [1.0, 0.0, 0.0]
+    assert j["angle"] > 0.1 and j["residual"] < 1e-12 and abs(j["torque"]) < 1e-9
+    assert abs(j["angular_velocity"] - sim.bodies[0]["angular_velocity"][0]) < 1e-12
+    bad = sph_rs.Scene.from_toml(s.to_toml())
+    del bad.joint[0]["axis"]
+    with pytest.raises(sph_rs.SceneError) as info:
+        bad.build()
+    assert "joint[0]" in str(info.value) and "needs axis" in str(info.value)

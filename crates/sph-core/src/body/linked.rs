@@ -1,5 +1,5 @@
 //! The [`Constraints`](super::Constraints) hook of a scene with `[[joint]]`s or `[[spring]]`s: it
-//! wraps the planar Lagrange-multiplier solver of [`super::joints`] (Kajtar & Monaghan 2008,
+//! wraps the Lagrange-multiplier solver of [`super::joints`] (Kajtar & Monaghan 2008,
 //! J. Comput. Phys. 227) into the engine's step. Per step: drift ½dt (scheme) → gather fluid
 //! forces (scheme) → [`joints::Constraints::add_spring_forces`] → [`joints::Constraints::solve_kick`]
 //! (this hook's `kick`) → drift ½dt (scheme) → [`joints::Constraints::project`] (this hook's

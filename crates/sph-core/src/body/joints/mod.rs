@@ -1,18 +1,26 @@
-//! Joints, prescribed gaits and springs between rigid bodies (planar / 2D), solved with Lagrange
+//! Joints, prescribed gaits and springs between rigid bodies (2D and 3D), solved with Lagrange
 //! multipliers inside the drift–kick–drift body step.
 //!
 //! Method: Kajtar & Monaghan (2008), "SPH simulations of swimming linked bodies", J. Comput.
-//! Phys. 227, link bodies by constraint forces found from Lagrange multipliers. Here each planar
-//! body has the generalised coordinates q = (x, y, θ) and velocities u = (vx, vy, ω), the mass
-//! matrix M = diag(m, m, I_z) (M⁻¹ = 0 for a prescribed body or a free body still held by
-//! `fixed_until`: infinite mass following its own motion). A joint contributes position
-//! constraints C(q, t) = 0 with Jacobian J = ∂C/∂q, so that dC/dt = J u − b(t):
+//! Phys. 227, link bodies by constraint forces found from Lagrange multipliers. Each body has the
+//! generalised velocity u = (v, ω) and the inverse mass matrix M⁻¹ = diag(1/m, Q I⁻¹ Qᵀ) (a
+//! planar body: q = (x, y, θ), M = diag(m, m, I_z); M⁻¹ = 0 for a prescribed body or a free body
+//! still held by `fixed_until`: infinite mass following its own motion). A joint contributes
+//! position constraints C(q, t) = 0 with Jacobian J = ∂C/∂q, so that dC/dt = J u − b(t):
 //!
-//! * hinge (pin): C = p_a − p_b (2 rows), p = R + Q s the anchor point on each body;
-//! * weld: the hinge rows plus θ_b − θ_a − θ_ref = 0 (3 rows);
-//! * slider (prismatic along an axis n fixed in body a): n⊥·(p_b − p_a) = 0 and the angle row;
-//! * a gait on a hinge: θ_b − θ_a − θ_ref = φ(t) (one more row, b = φ'(t)), θ_ref the relative
-//!   angle when the joint was made.
+//! * hinge (pin): C = p_a − p_b (2 rows; 3 in 3D), p = R + Q s the anchor point on each body;
+//!   in 3D (a revolute joint about the axis n fixed in a) also n_a·t_k = 0 for the two vectors
+//!   t_1, t_2 ⊥ the axis fixed in b (2 rows, J = ±(n × t_k) on ω);
+//! * weld: the hinge rows plus the relative angle about the axis, θ_rel − θ_ref = 0 (3 rows; 6 in
+//!   3D, whose axis is then z);
+//! * slider (prismatic along an axis n fixed in body a): n⊥·(p_b − p_a) = 0 (t_k·(p_b − p_a) = 0
+//!   for both t_k in 3D) and the rotation rows;
+//! * a gait on a hinge: θ_rel − θ_ref = φ(t) (one more row, b = φ'(t)), θ_ref the relative
+//!   angle when the joint was made. In 3D θ_rel is the turn about n from a reference vector fixed
+//!   in a to its copy fixed in b (equal at creation), with J = ∓n on ω_a, ω_b.
+//!
+//! The 3D rows are the planar ones when n = ẑ; planar joints keep the planar rows (rows.rs), and a
+//! 3D double pendulum built in a turned frame follows the planar solver to 9e-14 m (tests).
 //!
 //! **Kick.** The constraint force is Jᵀλ and the kick becomes
 //! u⁺ = u⁻ + dt M⁻¹ (F_ext + Jᵀλ), with J evaluated at the mid-step (drifted) configuration
@@ -78,8 +86,9 @@
 //!
 //! Damping (`damp` of the initial relaxation) scales u⁻ before the solve, so the constraints
 //! still hold exactly (slightly different from [`Body::kick`], which also scales the force
-//! increment). Only planar bodies are supported (a joint on a 3D body returns
-//! [`JointError::NotPlanar`]); the 3D revolute joint is not implemented.
+//! increment). A joint between a planar and a 3D body returns [`JointError::NotPlanar`]. In 3D
+//! the kick works on ω with M⁻¹T and leaves out the gyroscopic Ω × L term, as [`Body::kick`]
+//! does (the drift's Ω = Q I⁻¹ Qᵀ L carries it).
 
 mod damper;
 mod dense;
