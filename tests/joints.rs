@@ -387,6 +387,31 @@ fn hinged_gate_in_3d_holds_the_hydrostatic_moment() {
 }
 
 #[test]
+fn a_gait_written_as_an_expression_in_t_drives_the_knee_as_the_sinusoid_does() {
+    // The knee of the compound pendulum driven by φ = 0.3 sin 2πt, given as a sinusoid table and
+    // as an expression: the expression's φ' comes from a central difference (1e-5 s), so the
+    // two runs agree to that difference's error. Bad expressions are refused by key.
+    let base = std::fs::read_to_string(root().join("cases/compound_pendulum_2d.toml")).unwrap();
+    let run = |g: &str| {
+        let mut sim = scene(&format!("{base}gait = {g}\n"), &["simulation.end_time=1.0"]);
+        joint_history(&mut sim, 1000)
+    };
+    let (a, b) = (run(r#"{ type = "sinusoid", amplitude = 0.3, period = 1.0 }"#), run(r#"{ type = "expression", angle = "0.3*sin(2*pi*t)" }"#));
+    let off = a.iter().zip(&b).map(|(p, q)| (p.0 - q.0).abs().max((p.1 - q.1).abs())).fold(0.0, f64::max);
+    let knee_err = b.iter().enumerate().map(|(k, q)| (q.1 - 0.3 * (std::f64::consts::TAU * (k + 1) as f64 * 1e-3).sin()).abs()).fold(0.0, f64::max);
+    println!("expression gait against the sinusoid: joint angles within {off:.2e} rad over 1 s; knee off its law by {knee_err:.1e} rad");
+    assert!(off < 1e-8 && knee_err < 1e-10, "{off:e} {knee_err:e}");
+    for (g, msg) in [
+        (r#"{ type = "expression", angle = "0.1*x" }"#, "a gait is a function of time only"),
+        (r#"{ type = "expression", angle = "sqrt(t - 0.5)" }"#, "is not finite at t = 0"),
+        (r#"{ type = "expression", angle = "0.1*sin(" }"#, "cannot parse"),
+    ] {
+        let e = scene_error(&format!("{base}gait = {g}\n"));
+        assert!(e.contains("joint[1].gait.angle") && e.contains(msg), "{g} → {e}");
+    }
+}
+
+#[test]
 fn scenes_without_joints_kick_bodies_alone() {
     let sim = case("floating_box_2d", &[]);
     let p = sim.pipeline().join("\n");

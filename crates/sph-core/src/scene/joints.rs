@@ -85,7 +85,17 @@ pub enum GaitCfg {
         /// Angles [rad].
         angle: Vec<f64>,
     },
+    /// φ(t) an expression of the time `t` [s] (constants `pi`, `e`), e.g.
+    /// `"0.3*sin(2*pi*t)*(1 - exp(-t))"`; φ' by a central difference.
+    Expression {
+        /// φ(t) [rad].
+        angle: String,
+    },
 }
+
+/// Step of the central differences of an expression gait [s]: φ' to ~1e-10 relative for laws
+/// slower than 100 rad/s (truncation h²φ'''/6, round-off ε φ/h).
+const GAIT_DT: f64 = 1e-5;
 
 /// `[[spring]]`: a linear spring–damper between two body points, or a body point and a world point.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
@@ -164,7 +174,7 @@ fn sinusoid(amplitude: f64, omega: f64, phase: f64, offset: f64, ramp: f64) -> G
     }))
 }
 
-fn gait(cx: &Ctx, key: &str, g: &GaitCfg) -> Result<(Gait, String), SceneError> {
+fn gait(cx: &Ctx, key: &str, g: &GaitCfg, end_time: f64) -> Result<(Gait, String), SceneError> {
     Ok(match g {
         GaitCfg::Sinusoid { amplitude, frequency, period, phase, offset, ramp } => {
             let f = match (frequency, period) {
@@ -189,6 +199,21 @@ fn gait(cx: &Ctx, key: &str, g: &GaitCfg) -> Result<(Gait, String), SceneError> 
                 return Err(cx.err(&format!("{key}.angle"), format!("needs {} finite angles (one per time)", time.len())));
             }
             (Gait::Table { time: time.clone(), angle: angle.clone() }, format!("gait table of {} points", time.len()))
+        }
+        GaitCfg::Expression { angle } => {
+            let k = format!("{key}.angle");
+            let f = super::value::Value::Expr(angle.clone()).compile_t().map_err(|e| cx.err(&k, e))?;
+            // Finite over the run (and a little past it, for the step that ends it).
+            let end = end_time.max(0.0) * 1.01 + 1e-3;
+            if let Some(t) = (0..=1000).map(|i| end * i as f64 / 1000.0).find(|&t| !f(t).is_finite()) {
+                return Err(cx.err(&k, format!("`{angle}` is not finite at t = {t} s (it must be over the whole run)")));
+            }
+            let law = Gait::Custom(std::sync::Arc::new(move |t: f64| {
+                let h = GAIT_DT;
+                let (a, b, c) = (f(t - h), f(t), f(t + h));
+                (b, (c - a) / (2.0 * h), (c - 2.0 * b + a) / (h * h))
+            }));
+            (law, format!("gait φ(t) = {angle} rad"))
         }
     })
 }
@@ -322,7 +347,7 @@ pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, shapes: &[Shape], bodies: &
             line.push_str(" (to the world)");
         }
         if let Some(g) = &j.gait {
-            let (law, text) = gait(cx, &format!("{key}.gait"), g)?;
+            let (law, text) = gait(cx, &format!("{key}.gait"), g, scene.simulation.end_time)?;
             c.set_gait(k, law);
             line.push_str(&format!(", {text}"));
         }

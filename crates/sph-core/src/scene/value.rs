@@ -29,6 +29,18 @@ impl Value {
         self.compile_vars(true)
     }
 
+    /// Compile into a function of time `t` alone (a joint's gait); a position variable is an
+    /// error.
+    pub fn compile_t(&self) -> Result<Arc<dyn Fn(f64) -> f64 + Send + Sync>, String> {
+        if let Value::Expr(s) = self {
+            if let Some(v) = ["x", "y", "z"].into_iter().find(|v| words(s).any(|w| w == *v)) {
+                return Err(format!("`{s}` uses `{v}`: a gait is a function of time only (use t, pi)"));
+            }
+        }
+        let (f, _) = self.compile_vars(true)?;
+        Ok(Arc::new(move |t: f64| f(&[0.0; 3], t)))
+    }
+
     fn compile_vars(&self, with_t: bool) -> Result<(FieldFn, bool), String> {
         use exmex::Express;
         match self {
@@ -79,3 +91,7 @@ impl Value {
     }
 }
 
+/// The identifier-like words of an expression.
+fn words(s: &str) -> impl Iterator<Item = &str> {
+    s.split(|c: char| !(c.is_alphanumeric() || c == '_')).filter(|w| !w.is_empty())
+}
