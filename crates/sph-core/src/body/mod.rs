@@ -226,6 +226,34 @@ impl Body {
         }
     }
 
+    /// The second half-step drift, after the kick: as [`Body::drift`], but a free 3D body turns
+    /// with the angular velocity at the *end* of the half step, Ω(Q₁) = Q₁ I⁻¹ Q₁ᵀ L, found by
+    /// fixed-point iteration (Q₁ = exp(½dt Ω(Q₁)) Q_½). This is the adjoint of the first half's
+    /// explicit turn, so the step is symmetric (time-reversible) and an asymmetric body's kinetic
+    /// energy ½ Ω·L is kept to second order in dt (with the explicit turn twice it was first order).
+    /// Planar bodies, whose Ω does not depend on Q, and prescribed bodies drift as in `drift`.
+    pub fn drift_back(&mut self, half: f64, t_new: f64) {
+        let Dynamics::Free { inertia, .. } = self.dynamics else { return self.drift(half, t_new) };
+        if self.planar {
+            return self.drift(half, t_new);
+        }
+        self.position += self.velocity * half;
+        let (start, i) = (self.orientation, DVec3::from_array(inertia));
+        let mut q = start;
+        for _ in 0..50 {
+            let omega = q * ((q.inverse() * self.angular_momentum) / i);
+            let turn = omega * half;
+            let next = if turn.length_squared() > 0.0 { (DQuat::from_scaled_axis(turn) * start).normalize() } else { start };
+            let moved = (next - q).length();
+            q = next;
+            if moved < 1e-15 {
+                break;
+            }
+        }
+        self.orientation = q;
+        self.update_omega();
+    }
+
     /// Kick: V += dt (F/M + g), L += dt T (free bodies not held), then scale by `damp` (the
     /// optional initial relaxation).
     pub fn kick(&mut self, dt: f64, gravity: DVec3, damp: f64, time: f64) {
@@ -323,21 +351,38 @@ mod tests {
     #[test]
     fn torque_free_asymmetric_top_keeps_l_and_energy() {
         // 3D free rotation (Euler's equations): L is constant in the world frame and the kinetic
-        // energy ½ Ω·L is conserved to second order in the step.
+        // energy ½ Ω·L is conserved to second order in the step (explicit turn, kick, implicit
+        // turn; with the explicit turn in both halves it was first order: 4.8e-5 → 2.4e-5 on the
+        // welded pair of joints/tests/spatial.rs).
         let d = Dynamics::Free { mass: 1.0, inertia: [1.0, 2.0, 3.0], fixed_until: 0.0 };
         let mut b = Body::new("top".into(), d, 0, vec![0], &[[0.0; 3]], DVec3::ZERO, false);
         b.set_velocity(DVec3::ZERO, DVec3::new(0.3, 1.0, 0.2));
         let (l0, e0) = (b.angular_momentum, 0.5 * b.omega.dot(b.angular_momentum));
-        let dt = 1e-3;
+        let run = |dt: f64| {
+            let mut b = b.clone();
+            let mut worst = 0.0_f64;
+            for _ in 0..(5.0 / dt) as usize {
+                b.drift(0.5 * dt, 0.0);
+                b.kick(dt, DVec3::ZERO, 1.0, 0.0);
+                b.drift_back(0.5 * dt, 0.0);
+                worst = worst.max((0.5 * b.omega.dot(b.angular_momentum) - e0).abs() / e0);
+            }
+            (b, worst)
+        };
+        let ((b1, e1), (b2, e2)) = (run(2e-3), run(1e-3));
+        println!("asymmetric top, 5 s: energy error {e1:.2e} at dt 2e-3, {e2:.2e} at 1e-3 (ratio {:.2})", e1 / e2);
+        assert!((b2.angular_momentum - l0).length() < 1e-14);
+        assert!(e2 < 1e-5 && e1 / e2 > 3.5, "energy {e1:e} -> {e2:e}");
+        assert!(b2.orientation.angle_between(DQuat::IDENTITY) > 0.5 && b1.is_finite(), "it turned");
+        // Stepped back with −dt it returns to the start (the two half drifts are adjoint).
+        let mut c = b2.clone();
         for _ in 0..5000 {
-            b.drift(0.5 * dt, 0.0);
-            b.kick(dt, DVec3::ZERO, 1.0, 0.0);
-            b.drift(0.5 * dt, 0.0);
+            c.drift(-0.5e-3, 0.0);
+            c.kick(-1e-3, DVec3::ZERO, 1.0, 0.0);
+            c.drift_back(-0.5e-3, 0.0);
         }
-        let e1 = 0.5 * b.omega.dot(b.angular_momentum);
-        assert!((b.angular_momentum - l0).length() < 1e-14);
-        assert!(((e1 - e0) / e0).abs() < 1e-4, "energy {e0} -> {e1}");
-        assert!(b.orientation.angle_between(DQuat::IDENTITY) > 0.5, "it turned");
+        let back = (c.orientation - b.orientation).length().min((c.orientation + b.orientation).length());
+        assert!(back < 1e-10, "reversal {back:e}");
     }
 
     #[test]

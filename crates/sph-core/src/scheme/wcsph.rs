@@ -304,7 +304,7 @@ impl<D: Dim> Scheme<D> for Wcsph<D> {
                 return Err(w.fail(w.bodies[0].particles.start, "constraint", msg));
             }
             for b in &mut w.bodies {
-                b.drift(half, t1);
+                b.drift_back(half, t1);
             }
             if let Some(skin) = &w.skin {
                 skin.drift(&mut w.particles, half);

@@ -26,7 +26,7 @@ fn step(bodies: &mut [Body], c: &mut Constraints, dt: f64, g: DVec3, t: f64, pro
     c.add_spring_forces(bodies);
     c.solve_kick(bodies, dt, g, 1.0, t).unwrap();
     for b in bodies.iter_mut() {
-        b.drift(0.5 * dt, t + dt);
+        b.drift_back(0.5 * dt, t + dt);
     }
     if project {
         c.project(bodies, t + dt).unwrap();

@@ -162,7 +162,7 @@ fn driven_revolute_joint_between_tumbling_bodies_keeps_momentum() {
 fn welded_spinning_bodies_turn_as_one() {
     // Two bodies welded, spun about a direction that is not a principal axis of the pair: the
     // pair is one rigid body, so its relative orientation stays, and torque-free it keeps its
-    // angular momentum and, to the order of the bodies' rotation drift, its kinetic energy.
+    // angular momentum and, to second order in dt, its kinetic energy.
     let mut b = vec![
         free3("a", 1.0, [0.02, 0.03, 0.04], DVec3::new(-0.2, 0.0, 0.0), DQuat::IDENTITY),
         free3("b", 3.0, [0.05, 0.02, 0.06], DVec3::new(0.15, 0.05, 0.02), DQuat::from_rotation_y(0.4)),
@@ -195,9 +195,7 @@ fn welded_spinning_bodies_turn_as_one() {
     println!("welded spinning pair, 2 s: energy {de1:.2e} → {de2:.2e} (ratio {:.2}), relative turn {bend1:.1e} / {bend2:.1e} rad, angular momentum {dl1:.1e} / {dl2:.1e}", de1 / de2);
     assert!(bend1 < 1e-10 && bend2 < 1e-10);
     assert!(dl1 < 1e-10 && dl2 < 1e-10);
-    // The energy error is first order (ratio 2): that is the free body's rotation drift (turned
-    // by the step's starting Ω; a lone asymmetric top does the same), not the weld.
-    assert!(de2 < 1e-4 && de1 / de2 > 1.8, "energy {de1:e} {de2:e}");
+    assert!(de2 < 1e-6 && de1 / de2 > 3.5, "energy {de1:e} {de2:e}");
 }
 
 #[test]
