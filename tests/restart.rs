@@ -200,6 +200,12 @@ fn dfsph_floating_box_resumes_bit_for_bit() {
     );
 }
 
+/// 3D joints (revolute, to the world and between bodies): more rows per joint in the checkpoint.
+#[test]
+fn three_d_joints_resume_bit_for_bit() {
+    resumes_bit_for_bit("compound_pendulum_3d", &["simulation.end_time=0.3", "simulation.checkpoint_interval=0.07", "joint[1].damping=0.05"], 0.6);
+}
+
 #[test]
 fn body_3d_resumes_bit_for_bit() {
     resumes_bit_for_bit("body_3d", &[], 0.6);
