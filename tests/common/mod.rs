@@ -146,3 +146,15 @@ pub fn kinetic_decay_rate(sim: &mut Simulation) -> f64 {
     }
     sph_core::study::convergence::slope(&ts, &ls)
 }
+
+/// (angle of the pivot, angle of the knee, residual) of a case's joints after each of `n` steps.
+pub fn joint_history(sim: &mut Simulation, n: usize) -> Vec<(f64, f64, f64)> {
+    (0..n)
+        .map(|_| {
+            let t = sim.time() + 1e-3;
+            sim.step_toward(t).unwrap();
+            let j = sim.joints().0;
+            (j[0].angle, j[1].angle, j.iter().map(|x| x.residual_length.max(x.residual_angle)).fold(0.0, f64::max))
+        })
+        .collect()
+}
