@@ -528,3 +528,60 @@ fn still_tank_100k_steps_without_relaxation_stays_at_rest() {
     println!("still-100k: {} steps to t = {t:.1} s: worst rms {:.4}%, max {:.4}% of √(gH), floor p within {:.3}%", sim.steps(), 100.0 * worst_rms, 100.0 * worst_max, 100.0 * worst_p);
     assert!(worst_rms < 1e-3 && worst_max < 1e-2 && worst_p < 1e-2, "the still tank did not stay at rest over 100,000 steps");
 }
+
+/// A gate 0.1 × 0.4 m (1000 kg/m³) on a free hinge at the middle of its foot, toppled by water
+/// H = 0.2 m deep on its left onto the floor (its foot's corner) and the far wall.
+fn toppling_gate(stiffness: Option<f64>) -> Simulation {
+    let k = stiffness.map_or(String::new(), |k| format!("stiffness = {k}\n"));
+    scene(
+        &format!(
+            r#"
+[simulation]
+dimension = 2
+dx = 0.02
+h_over_dx = 2.0
+end_time = 1.0
+output_interval = 0.05
+gravity = [0.0, -9.81]
+artificial_viscosity = 0.02
+density_diffusion = {{ model = "fourtakas2019", delta = 0.1 }}
+[[fluid]]
+name = "water"
+density = 1000.0
+[[fill]]
+box = {{ min = [0.0, 0.0], max = [0.3, 0.2] }}
+[[boundary]]
+model = "adami2012"
+box = {{ min = [0.0, 0.0], max = [0.6, 0.5] }}
+open = ["top"]
+[[body]]
+name = "gate"
+box = {{ min = [0.3, 0.0], max = [0.4, 0.4] }}
+density = 1000.0
+{k}[[joint]]
+type = "hinge"
+bodies = ["gate"]
+anchor = [0.35, 0.0]
+"#
+        ),
+        &[],
+    )
+}
+
+#[test]
+fn a_body_driven_into_the_walls_is_stopped_naming_it_or_held_out_by_a_stiffer_contact() {
+    // At the default contact stiffness the gate's corner reaches 0.07 dx of a floor particle by
+    // t = 0.4 s (it is passing into the wall): the guard stops the run naming the body's particle
+    // and `overlap` (closer than 0.25 dx). With stiffness = 20 m²/s² the contact holds it
+    // out (closest approach 0.42 dx) and the run completes.
+    match drive(&mut toppling_gate(None), 1.0, "gate-soft") {
+        Outcome::Stopped(m) => {
+            println!("toppling gate, default contact: {m}");
+            assert!(m.contains("(body gate): overlap") && m.contains("boundary[0]") && m.contains("body[0].stiffness"), "{m}");
+        }
+        Outcome::Completed => panic!("the gate passed into the wall unnoticed"),
+    }
+    let outcome = drive(&mut toppling_gate(Some(20.0)), 1.0, "gate-stiff");
+    assert!(matches!(outcome, Outcome::Completed), "{outcome:?}");
+}
+

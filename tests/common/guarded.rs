@@ -38,7 +38,7 @@ pub fn drive(sim: &mut Simulation, until: f64, name: &str) -> Outcome {
                 assert!(m.contains(part), "{name}: guard message lacks '{part}': {m}");
             }
             assert!(
-                ["position", "velocity", "density", "density_error", "outside_domain"].contains(&e.quantity.as_str()),
+                ["position", "velocity", "density", "density_error", "outside_domain", "overlap"].contains(&e.quantity.as_str()),
                 "{name}: unknown quantity in {m}"
             );
             Outcome::Stopped(m)

@@ -28,7 +28,8 @@ pub struct StepError {
     pub particle: u64,
     /// The particle set it belongs to: its fluid, boundary or body (e.g. `air`, `boundary[0]`).
     pub set: String,
-    /// Which quantity failed: `position`, `velocity`, `density`, `density_error`, `outside_domain`.
+    /// Which quantity failed: `position`, `velocity`, `density`, `density_error`, `outside_domain`,
+    /// `body` (a non-finite body state), `overlap` (a body passing into a wall or another body).
     pub quantity: String,
     /// Its value, as text.
     pub value: String,
@@ -38,6 +39,7 @@ fn hint(q: &str) -> &'static str {
     match q {
         "density_error" => " (above simulation.max_density_error: raise the sound speed or lower the CFL factor)",
         "outside_domain" => " (left simulation.domain: a leak through a wall, or the domain is too small)",
+        "overlap" => " (the body is passing into a wall or another body: its contact force is too soft for this impact)",
         _ => " (try a smaller simulation.cfl)",
     }
 }

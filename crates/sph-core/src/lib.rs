@@ -31,6 +31,7 @@ pub mod model;
 pub mod neighbours;
 pub mod open_boundary;
 pub mod particles;
+pub mod penetration;
 pub mod physics;
 pub mod probe;
 pub mod reduce;

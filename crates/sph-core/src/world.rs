@@ -372,6 +372,16 @@ impl<D: Dim> World<D> {
             let i = b.particles.start;
             return Err(self.fail(i, "body", format!("{} state {:?}", b.name, b.position.to_array())));
         }
+        let dx = self.physics.dx;
+        if let Some(a) = self.closest_contact(crate::penetration::OVERLAP * dx) {
+            let other = &self.sets[a.other_set].name;
+            let body = self.sets.iter().find(|s| s.range.contains(&a.body_particle)).and_then(|s| match s.kind {
+                SetKind::Body { body, .. } => Some(body),
+                _ => None,
+            });
+            let value = format!("{:.4} dx from particle {} ({other}); raise body[{}].stiffness", a.distance / dx, self.particles.id[a.other_particle], body.unwrap_or(0));
+            return Err(self.fail(a.body_particle, "overlap", value));
+        }
         let (lo, hi) = self.domain;
         let ps = &self.particles;
         let limit = self.settings.max_density_error;
