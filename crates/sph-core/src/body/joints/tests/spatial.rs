@@ -227,3 +227,38 @@ fn three_d_joint_refusals() {
     assert_eq!(Constraints::new().revolute(&b, "h", None, Some(0), DVec3::X, DVec3::NAN).unwrap_err(), JointError::BadAxis("h".into()));
 }
 
+
+#[test]
+fn spring_in_3d_keeps_angular_momentum_about_its_anchor_and_energy_to_second_order() {
+    // A 3D body on a spring from the world origin to a point off its centre, no gravity, started
+    // stretched and spinning: the spring's force is central about the origin, so the angular
+    // momentum about it (R × mV + L) is kept to round-off by the drift–kick–drift step, and the
+    // energy ½mV² + ½Ω·L + ½k(ℓ − ℓ₀)² to second order in dt.
+    let build = || {
+        let mut b = vec![free3("bob", 2.0, [0.02, 0.05, 0.08], DVec3::new(0.3, 0.4, 0.5), turn())];
+        b[0].set_velocity(DVec3::new(0.1, -0.2, 0.05), DVec3::new(0.4, 0.3, -0.6));
+        let mut c = Constraints::new();
+        c.spring(&b, "line", None, DVec3::ZERO, Some(0), DVec3::new(0.35, 0.4, 0.45), Some(0.5), 50.0, 0.0).unwrap();
+        (b, c)
+    };
+    let spin = |b: &[Body]| b[0].position.cross(b[0].velocity * b[0].mass()) + b[0].angular_momentum;
+    let run = |dt: f64| {
+        let (mut b, mut c) = build();
+        let energy = |b: &[Body], c: &mut Constraints| {
+            let r = c.add_spring_forces(&mut b.to_vec());
+            energy3(b, DVec3::ZERO) + 0.5 * 50.0 * r[0].extension * r[0].extension
+        };
+        let (e0, l0) = (energy(&b, &mut c), spin(&b));
+        let (mut de, mut dl) = (0.0_f64, 0.0_f64);
+        for s in 0..(3.0 / dt) as usize {
+            step(&mut b, &mut c, dt, DVec3::ZERO, s as f64 * dt, false);
+            de = de.max((energy(&b, &mut c) - e0).abs() / e0);
+            dl = dl.max((spin(&b) - l0).length() / l0.length());
+        }
+        (de, dl)
+    };
+    let ((e1, l1), (e2, l2)) = (run(2e-3), run(1e-3));
+    println!("3D spring: energy {e1:.2e} → {e2:.2e} (ratio {:.2}); angular momentum about the anchor {l1:.1e}, {l2:.1e}", e1 / e2);
+    assert!(l1 < 1e-12 && l2 < 1e-12, "{l1:e} {l2:e}");
+    assert!(e2 < 1e-4 && e1 / e2 > 3.5 && e1 / e2 < 4.5, "{e1:e} {e2:e}");
+}
