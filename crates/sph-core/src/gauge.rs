@@ -83,11 +83,8 @@ pub fn sample<D: Dim>(w: &World<D>, g: &Gauge) -> Vec<f64> {
                 let c = w.lattice.cell_of::<D>(x);
                 let mut sum = 0.0;
                 for f in w.fluid_sets() {
-                    let base = w.sets[f].range.start;
-                    w.grids[f].for_each_range(&w.lattice, c, |range| {
-                        for j in (base + range.start)..(base + range.end) {
-                            sum += ps.m[j] / ps.rho[j] * k.w(D::norm2(w.periodic.wrap(x - ps.x[j])).sqrt());
-                        }
+                    w.grids[f].for_each_index(&w.lattice, c, w.sets[f].range.start, |j| {
+                        sum += ps.m[j] / ps.rho[j] * k.w(D::norm2(w.periodic.wrap(x - ps.x[j])).sqrt());
                     });
                 }
                 sum

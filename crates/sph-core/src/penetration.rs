@@ -5,13 +5,13 @@
 //! heavy body can push through it. Two solid particles of different sets closer than
 //! [`OVERLAP`] × dx are taken as interpenetrating (at rest in contact they sit about dx apart;
 //! measured: a gate toppled onto a wall reached 0.07 dx at the default contact stiffness, and kept
-//! ≥ 0.42 dx with `stiffness = 20`, validation/stability.md). Bodies joined by a joint overlap by
+//! ≥ 0.42 dx with `stiffness = 20`, validation/stability.md). Which sets are checked against
+//! which is the world's choice (`World::closest_contact`): bodies joined by a joint overlap by
 //! construction and are not checked against each other; skins neither.
 
-use crate::body::Dynamics;
 use crate::dim::Dim;
-use crate::particles::SetKind;
-use crate::world::World;
+use crate::neighbours::{Lattice, Periodic, SetGrid};
+use std::ops::Range;
 
 /// Closest distance between solid particles of different sets, in particle spacings, below which
 /// the guard stops the run.
@@ -31,41 +31,16 @@ pub struct Approach {
     pub distance: f64,
 }
 
-impl<D: Dim> World<D> {
-    /// The closest approach of a free body's particle to a wall, boundary or unlinked body
-    /// particle, when it is closer than `limit` [m]; `None` otherwise (or without free bodies).
-    pub fn closest_contact(&self, limit: f64) -> Option<Approach> {
-        let ps = &self.particles;
-        let mut best: Option<Approach> = None;
-        for (b, set) in self.sets.iter().enumerate() {
-            let SetKind::Body { body, .. } = set.kind else { continue };
-            if !matches!(self.bodies[body].dynamics, Dynamics::Free { .. }) {
-                continue;
+/// The closest pair (particle i of `from`, particle j of the set whose grid is `grid` and whose
+/// storage starts at `base`) nearer than `limit` [m] and than `best`; `best` is updated.
+#[allow(clippy::too_many_arguments)]
+pub fn closer<D: Dim>(lattice: &Lattice, periodic: &Periodic<D>, x: &[D::Vector], from: Range<usize>, grid: &SetGrid, base: usize, other_set: usize, limit: f64, best: &mut Option<Approach>) {
+    for i in from {
+        grid.for_each_index(lattice, lattice.cell_of::<D>(x[i]), base, |j| {
+            let d = D::norm2(periodic.wrap(x[i] - x[j])).sqrt();
+            if d < limit && best.is_none_or(|a| d < a.distance) {
+                *best = Some(Approach { body_particle: i, other_set, other_particle: j, distance: d });
             }
-            for (o, other) in self.sets.iter().enumerate() {
-                let fixed = matches!(other.kind, SetKind::Wall { .. } | SetKind::SolidWall { .. } | SetKind::BoundaryForce { .. });
-                let unlinked = match other.kind {
-                    SetKind::Body { body: ob, .. } => ob != body && !self.physics.linked_bodies.iter().any(|&(p, q)| (p, q) == (body, ob) || (q, p) == (body, ob)),
-                    _ => false,
-                };
-                if o == b || !(fixed || unlinked) {
-                    continue;
-                }
-                let (grid, base) = (&self.grids[o], other.range.start);
-                for i in set.range.clone() {
-                    let c = self.lattice.cell_of::<D>(ps.x[i]);
-                    grid.for_each_range(&self.lattice, c, |range| {
-                        for p in range {
-                            let j = base + grid.order.as_ref().map_or(p, |ord| ord[p] as usize);
-                            let d = D::norm2(self.periodic.wrap(ps.x[i] - ps.x[j])).sqrt();
-                            if d < limit && best.is_none_or(|a| d < a.distance) {
-                                best = Some(Approach { body_particle: i, other_set: o, other_particle: j, distance: d });
-                            }
-                        }
-                    });
-                }
-            }
-        }
-        best
+        });
     }
 }

@@ -7,6 +7,7 @@ use crate::dim::Dim;
 use crate::error::StepError;
 use crate::neighbours::{Lattice, Periodic, SetGrid, Walk};
 use crate::open_boundary::OpenBoundaries;
+use crate::penetration::{self, Approach};
 use crate::particles::{Kind, ParticleSet, Particles, SetKind};
 use crate::physics::Physics;
 use crate::reduce::Reduce;
@@ -373,7 +374,7 @@ impl<D: Dim> World<D> {
             return Err(self.fail(i, "body", format!("{} state {:?}", b.name, b.position.to_array())));
         }
         let dx = self.physics.dx;
-        if let Some(a) = self.closest_contact(crate::penetration::OVERLAP * dx) {
+        if let Some(a) = self.closest_contact(penetration::OVERLAP * dx) {
             let other = &self.sets[a.other_set].name;
             let body = self.sets.iter().find(|s| s.range.contains(&a.body_particle)).and_then(|s| match s.kind {
                 SetKind::Body { body, .. } => Some(body),
@@ -412,6 +413,29 @@ impl<D: Dim> World<D> {
             }
         }
         Ok(())
+    }
+
+    /// The closest approach of a free body's particle to a wall, boundary or unjoined body
+    /// particle, when it is closer than `limit` [m]; `None` otherwise (or without free bodies).
+    pub fn closest_contact(&self, limit: f64) -> Option<Approach> {
+        let mut best = None;
+        for (b, set) in self.sets.iter().enumerate() {
+            let SetKind::Body { body, .. } = set.kind else { continue };
+            if !matches!(self.bodies[body].dynamics, body::Dynamics::Free { .. }) {
+                continue;
+            }
+            for (o, other) in self.sets.iter().enumerate() {
+                let checked = match other.kind {
+                    SetKind::Wall { .. } | SetKind::SolidWall { .. } | SetKind::BoundaryForce { .. } => true,
+                    SetKind::Body { body: ob, .. } => ob != body && !self.physics.linked_bodies.iter().any(|&(p, q)| (p, q) == (body, ob) || (q, p) == (body, ob)),
+                    _ => false,
+                };
+                if o != b && checked {
+                    penetration::closer(&self.lattice, &self.periodic, &self.particles.x, set.range.clone(), &self.grids[o], other.range.start, o, limit, &mut best);
+                }
+            }
+        }
+        best
     }
 
     /// The error for particle `i` (storage index) and a failed quantity.

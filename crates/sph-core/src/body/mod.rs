@@ -94,6 +94,20 @@ pub struct Body {
     pub planar: bool,
 }
 
+/// Ω = Q I⁻¹ Qᵀ L of a 3D body with principal moments `inertia` at orientation `q`.
+fn spin(q: DQuat, inertia: [f64; 3], l: DVec3) -> DVec3 {
+    q * ((q.inverse() * l) / DVec3::from_array(inertia))
+}
+
+/// `q` turned by the rotation vector `turn` (unchanged for a zero turn).
+fn turned(q: DQuat, turn: DVec3) -> DQuat {
+    if turn.length_squared() > 0.0 {
+        (DQuat::from_scaled_axis(turn) * q).normalize()
+    } else {
+        q
+    }
+}
+
 /// `D::Vector` → 3 components.
 pub fn to3<D: Dim>(v: D::Vector) -> DVec3 {
     let mut a = [0.0; 3];
@@ -180,12 +194,10 @@ impl Body {
     /// Ω = Q I⁻¹ Qᵀ L (z only in 2D).
     fn update_omega(&mut self) {
         if let Dynamics::Free { inertia, .. } = self.dynamics {
-            let i = DVec3::from_array(inertia);
             self.omega = if self.planar {
-                DVec3::new(0.0, 0.0, self.angular_momentum.z / i.z)
+                DVec3::new(0.0, 0.0, self.angular_momentum.z / inertia[2])
             } else {
-                let q = self.orientation;
-                q * ((q.inverse() * self.angular_momentum) / i)
+                spin(self.orientation, inertia, self.angular_momentum)
             };
         }
     }
@@ -216,10 +228,7 @@ impl Body {
         match self.dynamics {
             Dynamics::Free { .. } => {
                 self.position += self.velocity * half;
-                let turn = self.omega * half;
-                if turn.length_squared() > 0.0 {
-                    self.orientation = (DQuat::from_scaled_axis(turn) * self.orientation).normalize();
-                }
+                self.orientation = turned(self.orientation, self.omega * half);
                 self.update_omega();
             }
             Dynamics::Prescribed { .. } => self.prescribe(t_new),
@@ -238,12 +247,10 @@ impl Body {
             return self.drift(half, t_new);
         }
         self.position += self.velocity * half;
-        let (start, i) = (self.orientation, DVec3::from_array(inertia));
+        let start = self.orientation;
         let mut q = start;
         for _ in 0..50 {
-            let omega = q * ((q.inverse() * self.angular_momentum) / i);
-            let turn = omega * half;
-            let next = if turn.length_squared() > 0.0 { (DQuat::from_scaled_axis(turn) * start).normalize() } else { start };
+            let next = turned(start, spin(q, inertia, self.angular_momentum) * half);
             let moved = (next - q).length();
             q = next;
             if moved < 1e-15 {

@@ -183,6 +183,16 @@ impl SetGrid {
         l[0] + self.n[0] * (l[1] + self.n[1] * l[2])
     }
 
+    /// Call `f` with the storage index of each particle of the set (its storage starting at
+    /// `base`) that may lie within one support of a point in cell `c`, through `order` when the
+    /// set keeps its own order.
+    pub fn for_each_index(&self, lat: &Lattice, c: [i64; 3], base: usize, mut f: impl FnMut(usize)) {
+        self.for_each_range(lat, c, |range| match &self.order {
+            None => (base + range.start..base + range.end).for_each(&mut f),
+            Some(order) => order[range].iter().for_each(|&o| f(base + o as usize)),
+        });
+    }
+
     /// Call `f` with each range of local positions (into the set, or into `order`) that may hold a
     /// particle within one support of a point in cell `c`. Ranges never repeat a particle.
     #[inline(always)]

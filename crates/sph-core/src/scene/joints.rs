@@ -340,7 +340,7 @@ pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, shapes: &[Shape], bodies: &
             JointType::Slider => "slider",
         };
         let mut line = format!("joint {name}: {kind} {} at {:?}", j.bodies.join("–"), j.anchor);
-        if let (Some(ax), true) = (axis, D::N == 3 || j.kind == JointType::Slider) {
+        if let Some(ax) = axis {
             line.push_str(&format!(" axis [{}]", ax.to_array()[..D::N].iter().map(|x| format!("{x:.4}")).collect::<Vec<_>>().join(", ")));
         }
         if idx.len() == 1 {

@@ -64,7 +64,7 @@ pub struct State<'a, D: Dim> {
     /// 1 for a particle that takes part in the fluid–wall pressure term, 0 for a dry wall particle
     /// (above the free surface, [`wall_pressure`]); empty outside the wcsph forces pass.
     pub wet: &'a [f64],
-    /// Rest density ρ₀ per particle where a tracer sets it ([`crate::tracer`]; the rates pass),
+    /// Rest density ρ₀ per particle where a tracer sets it (a `[[tracer]]` that sets it, tracer.rs; the rates pass),
     /// else empty.
     pub rho0: &'a [f64],
 }

@@ -332,9 +332,10 @@ fn check_ends(bodies: &[Body], name: &str, a: Option<usize>, b: Option<usize>) -
     if bad(a) || bad(b) || a == b {
         return Err(JointError::BadBodies(name.into()));
     }
-    let planar: Vec<bool> = [a, b].into_iter().flatten().map(|i| bodies[i].planar).collect();
-    if planar.windows(2).any(|p| p[0] != p[1]) {
-        return Err(JointError::NotPlanar(name.into()));
+    if let (Some(a), Some(b)) = (a, b) {
+        if bodies[a].planar != bodies[b].planar {
+            return Err(JointError::NotPlanar(name.into()));
+        }
     }
     Ok(())
 }
@@ -390,18 +391,17 @@ impl Constraints {
         let (mut perp_a, mut frame_b) = ([DVec3::ZERO; 2], [DVec3::ZERO; 3]);
         let axis_a = if planar {
             match kind {
-                JointKind::Slider { axis } => {
+                JointKind::Slider { .. } => {
                     let n = local_vector(bodies, a, axis);
                     DVec3::new(n.x, n.y, 0.0).normalize()
                 }
                 _ => DVec3::X,
             }
         } else {
-            let n = axis;
-            if !(n.is_finite() && n.length() > 0.0) {
+            if !(axis.is_finite() && axis.length() > 0.0) {
                 return Err(JointError::BadAxis(name.into()));
             }
-            let n = n.normalize();
+            let n = axis.normalize();
             let t1 = n.any_orthonormal_vector();
             let t2 = n.cross(t1);
             perp_a = [local_vector(bodies, a, t1), local_vector(bodies, a, t2)];

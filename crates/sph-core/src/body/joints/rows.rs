@@ -14,7 +14,7 @@ use glam::{DMat3, DVec3};
 pub(super) type Gen = [f64; 6];
 
 /// (linear, angular) halves of a [`Gen`].
-fn split(g: &Gen) -> (DVec3, DVec3) {
+pub(super) fn split(g: &Gen) -> (DVec3, DVec3) {
     (DVec3::new(g[0], g[1], g[2]), DVec3::new(g[3], g[4], g[5]))
 }
 

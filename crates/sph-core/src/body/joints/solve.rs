@@ -1,6 +1,6 @@
 //! The constrained kick, the projection and the reports.
 
-use super::rows::{held, inv_mass, join, set_velocity, spin_rows, velocity, Gen, InvMass, Row, RowKind};
+use super::rows::{held, inv_mass, join, set_velocity, spin_rows, split, velocity, Gen, InvMass, Row, RowKind};
 use super::{wrap, Constraints, JointError, JointReport, Projection, VelocityRule};
 use crate::body::{Body, Dynamics};
 use glam::{DQuat, DVec3};
@@ -115,8 +115,7 @@ impl Constraints {
             } else if let Dynamics::Free { .. } = b.dynamics {
                 let a: Gen = std::array::from_fn(|m| f[i][m] + du[i][m]);
                 set_velocity(b, std::array::from_fn(|m| u[i][m] + dt * a[m]));
-                b.acceleration = DVec3::new(a[0], a[1], a[2]);
-                b.angular_acceleration = DVec3::new(a[3], a[4], a[5]);
+                (b.acceleration, b.angular_acceleration) = split(&a);
             }
         }
         for (j, tau) in self.joints.iter_mut().zip(&spring_torque) {
@@ -172,13 +171,10 @@ impl Constraints {
             Self::apply(&rows, &w, &dl, &mut dq);
             for (b, d) in bodies.iter_mut().zip(&dq) {
                 if d.iter().any(|x| *x != 0.0) {
-                    if b.planar {
-                        b.position += DVec3::new(d[0], d[1], 0.0);
-                        b.orientation = (DQuat::from_rotation_z(d[5]) * b.orientation).normalize();
-                    } else {
-                        b.position += DVec3::new(d[0], d[1], d[2]);
-                        b.orientation = (DQuat::from_scaled_axis(DVec3::new(d[3], d[4], d[5])) * b.orientation).normalize();
-                    }
+                    let (dx, turn) = split(d);
+                    b.position += dx;
+                    let q = if b.planar { DQuat::from_rotation_z(turn.z) } else { DQuat::from_scaled_axis(turn) };
+                    b.orientation = (q * b.orientation).normalize();
                 }
             }
             it += 1;

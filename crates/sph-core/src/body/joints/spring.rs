@@ -127,7 +127,7 @@ impl Constraints {
         best
     }
 
-    /// Add every spring's force F = ±T n and torque arm × F (z only when planar) to the bodies' `force` and
+    /// Add every spring's force F = ±T n and torque arm × F to the bodies' `force` and
     /// `torque` (call after the fluid forces are gathered, before [`Constraints::solve_kick`]).
     /// Evaluated at the bodies' current (mid-step) positions and velocities.
     pub fn add_spring_forces(&self, bodies: &mut [Body]) -> Vec<SpringReport> {
@@ -147,11 +147,8 @@ impl Constraints {
             for (e, f, arm) in [(s.a, fa, arm_a), (s.b, -fa, arm_b)] {
                 if let Some(i) = e {
                     bodies[i].force += f;
-                    if s.planar {
-                        bodies[i].torque.z += arm.cross(f).z;
-                    } else {
-                        bodies[i].torque += arm.cross(f);
-                    }
+                    // In the plane arm × f lies along z alone.
+                    bodies[i].torque += arm.cross(f);
                 }
             }
             let dissipated = if tension == 0.0 { 0.0 } else { s.damping * rate * rate };
