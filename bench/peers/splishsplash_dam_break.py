@@ -15,6 +15,8 @@ import pysplishsplash as sph
 
 dx, end, every, out = float(sys.argv[1]), float(sys.argv[2]), float(sys.argv[3]), sys.argv[4]
 method = sys.argv[5] if len(sys.argv) > 5 else "wcsph"
+# DFSPH density tolerance in percent (SPlisHSPlasH's default 0.01; the runs before 2026-12-22 used 0.1)
+max_error = float(os.environ.get("SPLISH_MAX_ERROR", "0.01"))
 os.makedirs(out, exist_ok=True)
 c0, rho0 = 62.64, 1000.0
 models = os.path.join(os.path.dirname(sys.executable), "data", "models")
@@ -27,7 +29,7 @@ if method == "wcsph":
                    "WCSPH": {"stiffness": c0 * c0 * rho0 / 7.0, "exponent": 7}})
 else:
     config.update({"simulationMethod": 4, "cflMethod": 1, "cflFactor": 1, "cflMaxTimeStepSize": 0.005,
-                   "DFSPH": {"minIterations": 2, "maxIterations": 100, "maxError": 0.1, "maxIterationsV": 100,
+                   "DFSPH": {"minIterations": 2, "maxIterations": 100, "maxError": max_error, "maxIterationsV": 100,
                              "maxErrorV": 0.1, "enableDivergenceSolver": True}})
 scene = {
     "Configuration": config,

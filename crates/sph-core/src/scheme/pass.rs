@@ -239,27 +239,64 @@ pub fn run<D: Dim, K: Kernel, O: AddAssign + Copy + Default + Send + Sync, C: Co
     out: &mut [O],
 ) {
     for t in &pass.targets {
-        let range = walk.sets[t.dst].range.clone();
-        out[range.clone()].par_chunks_mut(BLOCK).enumerate().for_each_init(Pairs::<D>::default, |pairs, (c, block)| {
-            block.fill(O::default());
-            let i0 = range.start + c * BLOCK;
-            let dst = i0..i0 + block.len();
-            for b in &t.bindings {
-                let src = Source { base: walk.sets[b.src].range.start, grid: &walk.grids[b.src] };
-                let with_w = b.terms.iter().any(|x| x.needs_w());
-                match (&b.core, b.terms.is_empty(), &b.inline) {
-                    (Some(core), true, _) => core.walk::<K, Nothing, PERIODIC, false>(k, walk, state, dst.clone(), &src, &Nothing, false, pairs, block),
-                    (Some(core), false, Some(x)) => {
-                        core.walk::<K, C::Extra, PERIODIC, false>(k, walk, state, dst.clone(), &src, x, false, pairs, block);
-                        continue;
-                    }
-                    (Some(core), false, None) => core.walk::<K, Nothing, PERIODIC, true>(k, walk, state, dst.clone(), &src, &Nothing, with_w, pairs, block),
-                    (None, _, _) => crate::scheme::pass::walk::<D, K, Nothing, Nothing, O, PERIODIC, true>(k, walk, state, dst.clone(), &src, &Nothing, &Nothing, with_w, pairs, block),
-                }
-                for term in &b.terms {
-                    term.add(state, dst.clone(), pairs, block);
-                }
-            }
-        });
+        run_target::<D, K, O, C, PERIODIC>(k, walk, state, t, out);
     }
+}
+
+/// [`run`] for one target set.
+pub fn run_target<D: Dim, K: Kernel, O: AddAssign + Copy + Default + Send + Sync, C: CoreTerm<D, O>, const PERIODIC: bool>(
+    k: &K,
+    walk: &Walk<'_, D>,
+    state: &State<'_, D>,
+    t: &Target<D, O, C>,
+    out: &mut [O],
+) {
+    let range = walk.sets[t.dst].range.clone();
+    out[range.clone()].par_chunks_mut(BLOCK).enumerate().for_each_init(Pairs::<D>::default, |pairs, (c, block)| {
+        block.fill(O::default());
+        let i0 = range.start + c * BLOCK;
+        let dst = i0..i0 + block.len();
+        for b in &t.bindings {
+            let src = Source { base: walk.sets[b.src].range.start, grid: &walk.grids[b.src] };
+            let with_w = b.terms.iter().any(|x| x.needs_w());
+            match (&b.core, b.terms.is_empty(), &b.inline) {
+                (Some(core), true, _) => core.walk::<K, Nothing, PERIODIC, false>(k, walk, state, dst.clone(), &src, &Nothing, false, pairs, block),
+                (Some(core), false, Some(x)) => {
+                    core.walk::<K, C::Extra, PERIODIC, false>(k, walk, state, dst.clone(), &src, x, false, pairs, block);
+                    continue;
+                }
+                (Some(core), false, None) => core.walk::<K, Nothing, PERIODIC, true>(k, walk, state, dst.clone(), &src, &Nothing, with_w, pairs, block),
+                (None, _, _) => crate::scheme::pass::walk::<D, K, Nothing, Nothing, O, PERIODIC, true>(k, walk, state, dst.clone(), &src, &Nothing, &Nothing, with_w, pairs, block),
+            }
+            for term in &b.terms {
+                term.add(state, dst.clone(), pairs, block);
+            }
+        }
+    });
+}
+
+/// [`run_target`] for a target whose bindings have no core term, from pairs a stored neighbour
+/// list supplies instead of a walk of the grids: `fill(dst, src, with_w, pairs)` writes into
+/// `pairs` the pairs of destinations `dst` with source set `src` as [`walk`] would store them (the
+/// same pairs, values and order), so the sums are those of [`run_target`] to the bit.
+pub fn run_listed<D: Dim, O: AddAssign + Copy + Default + Send + Sync, C: CoreTerm<D, O>>(
+    walk: &Walk<'_, D>,
+    state: &State<'_, D>,
+    t: &Target<D, O, C>,
+    fill: &(impl Fn(Range<usize>, usize, bool, &mut Pairs<D>) + Sync),
+    out: &mut [O],
+) {
+    debug_assert!(t.bindings.iter().all(|b| b.core.is_none()));
+    let range = walk.sets[t.dst].range.clone();
+    out[range.clone()].par_chunks_mut(BLOCK).enumerate().for_each_init(Pairs::<D>::default, |pairs, (c, block)| {
+        block.fill(O::default());
+        let i0 = range.start + c * BLOCK;
+        let dst = i0..i0 + block.len();
+        for b in &t.bindings {
+            fill(dst.clone(), b.src, b.terms.iter().any(|x| x.needs_w()), pairs);
+            for term in &b.terms {
+                term.add(state, dst.clone(), pairs, block);
+            }
+        }
+    });
 }

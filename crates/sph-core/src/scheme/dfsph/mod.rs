@@ -212,11 +212,18 @@ impl<D: Dim> Dfsph<D> {
             let ps = &w.particles;
             let state = State { x: &ps.x, v: &ps.v, rho: &ps.rho, m: &ps.m, pr2: &[], vol: &[], v_wall: &self.v_wall, wet: &[], rho0: &[] };
             let walk = w.walk();
-            with_kernel!(kind, h, D::N, |k| if per {
-                pass::run::<D, _, D::Vector, ForceCore, true>(&k, &walk, &state, &self.forces, &mut a)
-            } else {
-                pass::run::<D, _, D::Vector, ForceCore, false>(&k, &walk, &state, &self.forces, &mut a)
-            });
+            let hood = &self.hood;
+            for t in &self.forces.targets {
+                // A fluid target whose sources the neighbourhood holds reads its pairs from there
+                // (the positions have not moved since it was built); others walk the grids.
+                let listed = w.sets[t.dst].is_fluid() && t.bindings.iter().all(|b| b.core.is_none() && (w.sets[b.src].is_fluid() || self.walls.contains(&b.src)));
+                with_kernel!(kind, h, D::N, |k| match (listed, per) {
+                    (true, true) => pass::run_listed(&walk, &state, t, &|dst, src, with_w, pairs| solvers::stored_pairs::<D, _, true>(hood, &k, w, dst, src, with_w, pairs), &mut a),
+                    (true, false) => pass::run_listed(&walk, &state, t, &|dst, src, with_w, pairs| solvers::stored_pairs::<D, _, false>(hood, &k, w, dst, src, with_w, pairs), &mut a),
+                    (false, true) => pass::run_target::<D, _, D::Vector, ForceCore, true>(&k, &walk, &state, t, &mut a),
+                    (false, false) => pass::run_target::<D, _, D::Vector, ForceCore, false>(&k, &walk, &state, t, &mut a),
+                });
+            }
         }
         let g = w.physics.gravity.unwrap_or_default();
         for (k, set) in w.sets.iter().enumerate() {

@@ -25,7 +25,8 @@
 
 use crate::dim::Dim;
 use crate::kernel::Kernel;
-use crate::neighbours::Pairs;
+use crate::neighbours::{Pair, Pairs};
+use std::ops::Range;
 use crate::scheme::pass::{self, Source, BLOCK};
 use crate::terms::{Nothing, State};
 use crate::world::World;
@@ -66,6 +67,8 @@ pub struct Hood<V> {
     /// Rest density of each fluid particle (by fluid index) and whether all are equal.
     pub rest: Vec<f64>,
     pub uniform: bool,
+    /// Per set: the fluid index of its first particle (fluid sets only, else `usize::MAX`).
+    pub set_base: Vec<usize>,
 }
 
 /// A fluid neighbour of a fluid particle, by fluid index.
@@ -99,6 +102,44 @@ impl<V> Hood<V> {
     }
 }
 
+/// The pairs of fluid destinations `dst` (storage indices, one fluid set) with source set `src`
+/// (a fluid set or one of the walls the neighbourhood was built with), as the neighbour walk of
+/// [`crate::scheme::pass::walk`] stores them at the positions the neighbourhood was built at:
+/// the same pairs in the same order, r_ij, r and the kernel factor computed as the walk computes
+/// them. The non-pressure pass reads these instead of walking the grids a second time.
+pub fn stored_pairs<D: Dim, K: Kernel, const PERIODIC: bool>(hood: &Hood<D::Vector>, k: &K, w: &World<D>, dst: Range<usize>, src: usize, with_w: bool, pairs: &mut Pairs<D>) {
+    pairs.clear();
+    let (x, per) = (&w.particles.x, &w.periodic);
+    let set = &w.sets[src];
+    // Fluid index of storage index i: the set's first fluid index plus i's offset in the set.
+    let d = w.sets.iter().position(|s| s.range.contains(&dst.start)).expect("a destination in a set");
+    let (first, from) = (hood.set_base[d], w.sets[d].range.start);
+    let push = |i: usize, j: usize, pairs: &mut Pairs<D>| {
+        let r_ij = if PERIODIC { per.wrap(x[i] - x[j]) } else { x[i] - x[j] };
+        let r = D::norm2(r_ij).sqrt();
+        pairs.list.push(Pair { j: j as u32, r, fac: k.fac(r), w: if with_w { k.w(r) } else { 0.0 }, r_ij });
+    };
+    for i in dst {
+        let kf = first + (i - from);
+        if set.is_fluid() {
+            for nb in hood.fluid_of(kf) {
+                let j = hood.idx[nb.k as usize];
+                if set.range.contains(&j) {
+                    push(i, j, pairs);
+                }
+            }
+        } else {
+            for nb in hood.wall_of(kf) {
+                let j = nb.j as usize;
+                if set.range.contains(&j) {
+                    push(i, j, pairs);
+                }
+            }
+        }
+        pairs.first.push(pairs.list.len() as u32);
+    }
+}
+
 /// Build the neighbourhood of every fluid particle from the world's grids (sorted for the current
 /// positions): each fluid particle sees the fluid sets and the sets in `walls`. `vol[i]` is the rest
 /// volume of particle i, `rho0[i]` its rest density.
@@ -114,65 +155,66 @@ pub fn build<D: Dim, K: Kernel, const PERIODIC: bool>(k: &K, w: &World<D>, walls
     }
     // Per block: neighbour counts (fluid, wall), the fluid and wall neighbours, the scalar sums.
     type Block<V> = (Vec<(u32, u32)>, Vec<FluidNb<V>>, Vec<WallNb<V>>, Vec<[f64; 3]>, Vec<V>);
+    let sources: Vec<usize> = fluids.iter().chain(walls).copied().collect();
     let mut hood = Hood::<D::Vector>::default();
     hood.fluid_first.push(0);
     hood.wall_first.push(0);
+    hood.set_base = vec![usize::MAX; w.sets.len()];
     for &f in &fluids {
         let range = w.sets[f].range.clone();
         let starts: Vec<usize> = range.clone().step_by(BLOCK).collect();
+        // One pair buffer per source set, kept by each worker across its blocks: a destination's
+        // neighbours are then read source by source, the order of the walk, without a list per
+        // particle (an allocation per particle and step, 9% of a dam break's time before).
         let blocks: Vec<Block<D::Vector>> = starts
             .par_iter()
-            .map_init(Pairs::<D>::default, |pairs, &i0| {
-                let dst = i0..(i0 + BLOCK).min(range.end);
-                let n = dst.len();
-                let mut fl: Vec<Vec<FluidNb<D::Vector>>> = vec![Vec::new(); n];
-                let mut wl: Vec<Vec<WallNb<D::Vector>>> = vec![Vec::new(); n];
-                let mut rho = vec![0.0; n];
-                let mut mom = vec![0.0; n];
-                let mut unused = vec![0.0f64; n];
-                for &s in fluids.iter().chain(walls) {
-                    let src = Source { base: walk.sets[s].range.start, grid: &walk.grids[s] };
-                    pass::walk::<D, K, Nothing, Nothing, f64, PERIODIC, true>(k, &walk, &state, dst.clone(), &src, &Nothing, &Nothing, true, pairs, &mut unused);
-                    let fluid_src = w.sets[s].is_fluid();
-                    for kk in 0..n {
-                        for q in pairs.of(kk) {
-                            let j = q.j as usize;
-                            rho[kk] += vol[j] * q.w;
-                            mom[kk] -= vol[j] * q.fac * q.r * q.r / D::N as f64;
-                            let vgw = q.r_ij * (q.fac * vol[j]);
-                            if fluid_src {
-                                fl[kk].push(FluidNb { k: pos[j], vgw });
-                            } else {
-                                wl[kk].push(WallNb { j: q.j, vgw });
+            .map_init(
+                || vec![Pairs::<D>::default(); sources.len()],
+                |bufs, &i0| {
+                    let dst = i0..(i0 + BLOCK).min(range.end);
+                    let n = dst.len();
+                    let mut unused = vec![0.0f64; n];
+                    for (&s, pairs) in sources.iter().zip(bufs.iter_mut()) {
+                        let src = Source { base: walk.sets[s].range.start, grid: &walk.grids[s] };
+                        pass::walk::<D, K, Nothing, Nothing, f64, PERIODIC, true>(k, &walk, &state, dst.clone(), &src, &Nothing, &Nothing, true, pairs, &mut unused);
+                    }
+                    let mut counts = Vec::with_capacity(n);
+                    let (mut fluid, mut wall) = (Vec::new(), Vec::new());
+                    let mut scal = Vec::with_capacity(n);
+                    let mut vecs = Vec::with_capacity(n);
+                    for (kk, i) in dst.clone().enumerate() {
+                        let (mut rho, mut mom) = (0.0, 0.0);
+                        let (mut g_f, mut g_b, mut sq) = (D::Vector::default(), D::Vector::default(), 0.0);
+                        let (nf, nw) = (fluid.len(), wall.len());
+                        for (&s, pairs) in sources.iter().zip(bufs.iter()) {
+                            let fluid_src = w.sets[s].is_fluid();
+                            for q in pairs.of(kk) {
+                                let j = q.j as usize;
+                                rho += vol[j] * q.w;
+                                mom -= vol[j] * q.fac * q.r * q.r / D::N as f64;
+                                let vgw = q.r_ij * (q.fac * vol[j]);
+                                if fluid_src {
+                                    g_f += vgw;
+                                    sq += D::norm2(vgw);
+                                    fluid.push(FluidNb { k: pos[j], vgw });
+                                } else {
+                                    g_b += vgw;
+                                    wall.push(WallNb { j: q.j, vgw });
+                                }
                             }
                         }
+                        let g_all = g_f + g_b;
+                        let den = D::norm2(g_all) + sq;
+                        let alpha = if den > 1e-9 / (w.physics.h * w.physics.h) { 1.0 / den } else { 0.0 };
+                        counts.push(((fluid.len() - nf) as u32, (wall.len() - nw) as u32));
+                        scal.push([rho + vol[i] * w0, alpha, mom]);
+                        vecs.push(g_all);
                     }
-                }
-                let mut counts = Vec::with_capacity(n);
-                let (mut fluid, mut wall) = (Vec::new(), Vec::new());
-                let mut scal = Vec::with_capacity(n);
-                let mut vecs = Vec::with_capacity(n);
-                for (kk, i) in dst.clone().enumerate() {
-                    let (mut g_f, mut g_b, mut sq) = (D::Vector::default(), D::Vector::default(), 0.0);
-                    for nb in &fl[kk] {
-                        g_f += nb.vgw;
-                        sq += D::norm2(nb.vgw);
-                    }
-                    for nb in &wl[kk] {
-                        g_b += nb.vgw;
-                    }
-                    let g_all = g_f + g_b;
-                    let den = D::norm2(g_all) + sq;
-                    let alpha = if den > 1e-9 / (w.physics.h * w.physics.h) { 1.0 / den } else { 0.0 };
-                    counts.push((fl[kk].len() as u32, wl[kk].len() as u32));
-                    scal.push([rho[kk] + vol[i] * w0, alpha, mom[kk]]);
-                    vecs.push(g_all);
-                    fluid.append(&mut fl[kk]);
-                    wall.append(&mut wl[kk]);
-                }
-                (counts, fluid, wall, scal, vecs)
-            })
+                    (counts, fluid, wall, scal, vecs)
+                },
+            )
             .collect();
+        hood.set_base[f] = hood.idx.len();
         hood.idx.extend(range.clone());
         // Exact capacity: growing by doubling left up to half the largest array unused.
         let n = range.len();
