@@ -34,11 +34,21 @@ for d in sys.argv[3:]:
         lines = [l for l in open(d.rstrip("/") + ".rss").read().split() if l.strip().isdigit()]
         rss = int(lines[-1]) * 1024 if lines else 0
     r["rss"] = rss or r.get("peak_rss_bytes", 0)
+    # pressure-solve iterations per step: ours from run.json, SPlisHSPlasH's from its log (RUN_DIR.log)
+    r["iters"] = "—"
+    if os.path.exists(os.path.join(d, "run.json")):
+        s = json.load(open(os.path.join(d, "run.json"))).get("solver")
+        if s:
+            r["iters"] = f"{s['density_iterations_mean']:.1f} ({s['density_not_converged']} at the cap)"
+    elif os.path.exists(d.rstrip("/") + ".log"):
+        for l in open(d.rstrip("/") + ".log"):
+            if l.startswith("Average number: DFSPH - iterations:"):
+                r["iters"] = f"{float(l.split(':')[-1]):.1f}"
     rows.append((r, r["particles"] * r["steps"] / r["solver_seconds"], r["fluid"] * r["steps"] / r["solver_seconds"], sim / r["solver_seconds"], errs))
 base = rows[0]
-print("| code | particles (fluid) | steps | solver s | particle-steps/s (all / fluid) | sim-s per wall-s | time-to-solution vs sph | Z0 | front error vs Martin & Moyce: mean abs, range (N points) | peak memory (per particle) |")
-print("|---|---|---|---|---|---|---|---|---|---|")
+print("| code | particles (fluid) | steps | solver s | particle-steps/s (all / fluid) | sim-s per wall-s | time-to-solution vs sph | density iterations/step | Z0 | front error vs Martin & Moyce: mean abs, range (N points) | peak memory (per particle) |")
+print("|---|---|---|---|---|---|---|---|---|---|---|")
 for r, ps, pf, rate, e in rows:
     em = sum(abs(x) for x in e) / len(e) if e else float("nan")
     rng = f"{100*min(e):+.1f}…{100*max(e):+.1f}%" if e else "—"
-    print(f"| {r['code']} | {r['particles']:,} ({r['fluid']:,}) | {r['steps']:,} | {r['solver_seconds']:.1f} | {ps/1e6:.2f} M / {pf/1e6:.2f} M | {rate:.4f} | {rate/base[3]:.2f}× | {r['fronts'][0]:.3f} | {100*em:.1f}%, {rng} ({len(e)}) | {r['rss']/2**20:.0f} MiB ({r['rss']/r['particles']/1024:.1f} KiB) |")
+    print(f"| {r['code']} | {r['particles']:,} ({r['fluid']:,}) | {r['steps']:,} | {r['solver_seconds']:.1f} | {ps/1e6:.2f} M / {pf/1e6:.2f} M | {rate:.4f} | {rate/base[3]:.2f}× | {r['iters']} | {r['fronts'][0]:.3f} | {100*em:.1f}%, {rng} ({len(e)}) | {r['rss']/2**20:.0f} MiB ({r['rss']/r['particles']/1024:.1f} KiB) |")

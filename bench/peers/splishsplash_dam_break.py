@@ -75,6 +75,7 @@ base.run()
 # end, less the time spent sampling; steps counted over the same span.
 wall = time.perf_counter() - state["t1"] - state["sampling"]
 state["steps"] -= 1
-json.dump({"code": f"SPlisHSPlasH 2.19.0 (pysplishsplash) {method.upper()}", "particles": state["n"], "fluid": state["n"],
+label = f"DFSPH, maxError {max_error:g}%" if method != "wcsph" else "WCSPH"
+json.dump({"code": f"SPlisHSPlasH 2.19.0 (pysplishsplash) {label}", "particles": state["n"], "fluid": state["n"],
            "steps": state["steps"], "solver_seconds": wall, "times": state["ts"], "fronts": state["zs"]},
           open(os.path.join(out, "fronts.json"), "w"))
