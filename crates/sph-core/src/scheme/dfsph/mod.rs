@@ -336,7 +336,7 @@ impl<D: Dim> Dfsph<D> {
                 self.unconverged += 1;
                 if self.warnings.len() < MAX_WARNINGS {
                     self.warnings.push(format!(
-                        "dfsph: the {name} solve did not converge at step {step} (t = {:.4e} s): mean error {:.3e} after {} iterations, tolerance {tol:.1e} (raise simulation.dfsph.max_iterations or lower simulation.dfsph.cfl)",
+                        "dfsph: the {name} solve did not converge at step {step} (t = {:.4e} s): mean error {:.3e} after {} iterations, tolerance {tol:.1e} (lower simulation.dfsph.cfl or simulation.dfsph.max_dt — a deep column starting from rest needs a smaller max_dt — or raise simulation.dfsph.max_iterations)",
                         w.time, s.error, s.iterations
                     ));
                 }
