@@ -210,6 +210,9 @@ pub fn build<D: Dim, K: Kernel, const PERIODIC: bool>(k: &K, w: &World<D>, walls
                         scal.push([rho + vol[i] * w0, alpha, mom]);
                         vecs.push(g_all);
                     }
+                    // Exact size: the blocks all live until they are joined into the neighbourhood.
+                    fluid.shrink_to_fit();
+                    wall.shrink_to_fit();
                     (counts, fluid, wall, scal, vecs)
                 },
             )
