@@ -44,12 +44,17 @@ impl PySimulation {
             match r {
                 Ok(_) => break Ok(()),
                 Err(Error::Interrupted) => {
-                    let shown = match &mut bar {
+                    // A Ctrl-C that came during the chunk raises here, before the bar's Python
+                    // code runs. Raised inside tqdm's refresh, which takes its lock without a
+                    // try/finally, it can leave that lock held; in one fresh-clone run the child
+                    // of tests/python/test_simulation.py::test_ctrl_c_leaves_simulation_usable
+                    // then did not finish within 60 s. One that lands in the bar's own code
+                    // (a short window) still raises from there.
+                    let shown = py.check_signals().and_then(|_| match &mut bar {
                         Some(b) => show_progress(&self.sim, b, end, work0, start),
                         None => Ok(()),
-                    };
-                    // A Ctrl-C raises in the bar's Python code or here, between chunks.
-                    if let Err(e) = shown.and_then(|_| py.check_signals()) {
+                    });
+                    if let Err(e) = shown {
                         if e.is_instance_of::<pyo3::exceptions::PyKeyboardInterrupt>(py) {
                             // A real interrupt (not a pause between chunks): checkpoint it.
                             if let Some(o) = key.as_ref().and_then(|k| self.outputs.get(k)) {
