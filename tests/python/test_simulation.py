@@ -178,8 +178,11 @@ def test_unstable_raises(tmp_path):
 
 CHILD = textwrap.dedent(
     """
-    import sys, sph_rs
+    import signal, sys, sph_rs
     import tqdm.auto  # imported here, so the interrupt below lands in the stepping, not the import
+    # Ctrl-C as in an interactive session: a test run started in the background (`cmd &`, nohup)
+    # hands its children SIGINT ignored, and Python then installs no KeyboardInterrupt handler.
+    signal.signal(signal.SIGINT, signal.default_int_handler)
     # α = 0.02: the bare tank (no dissipation at all) grows an instability and stops the run
     # (density error 10%) at t = 8.1 s, which a slow machine reached before the interrupt.
     overrides = {"simulation.end_time": 1000.0, "simulation.artificial_viscosity": 0.02}
