@@ -45,11 +45,9 @@ impl PySimulation {
                 Ok(_) => break Ok(()),
                 Err(Error::Interrupted) => {
                     // A Ctrl-C that came during the chunk raises here, before the bar's Python
-                    // code runs. Raised inside tqdm's refresh, which takes its lock without a
-                    // try/finally, it can leave that lock held; in one fresh-clone run the child
-                    // of tests/python/test_simulation.py::test_ctrl_c_leaves_simulation_usable
-                    // then did not finish within 60 s. One that lands in the bar's own code
-                    // (a short window) still raises from there.
+                    // code runs: raised inside tqdm's refresh, which takes its lock without a
+                    // try/finally, it could leave that lock held. One that lands in the bar's
+                    // own code (a short window) still raises from there.
                     let shown = py.check_signals().and_then(|_| match &mut bar {
                         Some(b) => show_progress(&self.sim, b, end, work0, start),
                         None => Ok(()),
