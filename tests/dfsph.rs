@@ -28,7 +28,8 @@ fn case_without(name: &str, drop: &[&str], overrides: &[&str]) -> sph_core::Simu
 fn hydrostatic_pressure_from_the_solver_is_rho_g_h() {
     let (rho, g, depth) = (1000.0, 9.81, 1.0);
     let scale = (g * depth as f64).sqrt();
-    let mut sim = case_without("hydrostatic_2d", &["damping"], &["simulation.scheme=dfsph"]);
+    // h = 1.3 dx: dfsph is unstable at the case's h = 2 dx (README, validation/schemes.md).
+    let mut sim = case_without("hydrostatic_2d", &["damping"], &["simulation.scheme=dfsph", "simulation.h_over_dx=1.3"]);
     for t in [1.0, 1.5, 2.0] {
         advance(&mut sim, t);
         let f = sim.frame();

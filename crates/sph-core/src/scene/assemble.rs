@@ -533,6 +533,7 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>, gaug
     }
     // Its particles start at rest with zero acceleration, as `World::new` left them: nothing to place.
     world.skin = skin;
+    super::wall_start::hydrostatic(&mut world);
     super::dfsph::check_other_scheme(scene, cx)?;
     let scheme: Box<dyn crate::scheme::Scheme<D>> = match s.scheme {
         SchemeKind::Wcsph => Box::new(Wcsph::new(&world)),

@@ -17,6 +17,7 @@ mod tracers;
 mod surface_tension;
 mod validate;
 mod value;
+mod wall_start;
 mod walls;
 
 pub use assemble::{build, Built};
