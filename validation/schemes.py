@@ -148,6 +148,8 @@ DFSPH_EXTRA = {
     "taylor_green_2d": ["simulation.dfsph.negative_pressure=true", "simulation.shifting.coefficient=40"],
     # h = 2 dx is unstable with dfsph; at the default max_dt every density solve is capped
     "floating_box_2d": ["simulation.h_over_dx=1.3", "simulation.dfsph.max_dt=1e-3"],
+    # the case runs at h = 2 dx since 2026-12-22 (validation/schemes.md was measured before, at 1.3 dx)
+    "hydrostatic_2d": ["simulation.h_over_dx=1.3"],
 }
 
 

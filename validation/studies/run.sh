@@ -38,7 +38,9 @@ POIS_DX=8.333333333333333e-5,5.555555555555556e-5,3.7037037037037037e-5
 DB=(--reference validation/reference/dam_break_front_si.csv)
 DB_DX=0.0073,0.005161879502661769,0.00365
 # Hydrostatic: settle until t = 1 s, sample p(0) at 1.5 and 2 s.
-HY=(--set simulation.end_time=2.0)
+# The hydrostatic studies were measured on cases/hydrostatic_2d.toml as it was before 2026-12-22
+# (h = 1.3 dx, the first second damped); these overrides keep that scene.
+HY=(--set simulation.end_time=2.0 --set simulation.h_over_dx=1.3 --set 'simulation.damping={ until = 1.0 }')
 HY_DX=0.04,0.028571428571428571,0.02
 # Taylor-Green: decay rate over t in [0, 1].
 TG_DX=0.04,0.02,0.01
