@@ -75,6 +75,34 @@ fn two_layer_tank_at_1_8_to_1_stays_at_rest_on_the_hydrostatic_profile() {
     }
 }
 
+/// The same two-layer tank between `dynamic_particles` walls (their density follows the heavy
+/// fluid's equation of state; they start in hydrostatic balance, scene/wall_start.rs). Until
+/// 2026-12-22 density diffusion ran between the light fluid and these walls, whose density is the
+/// heavy fluid's, and the run stopped at step 2 (density error 11% at the light fluid's corner).
+/// Tolerances: the `adami2012` tank's above (interface 0.1 dx, pressure 2%, rms speed 10⁻³ √(gH)
+/// after the start-up), the pressure from t = 0.3 s (measured 3.8% at t = 0.1 s, then 1.6%, 1.1%,
+/// 0.9%); the largest speed at the sampled times below 5 × 10⁻³ √(gH) (measured ≤ 3.2 × 10⁻³;
+/// between samples the start-up reaches 2.4% at a bottom corner at t = 0.02 s).
+#[test]
+fn two_layer_tank_between_dynamic_particle_walls_stays_at_rest() {
+    let mut sim = case("two_layer_tank_2d", &["boundary[0].model=dynamic_particles"]);
+    let dx = 0.02;
+    for t in [0.1, 0.3, 0.6, 1.0] {
+        advance(&mut sim, t);
+        let f = sim.frame();
+        let disp = interface_displacement(&f, dx, 0.24);
+        let rms = (disp.iter().map(|d| d * d).sum::<f64>() / disp.len() as f64).sqrt();
+        let (p_err, s_rms, s_max) = two_layer_errors(&f, (1800.0, 1000.0), 0.24, 0.5, dx);
+        println!("t = {t}: interface rms {:.4} dx, pressure error {:.4}, speed rms {s_rms:.2e}, max {s_max:.2e} (of √(gH))", rms / dx, p_err);
+        assert!(rms < 0.1 * dx, "interface rms displacement {:.3} dx at t = {t}", rms / dx);
+        assert!(s_max < 5e-3, "largest speed {s_max:.2e} √(gH) at t = {t}");
+        if t >= 0.3 {
+            assert!(p_err < 0.02, "pressure {:.2}% off the two-layer profile at t = {t}", 100.0 * p_err);
+            assert!(s_rms < 1e-3, "rms speed {s_rms:.2e} √(gH) at t = {t}");
+        }
+    }
+}
+
 /// Hysing et al. 2009 case 2 (ρ 1000:1, μ 100:1, no surface tension, which at Eo = 125 is weak)
 /// at dx = 1/20 (the bubble 10 particles across): the centroid within 3% of the MooNMD reference
 /// for t ≤ 1.2 and the first peak of the rise velocity (0.2502 at t = 0.73) within 5%, as the

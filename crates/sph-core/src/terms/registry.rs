@@ -169,8 +169,10 @@ pub fn rate_terms<D: Dim>(phys: &Physics<D>, sets: &[ParticleSet], dst: usize, s
     // Solid particles take no part in the diffusion: their density is the extrapolated one, and
     // diffusing the fluid towards it damped a piston's waves from +3.4% to -13.6% of Biesel's
     // height (tests/bodies.rs). Nor does another fluid: diffusing density across an interface
-    // would smear it (a 1000:1 jump is no density error).
-    let other_fluid = matches!((d.kind, s.kind), (SetKind::Fluid { fluid: a }, SetKind::Fluid { fluid: b }) if a != b);
+    // would smear it (a 1000:1 jump is no density error), nor a `dynamic_particles` wall that
+    // takes another fluid's equation of state (its density is that fluid's: diffusing the light
+    // fluid towards it blew a two-layer tank up at step 2).
+    let other_fluid = matches!((fluid_of(d), fluid_of(s)), (Some(a), Some(b)) if a != b);
     if let (Some(dd), false, false) = (phys.density_diffusion, solid_source, other_fluid) {
         let eos = phys.materials[a].eos;
         let hydrostatic = match (dd.model, phys.gravity) {
