@@ -155,7 +155,7 @@ for t, fr in frames(out):
     a = np.polyfit(x[m, 1], p[m], 1)
     s = np.linalg.norm(v, axis=1)
     if abs(t - 2.0) < 1e-6 or abs(t - 3.0) < 1e-6:
-        lines.append(f"| 0.02 | {t:.1f} | {a[1] / 9810:.4f} | {-a[0] / 9810:.4f} | {100 * np.sqrt((s ** 2).mean()) / math.sqrt(9.81):.2f}% | {100 * s.max() / math.sqrt(9.81):.2f}% |")
+        lines.append(f"| 0.02 | {t:.1f} | {a[1] / 9810:.4f} | {-a[0] / 9810:.4f} | {100 * np.sqrt((s ** 2).mean()) / math.sqrt(9.81):.3f}% | {100 * s.max() / math.sqrt(9.81):.3f}% |")
     if abs(t - 3.0) < 1e-6:
         ax.plot(p / 1000, x[:, 1], ".", ms=2, label="sph, t = 3 s")
 yy = np.linspace(0, 1, 10)
