@@ -22,9 +22,7 @@ fn bottom_pressure_is_rho_g_h_and_water_stays_at_rest() {
         advance(&mut sim, t);
         let f = sim.frame();
         let (p0, slope, p99, max) = hydrostatic_fit(&f, (0.2, 0.8), (0.1, 0.8));
-        let d = f.dimension;
-        let fluid: Vec<usize> = (0..f.len()).filter(|&i| f.kind[i] == 0).collect();
-        let rms = (fluid.iter().map(|&i| (0..d).map(|a| f.velocity[i * d + a].powi(2)).sum::<f64>()).sum::<f64>() / fluid.len() as f64).sqrt();
+        let rms = speeds(&f).0;
         let p_err = p0 / (rho * g * depth) - 1.0;
         if k % 5 == 0 {
             println!(

@@ -13,15 +13,6 @@
 
 mod common;
 use common::*;
-use sph_core::Frame;
-
-/// (rms, max) fluid speed of a frame.
-fn speeds(f: &Frame) -> (f64, f64) {
-    let d = f.dimension;
-    let v: Vec<f64> = (0..f.len()).filter(|&i| f.kind[i] == 0).map(|i| (0..d).map(|a| f.velocity[i * d + a].powi(2)).sum::<f64>().sqrt()).collect();
-    let rms = (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt();
-    (rms, v.iter().cloned().fold(0.0, f64::max))
-}
 
 /// Limits in % of √(gH): rms always, max from `settle` on, `early` before.
 struct Limits {

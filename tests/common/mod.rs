@@ -106,6 +106,14 @@ pub fn hydrostatic_fit(f: &Frame, x_range: (f64, f64), y_range: (f64, f64)) -> (
     (mp - slope * my, slope, speeds[(0.99 * speeds.len() as f64) as usize], *speeds.last().unwrap())
 }
 
+/// (rms, max) fluid speed of a frame.
+pub fn speeds(f: &Frame) -> (f64, f64) {
+    let d = f.dimension;
+    let v: Vec<f64> = (0..f.len()).filter(|&i| f.kind[i] == 0).map(|i| (0..d).map(|a| f.velocity[i * d + a].powi(2)).sum::<f64>().sqrt()).collect();
+    let rms = (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt();
+    (rms, v.iter().cloned().fold(0.0, f64::max))
+}
+
 /// Centroid y_c and rise velocity v_c of fluid 1 (a bubble's gas), volume-weighted over its
 /// particles.
 pub fn bubble(f: &Frame) -> (f64, f64) {

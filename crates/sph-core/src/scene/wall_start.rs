@@ -10,7 +10,7 @@
 
 use crate::dim::Dim;
 use crate::particles::SetKind;
-use crate::scheme::stages::{equation_of_state, neighbour_sums};
+use crate::scheme::stages::{equation_of_state, extrapolation_sums};
 use crate::world::World;
 
 /// Put every `dynamic_particles` wall particle in reach of the fluid in hydrostatic balance with it.
@@ -27,23 +27,15 @@ pub fn hydrostatic<D: Dim>(w: &mut World<D>) {
     for s in walls {
         let SetKind::Wall { fluid } = w.sets[s].kind else { unreachable!("wall sets") };
         let eos = w.physics.materials[fluid].eos;
-        let sums = {
-            let (p, rho) = (&w.particles.p, &w.particles.rho);
-            let add = |acc: &mut (f64, f64, D::Vector), _i: usize, j: usize, wv: f64, _fac: f64, r_ij: D::Vector| {
-                acc.0 += wv;
-                acc.1 += p[j] * wv;
-                acc.2 += r_ij * (rho[j] * wv);
-            };
-            crate::with_kernel!(kind, h, D::N, |k| if periodic {
-                neighbour_sums::<D, _, (f64, f64, D::Vector), true>(&k, &w.walk(), &w.particles.x, s, &fluids, add)
-            } else {
-                neighbour_sums::<D, _, (f64, f64, D::Vector), false>(&k, &w.walk(), &w.particles.x, s, &fluids, add)
-            })
-        };
+        let sums = crate::with_kernel!(kind, h, D::N, |k| if periodic {
+            extrapolation_sums::<D, _, true>(&k, w, s, &fluids)
+        } else {
+            extrapolation_sums::<D, _, false>(&k, w, s, &fluids)
+        });
         let ps = &mut w.particles;
-        for (i, (sw, sp, sr)) in w.sets[s].range.clone().zip(sums) {
-            if sw > 0.0 {
-                let pw = ((sp + D::dot(g, sr)) / sw).max(eos.background);
+        for (i, e) in w.sets[s].range.clone().zip(sums) {
+            if e.sw > 0.0 {
+                let pw = e.pressure::<D>(g).max(eos.background);
                 let rho = eos.density(pw);
                 ps.m[i] *= rho / ps.rho[i];
                 ps.rho[i] = rho;

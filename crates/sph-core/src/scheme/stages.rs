@@ -70,13 +70,41 @@ pub fn equation_of_state<D: Dim>(w: &mut World<D>) {
 /// Accumulator of the solid-pressure extrapolation: Σ W, Σ p W, Σ ρ r W per fluid, and the fluid's
 /// share Σ V W of the particle's kernel support.
 #[derive(Clone, Copy, Default)]
-struct Extrapolation<V> {
-    sw: f64,
-    sp: f64,
-    sr: V,
-    sv: f64,
+pub struct Extrapolation<V> {
+    /// Σ W.
+    pub sw: f64,
+    /// Σ p W.
+    pub sp: f64,
+    /// Σ ρ r_wf W.
+    pub sr: V,
+    /// Σ V W.
+    pub sv: f64,
     /// Σ V W r̂_wf: towards the particle from the fluid around it.
-    sd: V,
+    pub sd: V,
+}
+
+impl<V: Copy> Extrapolation<V> {
+    /// Adami, Hu & Adams (2012) eq. 27: p_w = (Σ p_f W + (g − a_w)·Σ ρ_f r_wf W) / Σ W, for
+    /// `g_minus_a` = g − a_w (undefined when Σ W = 0).
+    #[inline]
+    pub fn pressure<D: Dim<Vector = V>>(&self, g_minus_a: V) -> f64 {
+        (self.sp + D::dot(g_minus_a, self.sr)) / self.sw
+    }
+}
+
+/// The extrapolation sums of every particle of set `dst` over the fluid sets `fluids` around it.
+pub fn extrapolation_sums<D: Dim, K: Kernel, const PERIODIC: bool>(k: &K, w: &World<D>, dst: usize, fluids: &[usize]) -> Vec<Extrapolation<D::Vector>> {
+    let (p, rho, m) = (&w.particles.p, &w.particles.rho, &w.particles.m);
+    neighbour_sums::<D, K, Extrapolation<D::Vector>, PERIODIC>(k, &w.walk(), &w.particles.x, dst, fluids, |acc, _i, j, wv, _fac, r_ij| {
+        acc.sw += wv;
+        acc.sp += p[j] * wv;
+        acc.sr += r_ij * (rho[j] * wv);
+        acc.sv += m[j] / rho[j] * wv;
+        let r = D::norm2(r_ij).sqrt();
+        if r > 0.0 {
+            acc.sd += r_ij * (m[j] / rho[j] * wv / r);
+        }
+    })
 }
 
 /// A fixed wall particle whose kernel support fluid and fixed walls fill (Σ_j V_j W, its own
@@ -147,22 +175,7 @@ pub fn solid_pressure<D: Dim, K: Kernel, const PERIODIC: bool>(k: &K, w: &mut Wo
             wall_fill[s] = fill;
         }
         // One sum per fluid set, to pick the dominant fluid's EOS.
-        let per_fluid: Vec<Vec<Extrapolation<D::Vector>>> = fluids
-            .iter()
-            .map(|&f| {
-                let (p, rho, m) = (&w.particles.p, &w.particles.rho, &w.particles.m);
-                neighbour_sums::<D, K, Extrapolation<D::Vector>, PERIODIC>(k, &w.walk(), &w.particles.x, s, &[f], |acc, _i, j, wv, _fac, r_ij| {
-                    acc.sw += wv;
-                    acc.sp += p[j] * wv;
-                    acc.sr += r_ij * (rho[j] * wv);
-                    acc.sv += m[j] / rho[j] * wv;
-                    let r = D::norm2(r_ij).sqrt();
-                    if r > 0.0 {
-                        acc.sd += r_ij * (m[j] / rho[j] * wv / r);
-                    }
-                })
-            })
-            .collect();
+        let per_fluid: Vec<Vec<Extrapolation<D::Vector>>> = fluids.iter().map(|&f| extrapolation_sums::<D, K, PERIODIC>(k, w, s, &[f])).collect();
         // Tracers that set the rest density (salt water): the Shepard mean ρ₀ of the fluid around
         // each solid particle gives its density, so the wall matches the fluid it supports.
         let rest: Vec<(f64, f64)> = if w.particles.rho0.is_empty() {
@@ -189,7 +202,7 @@ pub fn solid_pressure<D: Dim, K: Kernel, const PERIODIC: bool>(k: &K, w: &mut Wo
             } else {
                 let SetKind::Fluid { fluid } = w.sets[fluids[best.1]].kind else { unreachable!("fluid sets") };
                 let a_w = if moving { w.particles.a[i] } else { D::Vector::default() };
-                let pw = (total.sp + D::dot(g - a_w, total.sr)) / total.sw;
+                let pw = total.pressure::<D>(g - a_w);
                 // Under a suction below −B the EOS gives zero density; a floor of ρ₀/10 keeps the
                 // particle's mass (which follows its density) finite for the guard to report on.
                 let mut eos = w.physics.materials[fluid].eos;
