@@ -44,7 +44,19 @@ fn net_crossing(prev: &sph_core::Frame, f: &sph_core::Frame, xs: f64) -> f64 {
 
 #[test]
 fn channel_profile_develops_to_the_parabola_and_mass_flux_balances() {
-    let mut sim = case("channel_inlet_2d", &[]);
+    channel_profile_and_flux(&[]);
+}
+
+/// The same channel with particle shifting (Lind et al. 2012, A = 2): buffer particles are not
+/// shifted and no fluid particle is shifted into a buffer, so the inlet still creates exactly ρUH
+/// and the same profile and flux criteria hold.
+#[test]
+fn channel_with_particle_shifting_keeps_the_parabola_and_mass_flux() {
+    channel_profile_and_flux(&["simulation.shifting={coefficient=2.0}"]);
+}
+
+fn channel_profile_and_flux(overrides: &[&str]) {
+    let mut sim = case("channel_inlet_2d", overrides);
     let dx = 0.05;
     let nb = (H / dx).round() as usize;
     let (t0, t1, xs) = (3.0, 5.0, 2.0 * H);
@@ -313,7 +325,6 @@ fn refused(from: &str, to: &str, key: &str) {
 fn bad_open_boundaries_are_refused_naming_the_key() {
     let inlet_normal = "normal = [1.0, 0.0]             # the flow direction: into the channel";
     refused("dimension = 2", "dimension = 2\nscheme = \"dfsph\"", "simulation.scheme");
-    refused("dimension = 2", "dimension = 2\nshifting = { coefficient = 2.0 }", "simulation.shifting");
     refused(inlet_normal, "normal = [1.0, 0.2]", "inlet[0].normal");
     refused(inlet_normal, "normal = [-1.0, 0.0]", "inlet[0].normal");
     refused("velocity = 1.0 ", "velocity = [-1.0, 0.0] ", "inlet[0].velocity");

@@ -221,6 +221,16 @@ impl<D: Dim> World<D> {
         }
     }
 
+    /// Open boundaries, before particle shifting moves the particles by `shift` (one entry per
+    /// storage index): buffer particles keep their place and no fluid particle is shifted into a
+    /// buffer ([`OpenBoundaries::hold_shift`]).
+    pub fn hold_open_shift(&self, shift: &mut [D::Vector]) {
+        if let Some(ob) = &self.open {
+            let r = self.sets[ob.set].range.clone();
+            ob.hold_shift(&self.particles, r.clone(), &mut shift[r]);
+        }
+    }
+
     /// Open boundaries, at the end of a step (its end time `t`): buffer state imposed or
     /// extrapolated, inlet particles created, particles past an outlet removed; the set ranges
     /// after the fluid set shift and the fluid set is re-sorted when its count changed.

@@ -155,6 +155,19 @@ impl<D: Dim> OpenBoundaries<D> {
         });
     }
 
+    /// Particle shifting with open boundaries: no shift for a buffer particle (its state is
+    /// imposed) and none that would carry a fluid particle into a buffer (it would leave the fluid
+    /// by shifting, not by the flow). `shift` is indexed like `range`'s particles.
+    pub fn hold_shift(&self, ps: &Particles<D>, range: Range<usize>, shift: &mut [D::Vector]) {
+        let zones = &self.zones;
+        let x = &ps.x[range];
+        shift.par_iter_mut().zip(x.par_iter()).with_min_len(1024).for_each(|(s, &x)| {
+            if zones.iter().any(|z| z.place(x) != Place::Fluid || z.place(x + *s) != Place::Fluid) {
+                *s = D::Vector::default();
+            }
+        });
+    }
+
     /// After a step, at the step's end time `t`: impose or extrapolate the buffer state (inlet
     /// velocities from their law at `t`), create inlet particles, remove the particles past the
     /// buffers. The set's grid must be the one of the step (positions moved

@@ -115,9 +115,6 @@ pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, dx: f64, support: f64, eos:
     if scene.simulation.damping.is_some() {
         return Err(cx.err("simulation.damping", format!("damping would slow the inlet buffers: {why} without it ({first})")));
     }
-    if scene.simulation.shifting.is_some() {
-        return Err(cx.err("simulation.shifting", format!("{why} without particle shifting so far ({first})")));
-    }
     let Some(eos) = eos else { return Err(cx.err("fluid", format!("{why} with a [[fluid]] ({first})"))) };
     let default_layers = (support / dx - 1e-9).ceil() as usize;
     let periodic = scene.simulation.periodic.clone().unwrap_or_default();

@@ -320,11 +320,12 @@ impl<D: Dim> Scheme<D> for Wcsph<D> {
         Self::drift_density(w, half);
         if let Some(sh) = w.physics.shifting {
             let (kind, h) = (w.physics.kernel, w.physics.h);
-            let shift = with_kernel!(kind, h, D::N, |k| if w.periodic.any {
+            let mut shift = with_kernel!(kind, h, D::N, |k| if w.periodic.any {
                 stages::shifting::<D, _, true>(&k, w, sh.coefficient, dt)
             } else {
                 stages::shifting::<D, _, false>(&k, w, sh.coefficient, dt)
             });
+            w.hold_open_shift(&mut shift);
             w.particles.x.par_iter_mut().zip(shift.par_iter()).for_each(|(x, s)| *x += *s);
             w.wrap_periodic();
         }
