@@ -429,3 +429,66 @@ fn cylinder_re100_case_builds_and_starts() {
     assert!(mean > 0.5 && mean < 10.0, "mean Cd {mean} over t in [0.01, 0.05] s");
     assert!(n1 as f64 > 0.99 * n0 as f64, "fluid count {n0} -> {n1}");
 }
+
+/// Dye through the inlet (`[[inlet]] tracers = { dye = 1.0 }`, D = 0) into the channel, whose
+/// fill carries dye = 0.25: the tracer is advected exactly, so every fluid particle holds 1 or
+/// 0.25 and nothing in between; the inlet's buffer starts with the inlet's value (not the fill's);
+/// and the dyed mass downstream of the inlet plane equals the mass the inlet created (each
+/// particle that crosses the plane is replaced by one created upstream), to round-off, while the
+/// front has not reached the outlet (t = 1.5 s: the centreline carries it ~1.5U t = 2.25 m of
+/// the 3 m).
+#[test]
+fn dye_enters_through_the_inlet_and_is_carried_exactly() {
+    let text = std::fs::read_to_string(root().join("cases/channel_inlet_2d.toml")).unwrap();
+    let text = text.replacen("hydrostatic = false", "hydrostatic = false\ntracers = { dye = 0.25 }", 1);
+    let text = text.replacen("velocity = 1.0 ", "tracers = { dye = 1.0 }\nvelocity = 1.0 ", 1);
+    let text = format!("{text}\n[[tracer]]\nname = \"dye\"\n");
+    let mut sim = scene(&text, &[]);
+    let dyed_in_buffer = |sim: &sph_core::Simulation| {
+        let f = sim.frame();
+        let dye = f.tracer("dye").unwrap();
+        let d = f.dimension;
+        let (mut buffer, mut fluid, mut n_other) = (0.0, 0.0, 0);
+        for i in (0..f.len()).filter(|&i| f.kind[i] == 0) {
+            let c = dye[i];
+            if c != 1.0 && c != 0.25 {
+                n_other += 1;
+            }
+            if c == 1.0 {
+                if f.position[i * d] < 0.0 {
+                    buffer += f.mass[i];
+                } else {
+                    fluid += f.mass[i];
+                }
+            }
+        }
+        (buffer, fluid, n_other)
+    };
+    let (buffer0, fluid0, other0) = dyed_in_buffer(&sim);
+    let inlet_buffer_mass: f64 = {
+        let f = sim.frame();
+        (0..f.len()).filter(|&i| f.kind[i] == 0 && f.position[i * f.dimension] < 0.0).map(|i| f.mass[i]).sum()
+    };
+    assert_eq!(other0, 0);
+    assert_eq!(fluid0, 0.0, "dye downstream of the inlet at t = 0");
+    assert_eq!(buffer0, inlet_buffer_mass, "the inlet's buffer must start with the inlet's dye");
+    advance(&mut sim, 1.5);
+    let (buffer1, fluid1, other1) = dyed_in_buffer(&sim);
+    let (created, removed) = totals(&sim);
+    println!("t = 1.5 s: dyed mass downstream {fluid1:.6} kg/m, created {created:.6}, removed at the outlet {removed:.3}; buffer {buffer1:.3} (t = 0: {buffer0:.3}); other values {other1}");
+    assert_eq!(other1, 0, "dye values other than 1 and 0.25: the tracer was not carried exactly");
+    assert!(fluid1 > 0.9 * RHO * U * H * 1.5, "too little dye downstream: {fluid1}");
+    assert!((fluid1 - created).abs() <= 1e-9 * created, "dyed mass downstream {fluid1} against the mass created {created}");
+}
+
+#[test]
+fn inlet_tracers_are_validated() {
+    let text = std::fs::read_to_string(root().join("cases/channel_inlet_2d.toml")).unwrap();
+    let bad = |text: String, key: &str| match sph_core::Simulation::from_toml_str(&text, "<test>", &[]) {
+        Ok(_) => panic!("accepted, expected an error naming {key}"),
+        Err(e) => assert!(e.to_string().contains(key), "{e}"),
+    };
+    let with = |inlet: &str, tracer: &str| format!("{}\n[[tracer]]\nname = \"dye\"\n{tracer}\n", text.replacen("velocity = 1.0 ", &format!("{inlet}\nvelocity = 1.0 "), 1));
+    bad(with("tracers = { smoke = 1.0 }", ""), "inlet[0].tracers.smoke");
+    bad(with("tracers = { dye = 1.0 }", "density_coefficient = 0.7"), "tracer[0].density_coefficient");
+}

@@ -50,6 +50,9 @@ pub struct Zone<D: Dim> {
     /// Inlets whose velocity depends on time: the law that sets [`Zone::inflow`] at each step
     /// ([`Zone::set_time`]); `None`: the inflow is fixed.
     pub law: Option<InflowLaw<D>>,
+    /// Inlets: the value of each of the scene's tracers in the water that enters (kept by the
+    /// buffer's particles, given to every particle created); empty for outlets.
+    pub tracers: Vec<f64>,
 }
 
 /// A time-dependent inflow: the velocity of each lattice column as a function of position and

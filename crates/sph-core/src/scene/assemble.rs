@@ -311,7 +311,9 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>, gaug
     }
     // Open boundaries: the inlet buffers are seeded on their own lattice (fill particles there
     // and past any buffer are left out); a buffer reaching into a wall is refused.
-    let open = super::open::build::<D>(scene, &cx, dx, support, materials.first().map(|m| m.eos))?;
+    let open = super::open::build::<D>(scene, &cx, dx, support, materials.first().map(|m| m.eos), &tracer_setup.tracers)?;
+    // Seed indices of each inlet's buffer particles (one fluid: they are its storage indices).
+    let mut inlet_seeds: Vec<(std::ops::Range<usize>, usize)> = Vec::new();
     if let Some(open) = &open {
         for z in open.zones.iter().filter(|z| z.is_inlet()) {
             if !seeds.iter().any(|sd| {
@@ -332,6 +334,8 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>, gaug
                     return Err(cx.err(key, format!("its buffer overlaps the wall particles of {name} (at {:?}): end the inlet at the wall surface", &x[..D::N])));
                 }
             }
+            let zi = open.zones.iter().position(|z| &z.name == key).expect("an inlet's zone");
+            inlet_seeds.push((seeds.len()..seeds.len() + inlet.x.len(), zi));
             for (x, v) in inlet.x.iter().zip(&inlet.v) {
                 seeds.push(Seed { x: *x, v: *v, p: None, fluid: 0, fill: 0 });
             }
@@ -407,6 +411,14 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>, gaug
     }
 
     tracer_setup.install(&mut ps, &particle_fill, &particle_rho0);
+    if let Some(open) = &open {
+        // An inlet's buffer carries the inlet's tracer values, not those of fill 0.
+        for (r, zi) in &inlet_seeds {
+            for (k, &c) in open.zones[*zi].tracers.iter().enumerate() {
+                ps.tracers[k][r.clone()].fill(c);
+            }
+        }
+    }
 
     // Domain.
     let periodic: Vec<bool> = match &s.periodic {

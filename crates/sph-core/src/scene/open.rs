@@ -53,6 +53,9 @@ pub struct InletCfg {
     /// A factor of time multiplying `velocity`: (t [s], factor) points, piecewise linear between
     /// them, held at the first and last value outside (a measured hydrograph, a ramp from rest).
     pub time_factor: Option<Vec<[f64; 2]>>,
+    /// Tracer values of the water that enters (`{ dye = 1.0 }`; unnamed tracers 0): the buffer's
+    /// particles keep them and every particle the inlet creates carries them.
+    pub tracers: Option<std::collections::BTreeMap<String, f64>>,
 }
 
 /// The piecewise-linear factor of `time_factor` at `t` (points sorted by time, at least one).
@@ -100,7 +103,7 @@ pub(super) struct Open<D: Dim> {
 }
 
 /// The scene's open boundaries; `None` for a closed scene.
-pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, dx: f64, support: f64, eos: Option<Tait>) -> Result<Option<Open<D>>, SceneError> {
+pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, dx: f64, support: f64, eos: Option<Tait>, tracers: &[crate::tracer::Tracer]) -> Result<Option<Open<D>>, SceneError> {
     if scene.inlet.is_empty() && scene.outlet.is_empty() {
         return Ok(None);
     }
@@ -114,6 +117,9 @@ pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, dx: f64, support: f64, eos:
     }
     if scene.simulation.damping.is_some() {
         return Err(cx.err("simulation.damping", format!("damping would slow the inlet buffers: {why} without it ({first})")));
+    }
+    if let Some(k) = tracers.iter().position(|t| t.density_coefficient != 0.0) {
+        return Err(cx.err(&format!("tracer[{k}].density_coefficient"), format!("{why} with tracers that do not set the rest density only so far ({first})")));
     }
     let Some(eos) = eos else { return Err(cx.err("fluid", format!("{why} with a [[fluid]] ({first})"))) };
     let default_layers = (support / dx - 1e-9).ceil() as usize;
@@ -166,7 +172,7 @@ pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, dx: f64, support: f64, eos:
         }
         // Internally the normal points from the fluid into the buffer.
         let normal = if inflow { n * -1.0 } else { n };
-        Ok(Zone { name: key.to_string(), kind: ZoneKind::Inlet { density: None }, origin: corners[0], normal, tangents, depth: layers as f64 * dx, margin: 0.5 * dx, inflow: Vec::new(), law: None })
+        Ok(Zone { name: key.to_string(), kind: ZoneKind::Inlet { density: None }, origin: corners[0], normal, tangents, depth: layers as f64 * dx, margin: 0.5 * dx, inflow: Vec::new(), law: None, tracers: Vec::new() })
     };
     let pressure = |key: &str, p: &Option<PressureCfg>, default: Option<f64>| -> Result<Option<f64>, SceneError> {
         match p {
@@ -180,6 +186,18 @@ pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, dx: f64, support: f64, eos:
         let key = format!("inlet[{i}]");
         let mut z = patch(&key, &c.segment, &c.rectangle, &c.normal, c.layers, true)?;
         z.kind = ZoneKind::Inlet { density: pressure(&format!("{key}.pressure"), &c.pressure, None)? };
+        z.tracers = vec![0.0; tracers.len()];
+        for (name, &v) in c.tracers.iter().flatten() {
+            let tkey = format!("{key}.tracers.{name}");
+            let Some(k) = tracers.iter().position(|t| &t.name == name) else {
+                let known: Vec<&str> = tracers.iter().map(|t| t.name.as_str()).collect();
+                return Err(cx.err(&tkey, format!("no [[tracer]] is named `{name}` (tracers: {})", if known.is_empty() { "none".into() } else { known.join(", ") })));
+            };
+            if !v.is_finite() {
+                return Err(cx.err(&tkey, format!("must be a finite number, got {v}")));
+            }
+            z.tracers[k] = v;
+        }
         let vkey = format!("{key}.velocity");
         let inflow = z.normal * -1.0;
         let comps: Vec<(FieldFn, bool)> = match &c.velocity {
