@@ -131,13 +131,15 @@ fn same_files(a: &Path, b: &Path) -> Vec<String> {
 /// after a periodic checkpoint, and interrupt), and compare.
 fn resumes_bit_for_bit(case_name: &str, overrides: &[&str], stop: f64) {
     let t0 = std::time::Instant::now();
-    let full = tmp(&format!("{case_name}-full"));
+    // Directories named by the case and its overrides: two tests may run one case at once.
+    let tag = format!("{case_name}-{:x}", overrides.iter().flat_map(|o| o.bytes()).fold(0xcbf2_9ce4_8422_2325u64, |h, b| (h ^ b as u64).wrapping_mul(0x0100_0000_01b3)));
+    let full = tmp(&format!("{tag}-full"));
     let mut a = build(case_name, overrides);
     run_into(&mut a, &full, None, false);
     let stop = (a.steps() as f64 * stop) as u64;
     assert!(a.steps() > 40, "{case_name}: only {} steps", a.steps());
     for interrupt in [false, true] {
-        let dir = tmp(&format!("{case_name}-{interrupt}"));
+        let dir = tmp(&format!("{tag}-{interrupt}"));
         let mut b = build(case_name, overrides);
         run_into(&mut b, &dir, Some(stop), interrupt);
         let at = checkpoint::read_header(&dir.join(checkpoint::FILE)).unwrap();
@@ -316,4 +318,32 @@ fn checkpoint_cost() {
         size as f64 / a.n_particles() as f64
     );
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `simulation.sample_interval`: the time series (diagnostics, gauges) get a row every 0.025 s
+/// while frames come every 0.1 s, and such a run resumes bit for bit (the next row's time is in
+/// the checkpoint). Without the key, one row per frame (as before the key existed).
+#[test]
+fn time_series_sampled_between_frames_resume_bit_for_bit() {
+    let sets = ["simulation.dx=0.04", "simulation.end_time=0.3", "simulation.checkpoint_interval=0.1", "simulation.output_interval=0.1", "simulation.sample_interval=0.025"];
+    let dir = tmp("sample-interval");
+    let mut sim = build("still_tank_2d", &sets);
+    run_into(&mut sim, &dir, None, false);
+    let rows = |f: &str| std::fs::read_to_string(dir.join(f)).unwrap().lines().count() - 1;
+    let frames = hdf5::File::open(dir.join("particles.h5")).unwrap().group("frames").unwrap().member_names().unwrap().len();
+    println!("frames {frames}, gauges.csv rows {}, diagnostics.csv rows {}", rows("gauges.csv"), rows("diagnostics.csv"));
+    assert_eq!(frames, 4, "frames at 0, 0.1, 0.2, 0.3 s");
+    assert_eq!(rows("gauges.csv"), 13, "gauge rows at 0, 0.025, ..., 0.3 s");
+    assert_eq!(rows("diagnostics.csv"), 13);
+    let times: Vec<f64> = std::fs::read_to_string(dir.join("gauges.csv")).unwrap().lines().skip(1).map(|l| l.split(',').next().unwrap().parse().unwrap()).collect();
+    for (k, t) in times.iter().enumerate() {
+        assert!((t - 0.025 * k as f64).abs() < 1e-9, "row {k} at t = {t}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+    resumes_bit_for_bit("still_tank_2d", &sets, 0.6);
+    let plain = tmp("sample-interval-default");
+    let mut sim = build("still_tank_2d", &sets[..4]);
+    run_into(&mut sim, &plain, None, false);
+    assert_eq!(std::fs::read_to_string(plain.join("gauges.csv")).unwrap().lines().count() - 1, 4, "one row per frame by default");
+    let _ = std::fs::remove_dir_all(&plain);
 }

@@ -70,6 +70,8 @@ pub struct Simulation {
     /// Gauges (`gauges.csv`).
     pub gauges: Vec<crate::gauge::Gauge>,
     next_output: f64,
+    /// Time of the next row of the time series (`simulation.sample_interval`).
+    next_sample: f64,
     /// Time of the next periodic checkpoint [s] (`simulation.checkpoint_interval`).
     next_checkpoint: f64,
     peak_density: PeakDensityError,
@@ -97,7 +99,7 @@ pub struct FluidInfo {
 impl Simulation {
     /// Wrap a built world.
     pub fn new(world: AnyWorld, scene: Scene, scene_text: String, output_interval: f64, probes: Vec<Probe>) -> Self {
-        let mut s = Self { world, scene, scene_text, output_interval, probes, build_warnings: Vec::new(), gauges: Vec::new(), next_output: 0.0, next_checkpoint: 0.0, peak_density: Default::default() };
+        let mut s = Self { world, scene, scene_text, output_interval, probes, build_warnings: Vec::new(), gauges: Vec::new(), next_output: 0.0, next_sample: 0.0, next_checkpoint: 0.0, peak_density: Default::default() };
         s.track_density_error();
         s
     }
@@ -176,6 +178,12 @@ impl Simulation {
         sim.build_warnings = b.warnings;
         sim.gauges = b.gauges;
         Ok(sim)
+    }
+
+    /// Time between rows of the time series [s]: `simulation.sample_interval`, else the output
+    /// interval.
+    pub fn sample_interval(&self) -> f64 {
+        self.scene.simulation.sample_interval.unwrap_or(self.output_interval)
     }
 
     /// 2 or 3.
@@ -369,6 +377,10 @@ impl Simulation {
         while self.next_output <= self.time() + 1e-12 * self.output_interval.max(1.0) {
             self.next_output += self.output_interval;
         }
+        let sample_interval = self.sample_interval();
+        while self.next_sample <= self.time() + 1e-12 * sample_interval.max(1.0) {
+            self.next_sample += sample_interval;
+        }
         let checkpoint_interval = self.scene.simulation.checkpoint_interval;
         if let Some(iv) = checkpoint_interval {
             while self.next_checkpoint <= self.time() + 1e-12 * iv.max(1.0) {
@@ -380,16 +392,22 @@ impl Simulation {
             if max_steps.is_some_and(|m| self.steps() >= m) {
                 break;
             }
-            let target = self.next_output.min(end);
+            let target = self.next_output.min(self.next_sample).min(end);
             if let Err(e) = self.step_toward(target) {
                 outcome = Err(e.into());
                 break;
             }
             if self.time() >= self.next_output * (1.0 - 1e-12) {
                 if let Some(o) = out.as_deref_mut() {
-                    o.write_frame(self)?;
+                    o.write_fields(self)?;
                 }
                 self.next_output += self.output_interval;
+            }
+            if self.time() >= self.next_sample * (1.0 - 1e-12) {
+                if let Some(o) = out.as_deref_mut() {
+                    o.write_sample(self)?;
+                }
+                self.next_sample += sample_interval;
             }
             if let (Some(iv), Some(o)) = (checkpoint_interval, out.as_deref_mut()) {
                 if self.time() >= self.next_checkpoint * (1.0 - 1e-12) {

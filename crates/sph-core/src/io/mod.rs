@@ -155,8 +155,16 @@ impl Output {
         &self.dir
     }
 
-    /// Append the current state as a frame, a diagnostics row and a probes row; flush all.
+    /// Append the current state as a frame ([`Output::write_fields`]) and a row of every time
+    /// series ([`Output::write_sample`]); flush all.
     pub fn write_frame(&mut self, sim: &dyn FrameSource) -> Result<(), Error> {
+        self.write_fields(sim)?;
+        self.write_sample(sim)
+    }
+
+    /// Append the current state as a frame of `particles.h5` (fields, bodies, tracers) and
+    /// `particles.xdmf`.
+    pub fn write_fields(&mut self, sim: &dyn FrameSource) -> Result<(), Error> {
         let name = format!("{:06}", self.frames.len());
         let bodies = sim.bodies();
         self.h5.write_columns(&name, sim.time(), sim.steps(), |field| sim.column(field))?;
@@ -174,7 +182,17 @@ impl Output {
         if !tracers.is_empty() {
             self.h5.write_tracers(&name, &tracers)?;
         }
+        self.xdmf.append(&name, sim.time(), sim.n_particles())?;
+        self.frames.push((name, sim.time(), sim.steps(), sim.n_particles()));
+        Ok(())
+    }
+
+    /// Append a row of the current state to every time series: `diagnostics.csv`, and
+    /// `bodies.csv`, `joints.csv`, `springs.csv`, `gauges.csv`, `probes.csv` where the scene has
+    /// them (at every `simulation.sample_interval`, by default with each frame); flush all.
+    pub fn write_sample(&mut self, sim: &dyn FrameSource) -> Result<(), Error> {
         if let Some(f) = &mut self.bodies {
+            let bodies = sim.bodies();
             for b in &bodies {
                 let v = |a: &[f64]| a.iter().map(|x| format!("{x:.9e}")).collect::<Vec<_>>().join(",");
                 writeln!(
@@ -215,8 +233,6 @@ impl Output {
                 f.flush()?;
             }
         }
-        self.xdmf.append(&name, sim.time(), sim.n_particles())?;
-        self.frames.push((name, sim.time(), sim.steps(), sim.n_particles()));
         writeln!(self.diagnostics, "{}", sim.diagnostics().csv_row())?;
         self.diagnostics.flush()?;
         if let Some(f) = &mut self.gauges {

@@ -123,6 +123,10 @@ pub struct SimulationCfg {
     pub end_time: f64,
     /// Time between output frames [s] (default end_time/50).
     pub output_interval: Option<f64>,
+    /// Time between rows of the time series (diagnostics, probes, gauges, bodies, joints,
+    /// springs) [s] (default: the output interval, one row per frame).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sample_interval: Option<f64>,
     /// Acoustic CFL factor of wcsph; absent: [`DEFAULT_CFL`].
     #[serde(default)]
     pub cfl: Option<f64>,

@@ -55,6 +55,9 @@ pub(super) fn tables(scene: &super::Scene, cx: &Ctx, no_fluid: bool) -> Result<(
     if let Some(o) = s.output_interval {
         positive(cx, "simulation.output_interval", o)?;
     }
+    if let Some(o) = s.sample_interval {
+        positive(cx, "simulation.sample_interval", o)?;
+    }
     if let Some(c) = s.checkpoint_interval {
         positive(cx, "simulation.checkpoint_interval", c)?;
     }

@@ -45,13 +45,14 @@ impl Simulation {
             build_warnings: _,
             gauges: _,
             next_output: _,
+            next_sample: _,
             next_checkpoint: _,
             peak_density: _,
         } = self;
         let mut s = with_world!(&self.world, |m| crate::checkpoint::capture(m));
         let p = self.peak_density;
         let (first_t, first_s) = p.first_above_warning.unwrap_or((f64::NAN, 0));
-        s.put_f64("run/times", 1, vec![self.next_output, self.next_checkpoint]);
+        s.put_f64("run/times", 1, vec![self.next_output, self.next_checkpoint, self.next_sample]);
         s.put_f64("run/peak_density_error", 1, vec![p.value, p.time, first_t]);
         s.put_u64("run/peak_density_step", vec![p.step, first_s, p.first_above_warning.is_some() as u64]);
         s.put_u64("run/frames", vec![out.frames() as u64]);
@@ -123,8 +124,11 @@ impl Simulation {
     }
 
     fn load_run_state(&mut self, s: &Snapshot) -> Result<(), String> {
-        let t = s.f64_n("run/times", 2)?;
+        // Three values: the next frame, checkpoint and time-series row (two in checkpoints written
+        // before `simulation.sample_interval`: rows came with the frames).
+        let t = s.f64_n("run/times", 3).or_else(|_| s.f64_n("run/times", 2))?;
         (self.next_output, self.next_checkpoint) = (t[0], t[1]);
+        self.next_sample = t.get(2).copied().unwrap_or(t[0]);
         let v = s.f64_n("run/peak_density_error", 3)?;
         let k = s.u64("run/peak_density_step")?;
         if k.len() != 3 {
