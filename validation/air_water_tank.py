@@ -41,6 +41,7 @@ def main():
           "| t | interface rms / dx | p error, all | p error, water below 2 dx of the air | rms speed water | rms speed air | largest water | largest air |",
           "|---|---|---|---|---|---|---|---|"]
     worst = {"iface": 0.0, "p": 0.0, "pw": 0.0, "vw": 0.0, "va": 0.0, "mw": 0.0, "ma": 0.0}
+    late = dict(worst)  # from t = 1.5 s: after the start-up
     floor = RA * G * (TOP - YI) + RW * G * YI
     for fr in frames(OUT):
         if fr["t"] == 0:
@@ -61,12 +62,19 @@ def main():
                "vw": math.sqrt(np.mean(sp[water] ** 2)), "va": math.sqrt(np.mean(sp[air] ** 2)), "mw": sp[water].max(), "ma": sp[air].max()}
         for k in worst:
             worst[k] = max(worst[k], row[k])
+            if fr["t"] >= 1.5 - 1e-9:
+                late[k] = max(late[k], row[k])
         md.append(f"| {fr['t']:.1f} | {row['iface']:.3f} | {row['p']:.4f} | {row['pw']:.4f} | {row['vw']:.2e} | {row['va']:.2e} | {row['mw']:.2e} | {row['ma']:.2e} |")
     ok = lambda v, lim: "met" if v < lim else "**not met**"
     md.append(f"\nWorst over the frames: interface rms {worst['iface']:.3f} dx (< 0.1: {ok(worst['iface'], 0.1)}); pressure "
               f"{100 * worst['p']:.2f}% (< 2%: {ok(worst['p'], 0.02)}), {100 * worst['pw']:.2f}% in the water below its two rows next to the air; "
               f"rms speed water {worst['vw']:.2e}, air {worst['va']:.2e} √(gH) (< 1e-3: water {ok(worst['vw'], 1e-3)}, air {ok(worst['va'], 1e-3)}); "
               f"largest speed water {worst['mw']:.2e}, air {worst['ma']:.2e}.\n")
+    md.append(f"From t = 1.5 s (the start-up over): interface rms {late['iface']:.3f} dx; pressure {100 * late['p']:.2f}% "
+              f"({100 * late['pw']:.2f}% in the water below its two rows next to the air: the error sits in the water's rows within a kernel of the air); "
+              f"rms speed water {late['vw']:.2e}, air {late['va']:.2e} √(gH) (< 1e-3: water {ok(late['vw'], 1e-3)}, air {ok(late['va'], 1e-3)}); "
+              f"largest water {late['mw']:.2e}, air {late['ma']:.2e}. The open-topped tank with the air's free surface (cases/two_layer_tank_2d.toml at 1000:1, validation/multi_fluid.md) "
+              "misses every criterion: interface rms 0.1–0.3 dx, pressure off by up to 26%.\n")
     open(os.path.join(ROOT, "validation", "air_water_tank.md"), "w").write("\n".join(md) + "\n")
     print("\n".join(md))
 
