@@ -13,22 +13,15 @@ import os
 import subprocess
 import sys
 
-import h5py
 import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from multi_fluid import frames  # noqa: E402  (the frames of particles.h5 as dicts)
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SPH = os.environ.get("SPH", os.path.join(ROOT, "target", "release", "sph"))
 OUT = os.path.join(ROOT, "validation", "work", "air_water_tank")
 RW, RA, YI, TOP, DX, G = 1000.0, 1.0, 0.24, 0.5, 0.02, 9.81
-
-
-def frames(out):
-    f = h5py.File(os.path.join(out, "particles.h5"), "r")
-    for k in sorted(f["frames"].keys()):
-        d = f["frames"][k]
-        kind = d["kind"][:]
-        yield {"t": float(d.attrs["time"]), "kind": kind, "mat": d["material"][:], "x": d["position"][:].reshape(len(kind), -1),
-               "v": d["velocity"][:].reshape(len(kind), -1), "p": d["pressure"][:]}
 
 
 def main():

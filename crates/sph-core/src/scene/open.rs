@@ -186,18 +186,7 @@ pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, dx: f64, support: f64, eos:
         let key = format!("inlet[{i}]");
         let mut z = patch(&key, &c.segment, &c.rectangle, &c.normal, c.layers, true)?;
         z.kind = ZoneKind::Inlet { density: pressure(&format!("{key}.pressure"), &c.pressure, None)? };
-        z.tracers = vec![0.0; tracers.len()];
-        for (name, &v) in c.tracers.iter().flatten() {
-            let tkey = format!("{key}.tracers.{name}");
-            let Some(k) = tracers.iter().position(|t| &t.name == name) else {
-                let known: Vec<&str> = tracers.iter().map(|t| t.name.as_str()).collect();
-                return Err(cx.err(&tkey, format!("no [[tracer]] is named `{name}` (tracers: {})", if known.is_empty() { "none".into() } else { known.join(", ") })));
-            };
-            if !v.is_finite() {
-                return Err(cx.err(&tkey, format!("must be a finite number, got {v}")));
-            }
-            z.tracers[k] = v;
-        }
+        z.tracers = super::tracers::values(tracers, cx, &key, c.tracers.as_ref())?;
         let vkey = format!("{key}.velocity");
         let inflow = z.normal * -1.0;
         let comps: Vec<(FieldFn, bool)> = match &c.velocity {

@@ -23,6 +23,25 @@ pub struct TracerCfg {
     pub density_coefficient: f64,
 }
 
+/// The value of each tracer from a `tracers = { name = value }` table of the table `key` (a fill,
+/// an inlet); 0 for the tracers it does not name. An unknown name or a value that is not finite is
+/// an error naming `key.tracers.<name>`.
+pub(super) fn values(tracers: &[Tracer], cx: &Ctx, key: &str, table: Option<&std::collections::BTreeMap<String, f64>>) -> Result<Vec<f64>, SceneError> {
+    let mut vals = vec![0.0; tracers.len()];
+    for (name, &v) in table.into_iter().flatten() {
+        let tkey = format!("{key}.tracers.{name}");
+        let Some(k) = tracers.iter().position(|t| &t.name == name) else {
+            let known: Vec<&str> = tracers.iter().map(|t| t.name.as_str()).collect();
+            return Err(cx.err(&tkey, format!("no [[tracer]] is named `{name}` (tracers: {})", if known.is_empty() { "none".into() } else { known.join(", ") })));
+        };
+        if !v.is_finite() {
+            return Err(cx.err(&tkey, format!("must be a finite number, got {v}")));
+        }
+        vals[k] = v;
+    }
+    Ok(vals)
+}
+
 /// Output fields a tracer may not be named after.
 const RESERVED: [&str; 8] = ["position", "velocity", "density", "pressure", "mass", "id", "kind", "material"];
 
@@ -63,18 +82,7 @@ impl Setup {
         }
         let mut fill_values = Vec::new();
         for (i, f) in scene.fill.iter().enumerate() {
-            let mut vals = vec![0.0; tracers.len()];
-            for (name, &v) in f.tracers.iter().flatten() {
-                let key = format!("fill[{i}].tracers.{name}");
-                let Some(k) = tracers.iter().position(|t| &t.name == name) else {
-                    let known: Vec<&str> = tracers.iter().map(|t| t.name.as_str()).collect();
-                    return Err(cx.err(&key, format!("no [[tracer]] is named `{name}` (tracers: {})", if known.is_empty() { "none".into() } else { known.join(", ") })));
-                };
-                if !v.is_finite() {
-                    return Err(cx.err(&key, format!("must be a finite number, got {v}")));
-                }
-                vals[k] = v;
-            }
+            let vals = values(&tracers, cx, &format!("fill[{i}]"), f.tracers.as_ref())?;
             let factor = density_factor(&tracers, |k| vals[k]);
             if factor <= 0.0 {
                 return Err(cx.err(&format!("fill[{i}].tracers"), format!("give a rest density factor 1 + Σ β C = {factor} ≤ 0")));
