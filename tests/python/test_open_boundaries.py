@@ -47,3 +47,30 @@ def test_a_ramped_inlet_creates_the_mass_its_time_factor_carries_in() -> None:
     assert inlet["name"] == "inlet[0]" and outlet["name"] == "outlet[0]"
     assert abs(inlet["mass_created"] - 300.0) <= 100.0, inlet
     assert inlet["mass_created"] == pytest.approx(10.0 * inlet["created"])  # ρ dx² = 10 kg/m each
+
+
+def test_dye_enters_through_the_inlet_as_a_numpy_tracer(tmp_path) -> None:
+    # `tracers` on the inlet: every particle the inlet creates carries dye 1 (the channel starts
+    # at 0); with D = 0 the values stay exactly 0 or 1, and the dyed mass downstream of the inlet
+    # plane is the mass the inlet created. The time series (probes) are sampled every 0.05 s while
+    # frames come every 0.25 s (`sample_interval`).
+    s = channel()
+    s.add_tracer("dye")
+    s.inlet[0]["tracers"] = {"dye": 1.0}
+    s.set(output_interval=0.25, sample_interval=0.05)
+    s.add_probe(position=[1.0, 0.5], name="mid")
+    assert sph_rs.Scene.from_toml(s.to_toml()) == s
+    sim = s.build()
+    sim.run(until=0.5, out=str(tmp_path), progress=False)
+    dye = sim.tracer("dye")
+    assert isinstance(dye, np.ndarray) and dye.shape == (sim.n_particles,)
+    fluid = sim.kinds == 0
+    assert set(np.unique(dye[fluid])) <= {0.0, 1.0}
+    x = sim.positions[:, 0]
+    downstream = fluid & (x >= 0.0) & (dye == 1.0)
+    created = sim.open_boundaries[0]["mass_created"]
+    assert created > 0.0
+    assert sim.masses[downstream].sum() == pytest.approx(created, rel=1e-12)
+    rows = (tmp_path / "probes.csv").read_text().strip().splitlines()
+    assert len(rows) - 1 == 11  # t = 0, 0.05, ..., 0.5
+    assert len(sph_rs.read_output(str(tmp_path))) == 3  # t = 0, 0.25, 0.5
