@@ -198,6 +198,7 @@ mod tests {
             margin: 0.01,
             inflow: Vec::new(),
             law: None,
+            tracers: Vec::new(),
         };
         assert_eq!(z.place(DVec2::new(0.9, 0.2)), Place::Fluid);
         assert_eq!(z.place(DVec2::new(1.1, 0.2)), Place::Buffer);
