@@ -311,9 +311,7 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>, gaug
     }
     // Open boundaries: the inlet buffers are seeded on their own lattice (fill particles there
     // and past any buffer are left out); a buffer reaching into a wall is refused.
-    let open = super::open::build::<D>(scene, &cx, dx, support, materials.first().map(|m| m.eos), &tracer_setup.tracers)?;
-    // Seed indices of each inlet's buffer particles (one fluid: they are its storage indices).
-    let mut inlet_seeds: Vec<(std::ops::Range<usize>, usize)> = Vec::new();
+    let open = super::open::build::<D>(scene, cx, dx, support, materials.first().map(|m| m.eos), &tracer_setup.tracers)?;
     if let Some(open) = &open {
         for z in open.zones.iter().filter(|z| z.is_inlet()) {
             if !seeds.iter().any(|sd| {
@@ -324,18 +322,8 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>, gaug
             }
         }
         seeds.retain(|sd| open.zones.iter().all(|z| z.place(D::from_slice(&sd.x)) == crate::open_boundary::Place::Fluid || (!z.is_inlet() && z.place(D::from_slice(&sd.x)) == crate::open_boundary::Place::Buffer)));
-        for (key, inlet) in &open.inlets {
-            for (name, pts, kind) in &boundary_sets {
-                if matches!(kind, SetKind::BoundaryForce { .. }) {
-                    continue;
-                }
-                let near = super::geometry::near_points(pts, 0.5 * dx * (1.0 - 1e-9), D::N);
-                if let Some(x) = inlet.x.iter().find(|x| near(&x[..D::N])) {
-                    return Err(cx.err(key, format!("its buffer overlaps the wall particles of {name} (at {:?}): end the inlet at the wall surface", &x[..D::N])));
-                }
-            }
-            let zi = open.zones.iter().position(|z| &z.name == key).expect("an inlet's zone");
-            inlet_seeds.push((seeds.len()..seeds.len() + inlet.x.len(), zi));
+        super::open::check_walls::<D>(cx, open, dx, &boundary_sets)?;
+        for (_, inlet) in &open.inlets {
             for (x, v) in inlet.x.iter().zip(&inlet.v) {
                 seeds.push(Seed { x: *x, v: *v, p: None, fluid: 0, fill: 0 });
             }
@@ -412,12 +400,7 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>, gaug
 
     tracer_setup.install(&mut ps, &particle_fill, &particle_rho0);
     if let Some(open) = &open {
-        // An inlet's buffer carries the inlet's tracer values, not those of fill 0.
-        for (r, zi) in &inlet_seeds {
-            for (k, &c) in open.zones[*zi].tracers.iter().enumerate() {
-                ps.tracers[k][r.clone()].fill(c);
-            }
-        }
+        super::open::give_inlet_tracers(open, &mut ps, sets[0].range.clone());
     }
 
     // Domain.

@@ -9,6 +9,7 @@ use crate::dim::Dim;
 use crate::equations::eos::Tait;
 use crate::error::SceneError;
 use crate::open_boundary::{InflowLaw, Place, Zone, ZoneKind};
+use crate::particles::{Particles, SetKind};
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
 
@@ -311,6 +312,35 @@ pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, dx: f64, support: f64, eos:
         }
     }
     Ok(Some(Open { zones, inlets }))
+}
+
+/// Refuse an inlet whose buffer particles sit among the particles of a layered wall (`walls`: per
+/// boundary its key, particle positions and set kind).
+pub(super) fn check_walls<D: Dim>(cx: &Ctx, open: &Open<D>, dx: f64, walls: &[(String, Vec<Vec<f64>>, SetKind)]) -> Result<(), SceneError> {
+    for (key, inlet) in &open.inlets {
+        for (name, pts, kind) in walls {
+            if matches!(kind, SetKind::BoundaryForce { .. }) {
+                continue;
+            }
+            let near = super::geometry::near_points(pts, 0.5 * dx * (1.0 - 1e-9), D::N);
+            if let Some(x) = inlet.x.iter().find(|x| near(&x[..D::N])) {
+                return Err(cx.err(key, format!("its buffer overlaps the wall particles of {name} (at {:?}): end the inlet at the wall surface", &x[..D::N])));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Give every particle of the fluid set `range` that lies in an inlet's buffer that inlet's
+/// tracer values (the buffer's particles took fill 0's when the tracers were installed).
+pub(super) fn give_inlet_tracers<D: Dim>(open: &Open<D>, ps: &mut Particles<D>, range: std::ops::Range<usize>) {
+    for i in range {
+        if let Some(z) = open.zones.iter().find(|z| z.is_inlet() && z.place(ps.x[i]) == Place::Buffer) {
+            for (c, &v) in ps.tracers.iter_mut().zip(&z.tracers) {
+                c[i] = v;
+            }
+        }
+    }
 }
 
 /// Check that every buffer lies inside the domain `[lo, hi]`.
