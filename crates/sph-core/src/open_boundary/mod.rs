@@ -205,9 +205,7 @@ impl<D: Dim> OpenBoundaries<D> {
             if zone.is_inlet() {
                 ps.v[i] = zone.inflow[zone.column(ps.x[i], &self.counts[self.places[l].0 as usize - 1])];
                 // Tracers: the inlet's values (diffusion from the fluid does not change them).
-                for (c, &v) in ps.tracers.iter_mut().zip(&zone.tracers) {
-                    c[i] = v;
-                }
+                zone.give_tracers(&mut ps.tracers, i);
             } else {
                 match (v_p, val) {
                     (Some(v), _) => ps.v[i] = D::from_slice(&v[..D::N]),
@@ -269,9 +267,7 @@ impl<D: Dim> OpenBoundaries<D> {
         if !new.is_empty() {
             ps.insert_at(end, &new);
             for (n, &(_, zi)) in spawn.iter().enumerate() {
-                for (c, &v) in ps.tracers.iter_mut().zip(&self.zones[zi].tracers) {
-                    c[end + n] = v;
-                }
+                self.zones[zi].give_tracers(&mut ps.tracers, end + n);
             }
         }
         let new_range = range.start..end + new.len();

@@ -99,6 +99,13 @@ impl<D: Dim> Zone<D> {
         })
     }
 
+    /// Give particle `i` this inlet's tracer values (`tracers`: per tracer, per particle).
+    pub fn give_tracers(&self, tracers: &mut [Vec<f64>], i: usize) {
+        for (c, &v) in tracers.iter_mut().zip(&self.tracers) {
+            c[i] = v;
+        }
+    }
+
     /// Where `x` lies.
     #[inline]
     pub fn place(&self, x: D::Vector) -> Place {

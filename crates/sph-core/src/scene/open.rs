@@ -336,9 +336,7 @@ pub(super) fn check_walls<D: Dim>(cx: &Ctx, open: &Open<D>, dx: f64, walls: &[(S
 pub(super) fn give_inlet_tracers<D: Dim>(open: &Open<D>, ps: &mut Particles<D>, range: std::ops::Range<usize>) {
     for i in range {
         if let Some(z) = open.zones.iter().find(|z| z.is_inlet() && z.place(ps.x[i]) == Place::Buffer) {
-            for (c, &v) in ps.tracers.iter_mut().zip(&z.tracers) {
-                c[i] = v;
-            }
+            z.give_tracers(&mut ps.tracers, i);
         }
     }
 }
