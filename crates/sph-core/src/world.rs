@@ -216,8 +216,9 @@ impl<D: Dim> World<D> {
     /// Open boundaries, after a force evaluation: buffer particles take no acceleration.
     pub fn hold_open_buffers(&mut self) {
         if let Some(ob) = &self.open {
-            let r = self.sets[ob.set].range.clone();
-            ob.hold(&mut self.particles, r);
+            for f in &ob.fluids {
+                ob.hold(&mut self.particles, self.sets[f.set].range.clone());
+            }
         }
     }
 
@@ -226,20 +227,33 @@ impl<D: Dim> World<D> {
     /// buffer ([`OpenBoundaries::hold_shift`]).
     pub fn hold_open_shift(&self, shift: &mut [D::Vector]) {
         if let Some(ob) = &self.open {
-            let r = self.sets[ob.set].range.clone();
-            ob.hold_shift(&self.particles, r.clone(), &mut shift[r]);
+            for f in &ob.fluids {
+                let r = self.sets[f.set].range.clone();
+                ob.hold_shift(&self.particles, r.clone(), &mut shift[r]);
+            }
         }
     }
 
     /// Open boundaries, at the end of a step (its end time `t`): buffer state imposed or
     /// extrapolated, inlet particles created, particles past an outlet removed; the set ranges
-    /// after the fluid set shift and the fluid set is re-sorted when its count changed.
+    /// after a fluid set shift and the fluid set is re-sorted when its count changed (each fluid
+    /// set in turn).
     pub fn update_open_boundaries(&mut self, t: f64) {
         let Some(mut ob) = self.open.take() else { return };
-        let k = ob.set;
+        ob.set_time(t);
+        for j in 0..ob.fluids.len() {
+            self.update_open_set(&mut ob, j);
+        }
+        ob.commit();
+        self.open = Some(ob);
+    }
+
+    /// [`World::update_open_boundaries`] on the fluid set `ob.fluids[j]`.
+    fn update_open_set(&mut self, ob: &mut OpenBoundaries<D>, j: usize) {
+        let k = ob.fluids[j].set;
         let range = self.sets[k].range.clone();
         let (kind, h) = (self.physics.kernel, self.physics.h);
-        let changed = crate::with_kernel!(kind, h, D::N, |kern| ob.update(&kern, t, &mut self.particles, range.clone(), &self.grids[k], &self.lattice, &self.periodic));
+        let changed = crate::with_kernel!(kind, h, D::N, |kern| ob.update(&kern, j, &mut self.particles, range.clone(), &self.grids[k], &self.lattice, &self.periodic));
         let delta = changed.created as isize - changed.removed as isize;
         if changed.created + changed.removed > 0 {
             let shift = |i: usize| (i as isize + delta) as usize;
@@ -257,7 +271,6 @@ impl<D: Dim> World<D> {
             self.particles.permute_all(range, &order);
             self.grids[k] = grid;
         }
-        self.open = Some(ob);
     }
 
     /// What a pass walks over.

@@ -21,6 +21,12 @@
 //!   velocity is extrapolated (or prescribed), their density prescribed from the outlet pressure
 //!   (or extrapolated); a particle that leaves the far side of the buffer is removed.
 //!
+//! With several fluids each inlet brings one fluid (its buffer particles belong to that fluid's
+//! set) and outlets take every fluid: [`OpenBoundaries::update`] runs once per fluid set, each
+//! buffer particle extrapolated from the fluid of its own set, a prescribed pressure turned into
+//! its own fluid's density. A particle of another fluid that flows into an inlet's buffer is
+//! removed like fluid flowing back.
+//!
 //! A scene without open boundaries holds `None` in [`crate::world::World::open`] and runs none of
 //! this.
 
@@ -32,6 +38,7 @@ pub use extrapolate::Sources;
 pub use zone::{InflowLaw, Place, Zone, ZoneKind};
 
 use crate::dim::Dim;
+use crate::equations::eos::Tait;
 use crate::kernel::Kernel;
 use crate::neighbours::{Lattice, Periodic, SetGrid};
 use crate::particles::Particles;
@@ -51,22 +58,37 @@ pub struct Totals {
     pub mass_removed: f64,
 }
 
-/// The open boundaries of a world, acting on one fluid set.
+/// A fluid set the open boundaries act on.
+#[derive(Clone, Debug)]
+pub struct OpenFluid {
+    /// Index of the set in the world.
+    pub set: usize,
+    /// Its fluid (material index, as in [`ZoneKind::Inlet`]'s `fluid`).
+    pub fluid: usize,
+    /// Its name (`sph check`).
+    pub name: String,
+    /// Its equation of state: a prescribed pressure becomes this fluid's density.
+    pub eos: Tait,
+}
+
+/// The open boundaries of a world, acting on its fluid sets.
 #[derive(Clone, Debug)]
 pub struct OpenBoundaries<D: Dim> {
     /// The boundaries, inlets and outlets in scene order.
     pub zones: Vec<Zone<D>>,
-    /// Index of the fluid set they act on.
-    pub set: usize,
+    /// The fluid sets they act on, in set order.
+    pub fluids: Vec<OpenFluid>,
     /// Particle spacing [m].
     pub dx: f64,
     /// The next free particle id.
     pub next_id: u64,
     /// Per zone: what crossed it.
     pub totals: Vec<Totals>,
-    /// Ids of the inlet buffer particles after the last update, ascending (an inlet particle that
-    /// leaves its buffer into the fluid is replaced: only these are).
+    /// Ids of the inlet buffer particles after the last update, ascending, of every fluid set (an
+    /// inlet particle that leaves its buffer into the fluid is replaced: only these are).
     inlet_ids: Vec<u64>,
+    /// The inlet buffers' ids of the fluid sets updated so far in this step ([`OpenBoundaries::commit`]).
+    fresh_ids: Vec<u64>,
     /// Per particle of the set, scratch: (zone + 1 or 0, place).
     places: Vec<(u16, Place)>,
     /// Per zone: its lattice columns along each tangent.
@@ -83,36 +105,58 @@ pub struct Changed {
 }
 
 impl<D: Dim> OpenBoundaries<D> {
-    /// Open boundaries on fluid set `set` (storage `range`) of `ps`; `next_id` above every id.
-    pub fn new(zones: Vec<Zone<D>>, set: usize, dx: f64, ps: &Particles<D>, range: Range<usize>) -> Self {
+    /// Open boundaries on the fluid sets `fluids` (storage `ranges`, one per fluid) of `ps`;
+    /// `next_id` above every id.
+    pub fn new(zones: Vec<Zone<D>>, fluids: Vec<OpenFluid>, dx: f64, ps: &Particles<D>, ranges: &[Range<usize>]) -> Self {
         let next_id = ps.id.iter().max().map_or(0, |m| m + 1);
         let totals = vec![Totals::default(); zones.len()];
         let counts = zones.iter().map(|z| z.counts(dx)).collect();
-        let mut ob = OpenBoundaries { zones, set, dx, next_id, totals, inlet_ids: Vec::new(), places: Vec::new(), counts };
-        ob.classify(ps, range.clone());
-        ob.inlet_ids = ob.inlet_buffer_ids(ps, range);
+        let mut ob = OpenBoundaries { zones, fluids, dx, next_id, totals, inlet_ids: Vec::new(), fresh_ids: Vec::new(), places: Vec::new(), counts };
+        for r in ranges {
+            ob.classify(ps, r.clone());
+            let ids = ob.inlet_buffer_ids(ps, r.clone());
+            ob.fresh_ids.extend(ids);
+        }
+        ob.commit();
         ob
+    }
+
+    /// After [`OpenBoundaries::update`] has run on every fluid set: their inlet buffers' ids become
+    /// the ones the next step looks up.
+    pub fn commit(&mut self) {
+        self.inlet_ids = std::mem::take(&mut self.fresh_ids);
+        self.inlet_ids.sort_unstable();
     }
 
     /// What `sph check` prints: one line per boundary.
     pub fn describe(&self) -> Vec<String> {
-        let v = |d: Option<f64>| d.map_or("extrapolated".to_string(), |r| format!("{r} kg/m³"));
+        let many = self.fluids.len() > 1;
+        let v = |p: Option<f64>, eos: &Tait| p.map_or("density extrapolated".to_string(), |p| format!("pressure {p} Pa (density {} kg/m³)", eos.density(p)));
+        let first = self.fluids.first();
         self.zones
             .iter()
             .map(|z| match z.kind {
-                ZoneKind::Inlet { density } => format!(
-                    "{}: buffer {} m deep, velocity prescribed per column{}, density {}; particles created at the plane (Tafuni et al. 2018)",
+                ZoneKind::Inlet { pressure, fluid } => {
+                    let f = self.fluids.iter().find(|f| f.fluid == fluid).or(first);
+                    format!(
+                        "{}: {}buffer {} m deep, velocity prescribed per column{}, {}; particles created at the plane (Tafuni et al. 2018)",
+                        z.name,
+                        if many { format!("{}, ", f.map_or("", |f| &f.name)) } else { String::new() },
+                        z.depth,
+                        if z.law.is_some() { " (varying in time)" } else { "" },
+                        f.map_or(String::new(), |f| v(pressure, &f.eos))
+                    )
+                }
+                ZoneKind::Outlet { pressure, velocity } => format!(
+                    "{}: {}buffer {} m deep, velocity {}, {}; particles removed past the buffer",
                     z.name,
-                    z.depth,
-                    if z.law.is_some() { " (varying in time)" } else { "" },
-                    v(density)
-                ),
-                ZoneKind::Outlet { density, velocity } => format!(
-                    "{}: buffer {} m deep, velocity {}, density {}; particles removed past the buffer",
-                    z.name,
+                    if many { "every fluid, " } else { "" },
                     z.depth,
                     velocity.map_or("extrapolated".to_string(), |u| format!("{:?} m/s", &u[..D::N])),
-                    v(density)
+                    match (pressure, many) {
+                        (Some(p), true) => format!("pressure {p} Pa (each fluid's density)"),
+                        _ => first.map_or(String::new(), |f| v(pressure, &f.eos)),
+                    }
                 ),
             })
             .collect()
@@ -168,16 +212,22 @@ impl<D: Dim> OpenBoundaries<D> {
         });
     }
 
-    /// After a step, at the step's end time `t`: impose or extrapolate the buffer state (inlet
-    /// velocities from their law at `t`), create inlet particles, remove the particles past the
-    /// buffers. The set's grid must be the one of the step (positions moved
-    /// by at most half a step since). Returns what changed in count; when anything did, the set's
-    /// range in `ranges` has grown or shrunk and the caller must rebuild the grid.
-    #[allow(clippy::too_many_arguments)]
-    pub fn update<K: Kernel>(&mut self, k: &K, t: f64, ps: &mut Particles<D>, range: Range<usize>, grid: &SetGrid, lattice: &Lattice, periodic: &Periodic<D>) -> Changed {
+    /// Inlets with a time-dependent velocity: their columns' inflow at the step's end time `t`
+    /// (once per step, before [`OpenBoundaries::update`]).
+    pub fn set_time(&mut self, t: f64) {
         for z in &mut self.zones {
             z.set_time(t);
         }
+    }
+
+    /// After a step, on the fluid set `self.fluids[j]` (storage `range`): impose or extrapolate
+    /// the buffer state, create inlet particles, remove the particles past the buffers. The set's
+    /// grid must be the one of the step (positions moved by at most half a step since). Returns
+    /// what changed in count; when anything did, the set's range has grown or shrunk and the
+    /// caller must rebuild the grid. Call [`OpenBoundaries::commit`] once every set is updated.
+    #[allow(clippy::too_many_arguments)]
+    pub fn update<K: Kernel>(&mut self, k: &K, j: usize, ps: &mut Particles<D>, range: Range<usize>, grid: &SetGrid, lattice: &Lattice, periodic: &Periodic<D>) -> Changed {
+        let eos = self.fluids[j].eos;
         self.classify(ps, range.clone());
         let base = range.start;
         // Buffer particles and their ghosts.
@@ -193,12 +243,12 @@ impl<D: Dim> OpenBoundaries<D> {
         for (&l, val) in buffer.iter().zip(&values) {
             let i = base + l;
             let zone = &self.zones[self.places[l].0 as usize - 1];
-            let (rho_p, v_p) = match zone.kind {
-                ZoneKind::Inlet { density } => (density, None),
-                ZoneKind::Outlet { density, velocity } => (density, velocity),
+            let (p_p, v_p) = match zone.kind {
+                ZoneKind::Inlet { pressure, .. } => (pressure, None),
+                ZoneKind::Outlet { pressure, velocity } => (pressure, velocity),
             };
-            match (rho_p, val) {
-                (Some(r), _) => ps.rho[i] = r,
+            match (p_p, val) {
+                (Some(p), _) => ps.rho[i] = eos.density(p),
                 (None, Some((r, _))) => ps.rho[i] = *r,
                 _ => {}
             }
@@ -273,7 +323,8 @@ impl<D: Dim> OpenBoundaries<D> {
         let new_range = range.start..end + new.len();
         // The inlet buffers now: classified afresh (the new particles are in them).
         self.classify(ps, new_range.clone());
-        self.inlet_ids = self.inlet_buffer_ids(ps, new_range);
+        let ids = self.inlet_buffer_ids(ps, new_range);
+        self.fresh_ids.extend(ids);
         changed
     }
 }

@@ -8,17 +8,21 @@ use std::sync::Arc;
 /// either prescribed or extrapolated from the fluid).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum ZoneKind {
-    /// Inlet: its buffer particles take the prescribed velocity of their lattice column; their
-    /// density is prescribed (`Some(ρ)`) or extrapolated from the fluid (`None`).
+    /// Inlet of one fluid: its buffer particles take the prescribed velocity of their lattice
+    /// column; their pressure is prescribed (`Some(p)`, the density the fluid's equation of state
+    /// gives) or their density extrapolated from the fluid (`None`).
     Inlet {
-        /// Prescribed density [kg/m³], from the inlet's `pressure`; `None`: extrapolated.
-        density: Option<f64>,
+        /// Prescribed pressure [Pa]; `None`: density extrapolated.
+        pressure: Option<f64>,
+        /// The fluid that enters: index of its `[[fluid]]` (material).
+        fluid: usize,
     },
-    /// Outlet: its buffer particles' velocity is prescribed (`Some`) or extrapolated (`None`);
-    /// their density prescribed (`Some(ρ)`, from the outlet's `pressure`) or extrapolated.
+    /// Outlet, for every fluid: its buffer particles' velocity is prescribed (`Some`) or
+    /// extrapolated (`None`); their pressure prescribed (`Some(p)`: each fluid's density at p) or
+    /// their density extrapolated.
     Outlet {
-        /// Prescribed density [kg/m³]; `None`: extrapolated.
-        density: Option<f64>,
+        /// Prescribed pressure [Pa]; `None`: density extrapolated.
+        pressure: Option<f64>,
         /// Prescribed velocity [m/s] as D components; `None`: extrapolated.
         velocity: Option<[f64; 3]>,
     },
@@ -197,7 +201,7 @@ mod tests {
     fn classifies_and_mirrors() {
         let z = Zone::<D2> {
             name: "outlet[0]".into(),
-            kind: ZoneKind::Outlet { density: Some(1000.0), velocity: None },
+            kind: ZoneKind::Outlet { pressure: Some(0.0), velocity: None },
             origin: DVec2::new(1.0, 0.0),
             normal: DVec2::new(1.0, 0.0),
             tangents: vec![(DVec2::new(0.0, 1.0), 0.5)],

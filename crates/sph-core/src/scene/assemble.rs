@@ -311,7 +311,8 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>, gaug
     }
     // Open boundaries: the inlet buffers are seeded on their own lattice (fill particles there
     // and past any buffer are left out); a buffer reaching into a wall is refused.
-    let open = super::open::build::<D>(scene, cx, dx, support, materials.first().map(|m| m.eos), &tracer_setup.tracers)?;
+    let fluids: Vec<(String, Tait)> = materials.iter().map(|m| (m.name.clone(), m.eos)).collect();
+    let open = super::open::build::<D>(scene, cx, dx, support, &fluids, &tracer_setup.tracers)?;
     if let Some(open) = &open {
         for z in open.zones.iter().filter(|z| z.is_inlet()) {
             if !seeds.iter().any(|sd| {
@@ -325,7 +326,7 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>, gaug
         super::open::check_walls::<D>(cx, open, dx, &boundary_sets)?;
         for (_, inlet) in &open.inlets {
             for (x, v) in inlet.x.iter().zip(&inlet.v) {
-                seeds.push(Seed { x: *x, v: *v, p: None, fluid: 0, fill: 0 });
+                seeds.push(Seed { x: *x, v: *v, p: None, fluid: inlet.fluid, fill: 0 });
             }
         }
     }
@@ -400,7 +401,8 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>, gaug
 
     tracer_setup.install(&mut ps, &particle_fill, &particle_rho0);
     if let Some(open) = &open {
-        super::open::give_inlet_tracers(open, &mut ps, sets[0].range.clone());
+        let fluid_ranges: Vec<_> = sets.iter().filter(|s| matches!(s.kind, SetKind::Fluid { .. })).map(|s| s.range.clone()).collect();
+        super::open::give_inlet_tracers(open, &mut ps, &fluid_ranges);
     }
 
     // Domain.
@@ -514,9 +516,18 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>, gaug
     }
     let mut world = World::new(ps, sets, physics, settings, (lo, hi), bodies);
     if let Some(open) = open {
-        let f = world.fluid_sets().next().ok_or_else(|| cx.err("fill", "open boundaries need fluid"))?;
-        let r = world.sets[f].range.clone();
-        world.open = Some(crate::open_boundary::OpenBoundaries::new(open.zones, f, dx, &world.particles, r));
+        let fluids: Vec<crate::open_boundary::OpenFluid> = world
+            .fluid_sets()
+            .map(|k| {
+                let SetKind::Fluid { fluid } = world.sets[k].kind else { unreachable!("fluid_sets gives fluid sets") };
+                crate::open_boundary::OpenFluid { set: k, fluid, name: world.physics.materials[fluid].name.clone(), eos: world.physics.materials[fluid].eos }
+            })
+            .collect();
+        if fluids.is_empty() {
+            return Err(cx.err("fill", "open boundaries need fluid"));
+        }
+        let ranges: Vec<_> = fluids.iter().map(|f| world.sets[f.set].range.clone()).collect();
+        world.open = Some(crate::open_boundary::OpenBoundaries::new(open.zones, fluids, dx, &world.particles, &ranges));
     }
     if let Some(l) = linked {
         world.constraints = Box::new(l);

@@ -57,6 +57,8 @@ pub struct InletCfg {
     /// Tracer values of the water that enters (`{ dye = 1.0 }`; unnamed tracers 0): the buffer's
     /// particles keep them and every particle the inlet creates carries them.
     pub tracers: Option<std::collections::BTreeMap<String, f64>>,
+    /// The `[[fluid]]` that enters (its name; default the first fluid).
+    pub fluid: Option<String>,
 }
 
 /// The piecewise-linear factor of `time_factor` at `t` (points sorted by time, at least one).
@@ -91,10 +93,11 @@ pub struct OutletCfg {
     pub layers: Option<usize>,
 }
 
-/// An inlet's buffer particles: positions and velocities, to seed as fluid.
+/// An inlet's buffer particles: positions and velocities, to seed as fluid `fluid` (material index).
 pub(super) struct InletSeeds {
     pub(super) x: Vec<[f64; 3]>,
     pub(super) v: Vec<[f64; 3]>,
+    pub(super) fluid: usize,
 }
 
 /// Validated zones and, per inlet, its initial buffer particles.
@@ -103,8 +106,9 @@ pub(super) struct Open<D: Dim> {
     pub(super) inlets: Vec<(String, InletSeeds)>,
 }
 
-/// The scene's open boundaries; `None` for a closed scene.
-pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, dx: f64, support: f64, eos: Option<Tait>, tracers: &[crate::tracer::Tracer]) -> Result<Option<Open<D>>, SceneError> {
+/// The scene's open boundaries (`fluids`: each `[[fluid]]`'s name and equation of state); `None`
+/// for a closed scene.
+pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, dx: f64, support: f64, fluids: &[(String, Tait)], tracers: &[crate::tracer::Tracer]) -> Result<Option<Open<D>>, SceneError> {
     if scene.inlet.is_empty() && scene.outlet.is_empty() {
         return Ok(None);
     }
@@ -113,16 +117,15 @@ pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, dx: f64, support: f64, eos:
     if scene.simulation.scheme != SchemeKind::Wcsph {
         return Err(cx.err("simulation.scheme", format!("{why} with scheme = \"wcsph\" only so far ({first})")));
     }
-    if scene.fluid.len() > 1 {
-        return Err(cx.err("fluid", format!("{why} with one [[fluid]] only so far ({first})")));
-    }
     if scene.simulation.damping.is_some() {
         return Err(cx.err("simulation.damping", format!("damping would slow the inlet buffers: {why} without it ({first})")));
     }
     if let Some(k) = tracers.iter().position(|t| t.density_coefficient != 0.0) {
         return Err(cx.err(&format!("tracer[{k}].density_coefficient"), format!("{why} with tracers that do not set the rest density only so far ({first})")));
     }
-    let Some(eos) = eos else { return Err(cx.err("fluid", format!("{why} with a [[fluid]] ({first})"))) };
+    if fluids.is_empty() {
+        return Err(cx.err("fluid", format!("{why} with a [[fluid]] ({first})")));
+    }
     let default_layers = (support / dx - 1e-9).ceil() as usize;
     let periodic = scene.simulation.periodic.clone().unwrap_or_default();
     let mut zones = Vec::new();
@@ -173,12 +176,12 @@ pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, dx: f64, support: f64, eos:
         }
         // Internally the normal points from the fluid into the buffer.
         let normal = if inflow { n * -1.0 } else { n };
-        Ok(Zone { name: key.to_string(), kind: ZoneKind::Inlet { density: None }, origin: corners[0], normal, tangents, depth: layers as f64 * dx, margin: 0.5 * dx, inflow: Vec::new(), law: None, tracers: Vec::new() })
+        Ok(Zone { name: key.to_string(), kind: ZoneKind::Inlet { pressure: None, fluid: 0 }, origin: corners[0], normal, tangents, depth: layers as f64 * dx, margin: 0.5 * dx, inflow: Vec::new(), law: None, tracers: Vec::new() })
     };
     let pressure = |key: &str, p: &Option<PressureCfg>, default: Option<f64>| -> Result<Option<f64>, SceneError> {
         match p {
-            None => Ok(default.map(|p| eos.density(p))),
-            Some(PressureCfg::Number(p)) if p.is_finite() => Ok(Some(eos.density(*p))),
+            None => Ok(default),
+            Some(PressureCfg::Number(p)) if p.is_finite() => Ok(Some(*p)),
             Some(PressureCfg::Mode(m)) if m == "extrapolated" => Ok(None),
             Some(other) => Err(cx.err(key, format!("must be a number [Pa] or \"extrapolated\", got {other:?}"))),
         }
@@ -186,7 +189,14 @@ pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, dx: f64, support: f64, eos:
     for (i, c) in scene.inlet.iter().enumerate() {
         let key = format!("inlet[{i}]");
         let mut z = patch(&key, &c.segment, &c.rectangle, &c.normal, c.layers, true)?;
-        z.kind = ZoneKind::Inlet { density: pressure(&format!("{key}.pressure"), &c.pressure, None)? };
+        let fluid = match &c.fluid {
+            None => 0,
+            Some(n) => fluids.iter().position(|f| &f.0 == n).ok_or_else(|| {
+                cx.err(&format!("{key}.fluid"), format!("unknown fluid `{n}` (the [[fluid]] names: {})", fluids.iter().map(|f| f.0.as_str()).collect::<Vec<_>>().join(", ")))
+            })?,
+        };
+        let eos = fluids[fluid].1;
+        z.kind = ZoneKind::Inlet { pressure: pressure(&format!("{key}.pressure"), &c.pressure, None)?, fluid };
         z.tracers = super::tracers::values(tracers, cx, &key, c.tracers.as_ref())?;
         let vkey = format!("{key}.velocity");
         let inflow = z.normal * -1.0;
@@ -243,7 +253,7 @@ pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, dx: f64, support: f64, eos:
             }
             Ok(())
         };
-        let mut seeds = InletSeeds { x: Vec::new(), v: Vec::new() };
+        let mut seeds = InletSeeds { x: Vec::new(), v: Vec::new(), fluid };
         let mut vmax: f64 = 0.0;
         let counts = z.counts(dx);
         let columns = counts.iter().product::<usize>();
@@ -300,7 +310,7 @@ pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, dx: f64, support: f64, eos:
             }
             None => None,
         };
-        z.kind = ZoneKind::Outlet { density: pressure(&format!("{key}.pressure"), &c.pressure, Some(0.0))?, velocity };
+        z.kind = ZoneKind::Outlet { pressure: pressure(&format!("{key}.pressure"), &c.pressure, Some(0.0))?, velocity };
         zones.push(z);
     }
     // Buffers must not overlap: a particle belongs to one.
@@ -331,10 +341,10 @@ pub(super) fn check_walls<D: Dim>(cx: &Ctx, open: &Open<D>, dx: f64, walls: &[(S
     Ok(())
 }
 
-/// Give every particle of the fluid set `range` that lies in an inlet's buffer that inlet's
+/// Give every particle of the fluid sets `ranges` that lies in an inlet's buffer that inlet's
 /// tracer values (the buffer's particles took fill 0's when the tracers were installed).
-pub(super) fn give_inlet_tracers<D: Dim>(open: &Open<D>, ps: &mut Particles<D>, range: std::ops::Range<usize>) {
-    for i in range {
+pub(super) fn give_inlet_tracers<D: Dim>(open: &Open<D>, ps: &mut Particles<D>, ranges: &[std::ops::Range<usize>]) {
+    for i in ranges.iter().flat_map(|r| r.clone()) {
         if let Some(z) = open.zones.iter().find(|z| z.is_inlet() && z.place(ps.x[i]) == Place::Buffer) {
             z.give_tracers(&mut ps.tracers, i);
         }
