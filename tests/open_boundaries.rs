@@ -129,6 +129,98 @@ fn channel_profile_and_flux(overrides: &[&str]) {
     assert!((flux_slab / flux_in - 1.0).abs() < 0.02, "slab flux estimate at x = 2H {flux_slab} against inlet flux {flux_in}");
 }
 
+/// Two fluids through open boundaries (`cases/channel_two_fluids_2d.toml`): water (1000 kg/m³)
+/// enters through an inlet over the channel's lower half and an oil (800 kg/m³) through one over
+/// its upper half, both at the uniform U, and both leave through one outlet. With one dynamic
+/// viscosity μ for both the developed flow is the one-fluid parabola u = 6 U y (H − y)/H² across
+/// the interface (velocity and shear stress continuous at y = H/2, where the parabola is
+/// symmetric), so over t ∈ [3, 5] s at x = 2H: the profile of both fluids together within 2% of
+/// 1.5U (as the one-fluid channel); each inlet creates ρ_k U H/2 within 1%, and the net mass of each
+/// fluid crossing x = 2H and the outlet's removals balance it within 1% (each fluid carries half
+/// the flow); the interface stays at H/2: the water's volume depth in the slab at 2H (Σ m/ρ over
+/// its width) within half a particle spacing of H/2 at every frame (the interface repulsion
+/// keeps a gap of under a spacing between the fluids). Measured: profile 1.73%, inlets exact,
+/// crossings 0.00% (water) and −0.25% (oil), outlet −0.53%, depths 0.487–0.513 m (±0.25 dx).
+#[test]
+fn two_fluids_enter_through_their_own_inlets_and_keep_their_interface() {
+    let mut sim = case("channel_two_fluids_2d", &[]);
+    let dx = 0.05;
+    let nb = (H / dx).round() as usize;
+    let (t0, t1, xs, width) = (3.0, 5.0, 2.0 * H, 0.5);
+    let rho = [1000.0, 800.0];
+    advance(&mut sim, t0);
+    let at = |sim: &sph_core::Simulation| {
+        let t = sim.open_boundary_totals();
+        assert_eq!(t.iter().map(|z| z.0.as_str()).collect::<Vec<_>>(), ["inlet[0]", "inlet[1]", "outlet[0]"]);
+        [t[0].1.mass_created, t[1].1.mass_created, t[2].1.mass_removed]
+    };
+    let before = at(&sim);
+    let mut prev = sim.frame();
+    let (mut sum_u, mut count) = (vec![0.0; nb], vec![0usize; nb]);
+    let mut crossed = [0.0; 2];
+    let mut t = t0;
+    while t < t1 - 1e-9 {
+        t += 0.1;
+        advance(&mut sim, t);
+        let f = sim.frame();
+        let d = f.dimension;
+        let mut depth = 0.0;
+        for i in (0..f.len()).filter(|&i| f.kind[i] == 0) {
+            let (x, y, u) = (f.position[i * d], f.position[i * d + 1], f.velocity[i * d]);
+            assert!(f.material[i] < 2, "a fluid particle of material {}", f.material[i]);
+            if (x - xs).abs() < 0.5 * width {
+                let b = ((y / dx).floor().max(0.0) as usize).min(nb - 1);
+                sum_u[b] += u - 6.0 * U * y * (H - y) / (H * H);
+                count[b] += 1;
+                if f.material[i] == 0 {
+                    depth += f.mass[i] / f.density[i] / width;
+                }
+            }
+        }
+        println!("t = {t:.1} s: water depth at x = 2H {depth:.4} m");
+        assert!((depth - 0.5 * H).abs() < 0.5 * dx, "t = {t:.1} s: the water's depth at x = 2H is {depth} m (H/2 = {})", 0.5 * H);
+        for (q, c) in crossed.iter_mut().enumerate() {
+            let mine = |fr: &sph_core::Frame| {
+                let mut g = fr.clone();
+                for k in 0..g.len() {
+                    if g.material[k] as usize != q {
+                        g.kind[k] = 9;
+                    }
+                }
+                g
+            };
+            *c += net_crossing(&mine(&prev), &mine(&f), xs);
+        }
+        prev = f;
+    }
+    let after = at(&sim);
+    let span = t1 - t0;
+    let worst = (0..nb).map(|b| (sum_u[b] / count[b] as f64).abs() / (1.5 * U)).fold(0.0, f64::max);
+    println!("profile at x = 2H, both fluids: max |u − u_parabola| = {:.2}% of 1.5U", 100.0 * worst);
+    let created: Vec<f64> = (0..2).map(|q| (after[q] - before[q]) / span).collect();
+    let removed = (after[2] - before[2]) / span;
+    for q in 0..2 {
+        let nominal = rho[q] * U * 0.5 * H;
+        println!("fluid {q}: created {:.2}, crossing x = 2H {:.2} kg/s/m (nominal {nominal})", created[q], crossed[q] / span);
+        assert!((created[q] / nominal - 1.0).abs() < 0.01, "fluid {q}: inlet flux {} against {nominal}", created[q]);
+        assert!((crossed[q] / span / created[q] - 1.0).abs() < 0.01, "fluid {q}: flux across x = 2H {} against its inlet's {}", crossed[q] / span, created[q]);
+    }
+    let total_in = created[0] + created[1];
+    println!("outlet removed {removed:.2} kg/s/m against {total_in:.2} created");
+    assert!((removed / total_in - 1.0).abs() < 0.01, "outlet flux {removed} against the inlets' {total_in}");
+    assert!(worst < 0.02, "profile error {:.2}% of the centreline speed (target 2%)", 100.0 * worst);
+}
+
+/// Several fluids at open boundaries: an inlet names a `[[fluid]]` that exists.
+#[test]
+fn an_inlet_names_a_known_fluid() {
+    let text = std::fs::read_to_string(root().join("cases/channel_two_fluids_2d.toml")).unwrap();
+    let bad = text.replacen("fluid = \"oil\"\n\n[[outlet]]", "fluid = \"brine\"\n\n[[outlet]]", 1);
+    assert_ne!(bad, text);
+    let err = sph_core::Simulation::from_toml_str(&bad, "two.toml", &[]).err().expect("an unknown inlet fluid must be refused").to_string();
+    assert!(err.contains("inlet[1].fluid") && err.contains("brine") && err.contains("water, oil"), "{err}");
+}
+
 /// A time-dependent inlet: the channel's inflow pulses, u(t) = U (1 + ½ sin 2πt/T), T = 4 s (an
 /// expression in t). Over two periods, sampled every 0.1 s: the mass created at the inlet follows
 /// the law's ρ H ∫₀ᵗ u dt within one buffer layer, ρ H dx = 50 kg/m (the buffer spawns whole

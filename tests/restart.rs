@@ -155,6 +155,7 @@ fn resumes_bit_for_bit(case_name: &str, overrides: &[&str], stop: f64) {
         let files = same_files(&full, &dir);
         assert_eq!(c.frame(), a.frame(), "{case_name}: final state differs");
         assert_eq!(c.bodies(), a.bodies());
+        assert_eq!(c.open_boundary_totals(), a.open_boundary_totals());
         assert_eq!(c.peak_density_error(), a.peak_density_error());
         assert_eq!(c.solver_stats(), a.solver_stats());
         assert_eq!(c.warnings(), a.warnings());
@@ -211,6 +212,19 @@ fn three_d_joints_resume_bit_for_bit() {
 #[test]
 fn body_3d_resumes_bit_for_bit() {
     resumes_bit_for_bit("body_3d", &[], 0.6);
+}
+
+/// Open boundaries: the next free id, the inlet buffers' ids and what crossed each boundary come
+/// from the checkpoint (particles created and removed before and after the stop).
+#[test]
+fn channel_through_open_boundaries_resumes_bit_for_bit() {
+    resumes_bit_for_bit("channel_inlet_2d", &["simulation.end_time=0.6", "simulation.output_interval=0.1", "simulation.checkpoint_interval=0.2"], 0.6);
+}
+
+/// Two fluids entering through their own inlets: the inlet buffers' ids of both fluid sets.
+#[test]
+fn two_fluid_channel_resumes_bit_for_bit() {
+    resumes_bit_for_bit("channel_two_fluids_2d", &["simulation.end_time=0.6", "simulation.output_interval=0.1", "simulation.checkpoint_interval=0.2"], 0.6);
 }
 
 #[test]

@@ -262,7 +262,8 @@ class Scene:
         ``rectangle`` (3D, three corners), ``normal`` (the flow direction, into the fluid),
         ``velocity`` (a speed along the normal, an expression in x, y, z and time t, or a vector
         [m/s]) and optional ``pressure`` [Pa] or ``"extrapolated"``, ``layers``, ``time_factor``
-        (``[[t, factor], ...]``, piecewise linear, multiplying the velocity)."""
+        (``[[t, factor], ...]``, piecewise linear, multiplying the velocity), ``tracers``
+        (``{"dye": 1.0}``), ``fluid`` (the ``[[fluid]]`` name that enters; default the first)."""
         self.inlet.append({"normal": _plain(normal), "velocity": _plain(velocity), **_plain(keys)})
         return self
 

@@ -74,3 +74,33 @@ def test_dye_enters_through_the_inlet_as_a_numpy_tracer(tmp_path) -> None:
     rows = (tmp_path / "probes.csv").read_text().strip().splitlines()
     assert len(rows) - 1 == 11  # t = 0, 0.05, ..., 0.5
     assert len(sph_rs.read_output(str(tmp_path))) == 3  # t = 0, 0.25, 0.5
+
+
+def test_two_fluids_enter_through_their_own_inlets() -> None:
+    # Water through the lower half of the inlet plane, oil through the upper half (``fluid`` on
+    # each inlet), one outlet for both: the particles each inlet creates are of its fluid (the
+    # ``materials`` array: 0 water, 1 oil; masses ρ dx² = 10 and 8 kg/m), and their mass created
+    # by t = 0.5 s is ρ_k U (H/2) t to one buffer layer (ρ_k (H/2) dx).
+    s = sph_rs.Scene(dimension=2, dx=0.1, end_time=0.5, output_interval=0.1, h_over_dx=2.0)
+    s.add_fluid("water", density=1000.0, viscosity=0.1, reference_speed=1.5)
+    s.add_fluid("oil", density=800.0, viscosity=0.125)
+    s.add_fill(box=([0.0, 0.0], [2.4, 0.5]), fluid="water", velocity=[1.0, 0.0], hydrostatic=False)
+    s.add_fill(box=([0.0, 0.5], [2.4, 1.0]), fluid="oil", velocity=[1.0, 0.0], hydrostatic=False)
+    s.add_boundary(box=([-0.8, 0.0], [2.8, 1.0]), open=("left", "right"))
+    s.add_inlet(normal=[1.0, 0.0], velocity=1.0, segment=[[0.0, 0.0], [0.0, 0.5]], fluid="water")
+    s.add_inlet(normal=[1.0, 0.0], velocity=1.0, segment=[[0.0, 0.5], [0.0, 1.0]], fluid="oil")
+    s.add_outlet(normal=[1.0, 0.0], segment=[[2.0, 0.0], [2.0, 1.0]])
+    assert sph_rs.Scene.from_toml(s.to_toml()) == s
+    sim = s.build()
+    ids0 = sim.ids.copy()
+    sim.run(until=0.5, progress=False)
+    water, oil, _ = sim.open_boundaries
+    for inlet, rho in ((water, 1000.0), (oil, 800.0)):
+        assert abs(inlet["mass_created"] - rho * 0.5 * 0.5) <= rho * 0.5 * 0.1, inlet
+        assert inlet["mass_created"] == pytest.approx(rho * 0.01 * inlet["created"])
+    f = sim.frame()
+    new = np.isin(f.ids, ids0, invert=True) & (f.kinds == 0)
+    assert new.sum() > 0
+    assert set(np.unique(f.materials[new])) == {0, 1}
+    assert np.allclose(f.masses[new], np.where(f.materials[new] == 0, 10.0, 8.0))
+

@@ -162,19 +162,12 @@ impl<D: Dim> OpenBoundaries<D> {
             .collect()
     }
 
-    /// Where each particle of `range` lies: the first zone whose buffer (or beyond) holds it.
+    /// Where each particle of `range` lies: the first zone whose buffer (or beyond) holds it
+    /// over its patch, else the first that holds it within its margin ([`locate`]).
     fn classify(&mut self, ps: &Particles<D>, range: Range<usize>) {
         let zones = &self.zones;
         self.places.clear();
-        self.places.par_extend(ps.x[range].par_iter().with_min_len(1024).map(|&x| {
-            for (z, zone) in zones.iter().enumerate() {
-                let p = zone.place(x);
-                if p != Place::Fluid {
-                    return (z as u16 + 1, p);
-                }
-            }
-            (0, Place::Fluid)
-        }));
+        self.places.par_extend(ps.x[range].par_iter().with_min_len(1024).map(|&x| locate(zones, x)));
     }
 
     fn inlet_buffer_ids(&self, ps: &Particles<D>, range: Range<usize>) -> Vec<u64> {
@@ -277,7 +270,9 @@ impl<D: Dim> OpenBoundaries<D> {
                 continue;
             }
             // It was an inlet buffer particle; which inlet now holds it just behind the plane?
-            if let Some(zi) = self.zones.iter().position(|zn| zn.is_inlet() && zn.s(ps.x[i]) < 0.0 && zn.over_patch(ps.x[i])) {
+            let behind = |zn: &Zone<D>, margin: f64| zn.is_inlet() && zn.s(ps.x[i]) < 0.0 && zn.over_patch_within(ps.x[i], margin);
+            let found = self.zones.iter().position(|zn| behind(zn, 0.0)).or_else(|| self.zones.iter().position(|zn| behind(zn, zn.margin)));
+            if let Some(zi) = found {
                 spawn.push((i, zi));
             }
         }
@@ -327,4 +322,24 @@ impl<D: Dim> OpenBoundaries<D> {
         self.fresh_ids.extend(ids);
         changed
     }
+}
+
+/// Where `x` lies among `zones`: (zone + 1, place) of the first zone whose buffer (or beyond)
+/// holds it over its patch, else of the first that holds it within its margin; (0, fluid) when
+/// none does. Zones side by side (two inlets of two fluids) share the margin at their common
+/// edge: a particle there belongs to the zone it lies over.
+fn locate<D: Dim>(zones: &[Zone<D>], x: D::Vector) -> (u16, Place) {
+    let mut within = (0, Place::Fluid);
+    for (z, zone) in zones.iter().enumerate() {
+        let p = zone.place(x);
+        if p != Place::Fluid {
+            if zone.over_patch_within(x, 0.0) {
+                return (z as u16 + 1, p);
+            }
+            if within.0 == 0 {
+                within = (z as u16 + 1, p);
+            }
+        }
+    }
+    within
 }

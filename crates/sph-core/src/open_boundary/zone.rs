@@ -96,10 +96,18 @@ impl<D: Dim> Zone<D> {
     /// True when `x` projects onto the patch (within the margin).
     #[inline]
     pub fn over_patch(&self, x: D::Vector) -> bool {
+        self.over_patch_within(x, self.margin)
+    }
+
+    /// True when `x` projects onto the patch widened by `margin` [m] (0: the patch itself; two
+    /// patches side by side share their edge's margins, and a position there belongs to the one
+    /// it lies over).
+    #[inline]
+    pub fn over_patch_within(&self, x: D::Vector, margin: f64) -> bool {
         let r = x - self.origin;
         self.tangents.iter().all(|&(t, len)| {
             let c = D::dot(r, t);
-            c >= -self.margin && c <= len + self.margin
+            c >= -margin && c <= len + margin
         })
     }
 

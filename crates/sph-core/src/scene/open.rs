@@ -313,10 +313,12 @@ pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, dx: f64, support: f64, flui
         z.kind = ZoneKind::Outlet { pressure: pressure(&format!("{key}.pressure"), &c.pressure, Some(0.0))?, velocity };
         zones.push(z);
     }
-    // Buffers must not overlap: a particle belongs to one.
+    // Buffers must not overlap: a particle belongs to one (patches may touch: side by side they
+    // share only their margins).
+    let bare = |z: &Zone<D>| Zone { margin: 0.0, ..z.clone() };
     for (a, za) in zones.iter().enumerate() {
         for zb in &zones[a + 1..] {
-            if za.lattice(dx).iter().any(|&x| zb.place(x) != Place::Fluid) {
+            if za.lattice(dx).iter().any(|&x| bare(zb).place(x) != Place::Fluid) || zb.lattice(dx).iter().any(|&x| bare(za).place(x) != Place::Fluid) {
                 return Err(cx.err(&zb.name, format!("its buffer overlaps the buffer of {}", za.name)));
             }
         }
