@@ -518,18 +518,7 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>, gaug
     }
     let mut world = World::new(ps, sets, physics, settings, (lo, hi), bodies);
     if let Some(open) = open {
-        let fluids: Vec<crate::open_boundary::OpenFluid> = world
-            .fluid_sets()
-            .map(|k| {
-                let SetKind::Fluid { fluid } = world.sets[k].kind else { unreachable!("fluid_sets gives fluid sets") };
-                crate::open_boundary::OpenFluid { set: k, fluid, name: world.physics.materials[fluid].name.clone(), eos: world.physics.materials[fluid].eos }
-            })
-            .collect();
-        if fluids.is_empty() {
-            return Err(cx.err("fill", "open boundaries need fluid"));
-        }
-        let ranges: Vec<_> = fluids.iter().map(|f| world.sets[f.set].range.clone()).collect();
-        world.open = Some(crate::open_boundary::OpenBoundaries::new(open.zones, fluids, dx, &world.particles, &ranges));
+        super::open::install(&cx, &mut world, open, dx)?;
     }
     if let Some(l) = linked {
         world.constraints = Box::new(l);

@@ -8,7 +8,8 @@ use super::{Scene, SchemeKind, Value};
 use crate::dim::Dim;
 use crate::equations::eos::Tait;
 use crate::error::SceneError;
-use crate::open_boundary::{InflowLaw, Place, Zone, ZoneKind};
+use crate::open_boundary::{InflowLaw, OpenBoundaries, OpenFluid, Place, Zone, ZoneKind};
+use crate::world::World;
 use crate::particles::{Particles, SetKind};
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
@@ -351,6 +352,24 @@ pub(super) fn give_inlet_tracers<D: Dim>(open: &Open<D>, ps: &mut Particles<D>, 
             z.give_tracers(&mut ps.tracers, i);
         }
     }
+}
+
+/// Give `world` its open boundaries, acting on every fluid set.
+pub(super) fn install<D: Dim>(cx: &Ctx, world: &mut World<D>, open: Open<D>, dx: f64) -> Result<(), SceneError> {
+    let fluids: Vec<OpenFluid> = world
+        .fluid_sets()
+        .map(|k| {
+            let SetKind::Fluid { fluid } = world.sets[k].kind else { unreachable!("fluid_sets gives fluid sets") };
+            let m = &world.physics.materials[fluid];
+            OpenFluid { set: k, fluid, name: m.name.clone(), eos: m.eos }
+        })
+        .collect();
+    if fluids.is_empty() {
+        return Err(cx.err("fill", "open boundaries need fluid"));
+    }
+    let ranges: Vec<_> = fluids.iter().map(|f| world.sets[f.set].range.clone()).collect();
+    world.open = Some(OpenBoundaries::new(open.zones, fluids, dx, &world.particles, &ranges));
+    Ok(())
 }
 
 /// Check that every buffer lies inside the domain `[lo, hi]`.
