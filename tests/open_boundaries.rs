@@ -323,6 +323,83 @@ fn a_dam_break_flows_out_through_an_outlet() {
     assert!(deepest < ritter + 2.0 * dx, "the water piled up at the outlet: {deepest} m deep at t = {when} s (4H/9 = {ritter} m)");
 }
 
+/// An open channel with a free surface (`cases/open_channel_2d.toml`): water enters at U = 0.5
+/// m/s through an inlet with a water level d = 0.5 m (its buffer below the level only, hydrostatic
+/// under it), runs over a free-slip floor and leaves through an outlet held at the same level
+/// (hydrostatic pressure, velocity extrapolated); Fr = 0.23, dx = d/20. Nothing slows the water,
+/// so the exact solution is uniform flow at depth d and speed U. Over t ∈ [3, 6] s, every 0.25 s,
+/// on x ∈ [0.5, 2.5] m: the mean depth Σ(m/ρ)/length within 2% of d and the mean speed within 2%
+/// of U (the start-up's surface wave, ±4% at t = 2 s, has decayed to ±1.5%); the free surface
+/// (the highest particle in each 0.1 m, + dx/2) within half a spacing of d everywhere; the mass
+/// created equals ρUd per second within 1% and the mass removed equals it within 2%.
+/// Measured: depth −1.12…−0.38%, speed −0.29…+1.45%, surface within 0.0093 m (0.37 dx), created
+/// +0.39% (whole buffer columns), removed −1.12%. With the
+/// outlet's pressure extrapolated instead (no level downstream: a subcritical channel needs
+/// one), the water piled up: +4% depth and −11% speed at the outlet in 6 s.
+#[test]
+fn an_open_channel_keeps_its_water_level_between_level_boundaries() {
+    let mut sim = case("open_channel_2d", &[]);
+    let (d, u0, dx, rho) = (0.5, 0.5, 0.025, 1000.0);
+    let (t0, t1) = (3.0, 6.0);
+    let (x0, x1) = (0.5, 2.5);
+    advance(&mut sim, t0);
+    let at = |sim: &sph_core::Simulation| {
+        let t = sim.open_boundary_totals();
+        (t[0].1.mass_created, t[1].1.mass_removed)
+    };
+    let (c0, r0) = at(&sim);
+    let mut t = t0;
+    let (mut worst_depth, mut worst_u, mut worst_surface): (f64, f64, f64) = (0.0, 0.0, 0.0);
+    while t < t1 - 1e-9 {
+        t += 0.25;
+        advance(&mut sim, t);
+        let f = sim.frame();
+        let dm = f.dimension;
+        let span: Vec<usize> = (0..f.len()).filter(|&i| f.kind[i] == 0 && f.position[i * dm] > x0 && f.position[i * dm] < x1).collect();
+        let depth = span.iter().map(|&i| f.mass[i] / f.density[i]).sum::<f64>() / (x1 - x0);
+        let mass: f64 = span.iter().map(|&i| f.mass[i]).sum();
+        let u = span.iter().map(|&i| f.mass[i] * f.velocity[i * dm]).sum::<f64>() / mass;
+        let mut tops = vec![f64::MIN; 20];
+        for &i in &span {
+            let b = (((f.position[i * dm] - x0) / 0.1) as usize).min(19);
+            tops[b] = tops[b].max(f.position[i * dm + 1] + 0.5 * dx);
+        }
+        let surface = tops.iter().map(|&y| (y - d).abs()).fold(0.0, f64::max);
+        println!("t = {t:.2} s: depth {depth:.4} m ({:+.2}%), speed {u:.4} m/s ({:+.2}%), surface within {surface:.4} m of d", 100.0 * (depth / d - 1.0), 100.0 * (u / u0 - 1.0));
+        worst_depth = worst_depth.max((depth / d - 1.0).abs());
+        worst_u = worst_u.max((u / u0 - 1.0).abs());
+        worst_surface = worst_surface.max(surface);
+    }
+    let (c1, r1) = at(&sim);
+    let nominal = rho * u0 * d;
+    let (created, removed) = ((c1 - c0) / (t1 - t0), (r1 - r0) / (t1 - t0));
+    println!("created {created:.2}, removed {removed:.2} kg/s/m (ρUd = {nominal})");
+    assert!(worst_depth < 0.02, "depth off by {:.2}% of d", 100.0 * worst_depth);
+    assert!(worst_u < 0.02, "speed off by {:.2}% of U", 100.0 * worst_u);
+    assert!(worst_surface < 0.5 * dx, "the free surface is {worst_surface} m from the level (half a spacing: {})", 0.5 * dx);
+    assert!((created / nominal - 1.0).abs() < 0.01, "inlet flux {created} against ρUd = {nominal}");
+    assert!((removed / nominal - 1.0).abs() < 0.02, "outlet flux {removed} against ρUd = {nominal}");
+}
+
+/// A water level is a height against gravity that sets the buffer's pressure: refused with a
+/// `pressure`, without gravity, on an inlet whose normal is not horizontal, or below every buffer
+/// particle.
+#[test]
+fn water_levels_are_validated() {
+    let text = std::fs::read_to_string(root().join("cases/open_channel_2d.toml")).unwrap();
+    let refused = |from: &str, to: &str, key: &str, says: &str| {
+        let bad = text.replacen(from, to, 1);
+        assert_ne!(bad, text, "{from}");
+        let err = sph_core::Simulation::from_toml_str(&bad, "channel.toml", &[]).err().unwrap_or_else(|| panic!("{to}: accepted")).to_string();
+        assert!(err.contains(key) && err.contains(says), "{to}: {err}");
+    };
+    refused("water_level = 0.5\n", "water_level = 0.5\npressure = 100.0\n", "inlet[0].water_level", "not both");
+    refused("gravity = [0.0, -9.81]", "gravity = [0.0, 0.0]", "inlet[0].water_level", "gravity");
+    refused("gravity = [0.0, -9.81]", "gravity = [-1.0, -9.81]", "inlet[0].normal", "horizontal");
+    refused("water_level = 0.5\n", "water_level = -0.1\n", "inlet[0].water_level", "below every buffer particle");
+    refused("water_level = 0.5    ", "water_level = nan    ", "outlet[0].water_level", "finite");
+}
+
 /// Open boundaries in 3D (rectangular patches): a square duct, 0.2 m × 0.2 m inside adami2012
 /// walls, fluid entering through an inlet rectangle at U = 0.5 m/s (uniform) and leaving through
 /// an outlet rectangle 1 m downstream, ν = 0.01 m²/s (Re = U·0.2/ν = 10), 8 particles across,

@@ -263,14 +263,15 @@ class Scene:
         ``velocity`` (a speed along the normal, an expression in x, y, z and time t, or a vector
         [m/s]) and optional ``pressure`` [Pa] or ``"extrapolated"``, ``layers``, ``time_factor``
         (``[[t, factor], ...]``, piecewise linear, multiplying the velocity), ``tracers``
-        (``{"dye": 1.0}``), ``fluid`` (the ``[[fluid]]`` name that enters; default the first)."""
+        (``{"dye": 1.0}``), ``fluid`` (the ``[[fluid]]`` name that enters; default the first),
+        ``water_level`` (a free surface at the inlet: the buffer below it, hydrostatic) [m]."""
         self.inlet.append({"normal": _plain(normal), "velocity": _plain(velocity), **_plain(keys)})
         return self
 
     def add_outlet(self, normal: Sequence[float], **keys: Any) -> Scene:
         """Append an ``[[outlet]]``: ``segment``/``rectangle``, ``normal`` (the flow direction, out of
-        the fluid) and optional ``velocity`` (default ``"extrapolated"``), ``pressure`` [Pa] (default 0),
-        ``layers``."""
+        the fluid) and optional ``velocity`` (default ``"extrapolated"``), ``pressure`` [Pa] (default 0)
+        or ``water_level`` [m] (the downstream level: hydrostatic pressure under it), ``layers``."""
         self.outlet.append({"normal": _plain(normal), **_plain(keys)})
         return self
 

@@ -35,7 +35,7 @@ mod snapshot;
 mod zone;
 
 pub use extrapolate::Sources;
-pub use zone::{InflowLaw, Place, Zone, ZoneKind};
+pub use zone::{InflowLaw, Place, WaterLevel, Zone, ZoneKind};
 
 use crate::dim::Dim;
 use crate::equations::eos::Tait;
@@ -136,7 +136,7 @@ impl<D: Dim> OpenBoundaries<D> {
         self.zones
             .iter()
             .map(|z| match z.kind {
-                ZoneKind::Inlet { pressure, fluid } => {
+                ZoneKind::Inlet { pressure, fluid, level } => {
                     let f = self.fluids.iter().find(|f| f.fluid == fluid).or(first);
                     format!(
                         "{}: {}buffer {} m deep, velocity prescribed per column{}, {}; particles created at the plane (Tafuni et al. 2018)",
@@ -144,10 +144,21 @@ impl<D: Dim> OpenBoundaries<D> {
                         if many { format!("{}, ", f.map_or("", |f| &f.name)) } else { String::new() },
                         z.depth,
                         if z.law.is_some() { " (varying in time)" } else { "" },
-                        f.map_or(String::new(), |f| v(pressure, &f.eos))
+                        match level {
+                            Some(l) => format!("water level {} m (buffer below it, hydrostatic pressure)", l.height),
+                            None => f.map_or(String::new(), |f| v(pressure, &f.eos)),
+                        }
                     )
                 }
-                ZoneKind::Outlet { pressure, velocity } => format!(
+                ZoneKind::Outlet { level: Some(l), velocity, .. } => format!(
+                    "{}: {}buffer {} m deep, velocity {}, water level {} m (hydrostatic pressure under it); particles removed past the buffer",
+                    z.name,
+                    if many { "every fluid, " } else { "" },
+                    z.depth,
+                    velocity.map_or("extrapolated".to_string(), |u| format!("{:?} m/s", &u[..D::N])),
+                    l.height
+                ),
+                ZoneKind::Outlet { pressure, velocity, .. } => format!(
                     "{}: {}buffer {} m deep, velocity {}, {}; particles removed past the buffer",
                     z.name,
                     if many { "every fluid, " } else { "" },
@@ -237,8 +248,10 @@ impl<D: Dim> OpenBoundaries<D> {
             let i = base + l;
             let zone = &self.zones[self.places[l].0 as usize - 1];
             let (p_p, v_p) = match zone.kind {
+                ZoneKind::Inlet { level: Some(l), .. } => (Some(eos.background + eos.rho0 * l.g * l.depth::<D>(ps.x[i])), None),
                 ZoneKind::Inlet { pressure, .. } => (pressure, None),
-                ZoneKind::Outlet { pressure, velocity } => (pressure, velocity),
+                ZoneKind::Outlet { level: Some(l), velocity, .. } => (Some(eos.background + eos.rho0 * l.g * l.depth::<D>(ps.x[i])), velocity),
+                ZoneKind::Outlet { pressure, velocity, .. } => (pressure, velocity),
             };
             match (p_p, val) {
                 (Some(p), _) => ps.rho[i] = eos.density(p),

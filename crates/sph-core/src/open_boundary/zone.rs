@@ -12,20 +12,45 @@ pub enum ZoneKind {
     /// column; their pressure is prescribed (`Some(p)`, the density the fluid's equation of state
     /// gives) or their density extrapolated from the fluid (`None`).
     Inlet {
-        /// Prescribed pressure [Pa]; `None`: density extrapolated.
+        /// Prescribed pressure [Pa]; `None`: density extrapolated (or set by `level`).
         pressure: Option<f64>,
         /// The fluid that enters: index of its `[[fluid]]` (material).
         fluid: usize,
+        /// A free surface at the inlet: its buffer holds water below this level only, in
+        /// hydrostatic balance under it.
+        level: Option<WaterLevel>,
     },
     /// Outlet, for every fluid: its buffer particles' velocity is prescribed (`Some`) or
     /// extrapolated (`None`); their pressure prescribed (`Some(p)`: each fluid's density at p) or
     /// their density extrapolated.
     Outlet {
-        /// Prescribed pressure [Pa]; `None`: density extrapolated.
+        /// Prescribed pressure [Pa]; `None`: density extrapolated (or set by `level`).
         pressure: Option<f64>,
+        /// A free surface at the outlet (the downstream level of a subcritical channel): its
+        /// buffer takes the hydrostatic pressure under it.
+        level: Option<WaterLevel>,
         /// Prescribed velocity [m/s] as D components; `None`: extrapolated.
         velocity: Option<[f64; 3]>,
     },
+}
+
+/// The free-surface level of an inlet (a river, a spillway fed from a reservoir): the buffer's
+/// particles lie below it and take the hydrostatic pressure p = p_b + ρ₀ g (level − height).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WaterLevel {
+    /// Height of the free surface [m], measured along `up`.
+    pub height: f64,
+    /// Unit vector against gravity (D components used).
+    pub up: [f64; 3],
+    /// |g| [m/s²].
+    pub g: f64,
+}
+
+impl WaterLevel {
+    /// Depth of `x` below the level [m] (0 above it).
+    pub fn depth<D: Dim>(&self, x: D::Vector) -> f64 {
+        (self.height - D::dot(x, D::from_slice(&self.up[..D::N]))).max(0.0)
+    }
 }
 
 /// One open boundary. Positions are classified by their signed distance s = (x − o)·n along the
@@ -209,7 +234,7 @@ mod tests {
     fn classifies_and_mirrors() {
         let z = Zone::<D2> {
             name: "outlet[0]".into(),
-            kind: ZoneKind::Outlet { pressure: Some(0.0), velocity: None },
+            kind: ZoneKind::Outlet { pressure: Some(0.0), level: None, velocity: None },
             origin: DVec2::new(1.0, 0.0),
             normal: DVec2::new(1.0, 0.0),
             tangents: vec![(DVec2::new(0.0, 1.0), 0.5)],

@@ -314,7 +314,7 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>, gaug
     // Open boundaries: the inlet buffers are seeded on their own lattice (fill particles there
     // and past any buffer are left out); a buffer reaching into a wall is refused.
     let fluids: Vec<(String, Tait)> = materials.iter().map(|m| (m.name.clone(), m.eos)).collect();
-    let open = super::open::build::<D>(scene, cx, dx, support, &fluids, &tracer_setup.tracers)?;
+    let open = super::open::build::<D>(scene, cx, dx, support, &fluids, &tracer_setup.tracers, gravity)?;
     if let Some(open) = &open {
         for z in open.zones.iter().filter(|z| z.is_inlet()) {
             if !seeds.iter().any(|sd| {

@@ -60,6 +60,9 @@ pub struct InletCfg {
     pub tracers: Option<std::collections::BTreeMap<String, f64>>,
     /// The `[[fluid]]` that enters (its name; default the first fluid).
     pub fluid: Option<String>,
+    /// Free-surface level at the inlet [m, height along −gravity]: the buffer holds fluid below it
+    /// only, at the hydrostatic pressure under it (not with `pressure`).
+    pub water_level: Option<f64>,
 }
 
 /// The piecewise-linear factor of `time_factor` at `t` (points sorted by time, at least one).
@@ -90,6 +93,9 @@ pub struct OutletCfg {
     pub velocity: Option<VelocityCfg>,
     /// Buffer pressure [Pa] (default 0) or `"extrapolated"`.
     pub pressure: Option<PressureCfg>,
+    /// Free-surface level at the outlet [m, height along −gravity]: the buffer takes the
+    /// hydrostatic pressure under it (not with `pressure`).
+    pub water_level: Option<f64>,
     /// Buffer layers (default ⌈support/dx⌉).
     pub layers: Option<usize>,
 }
@@ -109,7 +115,7 @@ pub(super) struct Open<D: Dim> {
 
 /// The scene's open boundaries (`fluids`: each `[[fluid]]`'s name and equation of state); `None`
 /// for a closed scene.
-pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, dx: f64, support: f64, fluids: &[(String, Tait)], tracers: &[crate::tracer::Tracer]) -> Result<Option<Open<D>>, SceneError> {
+pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, dx: f64, support: f64, fluids: &[(String, Tait)], tracers: &[crate::tracer::Tracer], gravity: D::Vector) -> Result<Option<Open<D>>, SceneError> {
     if scene.inlet.is_empty() && scene.outlet.is_empty() {
         return Ok(None);
     }
@@ -177,7 +183,25 @@ pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, dx: f64, support: f64, flui
         }
         // Internally the normal points from the fluid into the buffer.
         let normal = if inflow { n * -1.0 } else { n };
-        Ok(Zone { name: key.to_string(), kind: ZoneKind::Inlet { pressure: None, fluid: 0 }, origin: corners[0], normal, tangents, depth: layers as f64 * dx, margin: 0.5 * dx, inflow: Vec::new(), law: None, tracers: Vec::new() })
+        Ok(Zone { name: key.to_string(), kind: ZoneKind::Inlet { pressure: None, fluid: 0, level: None }, origin: corners[0], normal, tangents, depth: layers as f64 * dx, margin: 0.5 * dx, inflow: Vec::new(), law: None, tracers: Vec::new() })
+    };
+    // A free-surface level: needs gravity, and sets the pressure (so not with `pressure`).
+    let water_level = |key: &str, level: Option<f64>, with_pressure: bool| -> Result<Option<crate::open_boundary::WaterLevel>, SceneError> {
+        let lkey = format!("{key}.water_level");
+        match level {
+            None => Ok(None),
+            Some(_) if with_pressure => Err(cx.err(&lkey, "sets the buffer's pressure (hydrostatic under the level): give `pressure` or `water_level`, not both")),
+            Some(l) if !l.is_finite() => Err(cx.err(&lkey, format!("must be a finite height [m], got {l}"))),
+            Some(l) => {
+                let g = D::norm2(gravity).sqrt();
+                if g == 0.0 {
+                    return Err(cx.err(&lkey, "needs simulation.gravity (the level is a height against it)"));
+                }
+                let mut up = [0.0; 3];
+                up[..D::N].copy_from_slice(&D::to_vec(gravity * (-1.0 / g)));
+                Ok(Some(crate::open_boundary::WaterLevel { height: l, up, g }))
+            }
+        }
     };
     let pressure = |key: &str, p: &Option<PressureCfg>, default: Option<f64>| -> Result<Option<f64>, SceneError> {
         match p {
@@ -197,7 +221,11 @@ pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, dx: f64, support: f64, flui
             })?,
         };
         let eos = fluids[fluid].1;
-        z.kind = ZoneKind::Inlet { pressure: pressure(&format!("{key}.pressure"), &c.pressure, None)?, fluid };
+        let level = water_level(&key, c.water_level, c.pressure.is_some())?;
+        if level.is_some() && D::dot(gravity, z.normal).abs() > 1e-9 * D::norm2(gravity).sqrt() {
+            return Err(cx.err(&format!("{key}.normal"), "must be horizontal (perpendicular to gravity) for an inlet with a water_level"));
+        }
+        z.kind = ZoneKind::Inlet { pressure: pressure(&format!("{key}.pressure"), &c.pressure, None)?, fluid, level };
         z.tracers = super::tracers::values(tracers, cx, &key, c.tracers.as_ref())?;
         let vkey = format!("{key}.velocity");
         let inflow = z.normal * -1.0;
@@ -284,6 +312,17 @@ pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, dx: f64, support: f64, flui
             let at: Vec<D::Vector> = seeds.x[..columns].iter().map(|x| D::from_slice(&x[..D::N])).collect();
             z.law = Some(InflowLaw { columns: at, velocity: Arc::new(velocity) });
         }
+        // A water level: the buffer holds fluid below it only.
+        if let ZoneKind::Inlet { level: Some(l), .. } = z.kind {
+            let below: Vec<bool> = seeds.x.iter().map(|x| l.depth::<D>(D::from_slice(&x[..D::N])) > 0.0).collect();
+            if !below.iter().any(|&b| b) {
+                return Err(cx.err(&format!("{key}.water_level"), format!("{} m lies below every buffer particle of the inlet: no fluid would enter", l.height)));
+            }
+            let mut k = below.iter();
+            seeds.x.retain(|_| *k.next().unwrap());
+            let mut k = below.iter();
+            seeds.v.retain(|_| *k.next().unwrap());
+        }
         inlets.push((key, seeds));
         zones.push(z);
     }
@@ -311,7 +350,8 @@ pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, dx: f64, support: f64, flui
             }
             None => None,
         };
-        z.kind = ZoneKind::Outlet { pressure: pressure(&format!("{key}.pressure"), &c.pressure, Some(0.0))?, velocity };
+        let level = water_level(&key, c.water_level, c.pressure.is_some())?;
+        z.kind = ZoneKind::Outlet { pressure: pressure(&format!("{key}.pressure"), &c.pressure, Some(0.0))?, level, velocity };
         zones.push(z);
     }
     // Buffers must not overlap: a particle belongs to one (patches may touch: side by side they
@@ -319,7 +359,7 @@ pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, dx: f64, support: f64, flui
     let bare = |z: &Zone<D>| Zone { margin: 0.0, ..z.clone() };
     for (a, za) in zones.iter().enumerate() {
         for zb in &zones[a + 1..] {
-            if za.lattice(dx).iter().any(|&x| bare(zb).place(x) != Place::Fluid) || zb.lattice(dx).iter().any(|&x| bare(za).place(x) != Place::Fluid) {
+            if za.lattice(dx).iter().any(|&x| bare(zb).place(x) != Place::Fluid) || zb.lattice(dx).iter().any(|&x| bare(za).place(x) == Place::Buffer) {
                 return Err(cx.err(&zb.name, format!("its buffer overlaps the buffer of {}", za.name)));
             }
         }
