@@ -237,9 +237,11 @@ fn rayleigh_taylor_grows_at_the_linear_rate() {
 /// Internal seiche in a closed tank (1000 over 1800 kg/m³, layers 0.25 m, L = 1 m): rigid-lid
 /// linear theory gives T = 2π/ω, ω² = g k (ρ₁ − ρ₂)/(ρ₁ coth(k h₁) + ρ₂ coth(k h₂)), k = π/L,
 /// T = 2.615 s. The issue asks for the period within 3%. Measured at dx = 0.02 m (the interface
-/// smoothed over 2h = 0.08 m, a third of a layer): T = 2.52 s (−3.5%) from the zero crossings of
-/// the interface mode over the first 1.5 periods (2.50 s, −4.4%, over 2.3 periods); held here to
-/// 5% at this resolution, which misses the 3% asked; the finer run is in validation/multi_fluid.md.
+/// smoothed over 2h = 0.08 m, a third of a layer): T = 2.531 s (−3.2%, re-measured 2026-12-22; −3.5%
+/// before) from the zero crossings of the interface mode over the first 1.5 periods (2.50 s, −4.4%,
+/// over 2.3 periods); held here to 5% at this resolution, which misses the 3% asked; the finer run
+/// is in validation/multi_fluid.md. Without the interface repulsion the period is 2.547 s (−2.6%):
+/// like an interfacial tension the repulsion stiffens the interface and shortens the period.
 #[test]
 fn internal_seiche_has_the_rigid_lid_period() {
     let mut sim = case("internal_seiche_2d", &[]);
