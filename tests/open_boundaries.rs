@@ -381,6 +381,69 @@ fn an_open_channel_keeps_its_water_level_between_level_boundaries() {
     assert!((removed / nominal - 1.0).abs() < 0.02, "outlet flux {removed} against ρUd = {nominal}");
 }
 
+/// Water levels in 3D (rectangular patches): the open channel 0.3 m wide between free-slip side
+/// walls, d = 0.5 m, U = 0.5 m/s, dx = d/10, inlet and outlet at the level. Over t = 0.5–1.5 s the
+/// inlet creates ρ U d w = 75 kg/s within 2% (whole buffer columns of 6 × 10 particles, 15 kg, in
+/// 1 s), the outlet removes it within 5%, and the water in the channel stays within 2% of its
+/// initial mass. Measured: created 75.29 kg/s (+0.39%), removed 76.55 (+2.1%), mass −0.36%.
+#[test]
+fn an_open_channel_in_3d_runs_between_water_levels() {
+    let text = r#"
+[simulation]
+dimension = 3
+dx = 0.05
+h_over_dx = 1.3
+end_time = 1.5
+output_interval = 0.5
+gravity = [0.0, 0.0, -9.81]
+density_diffusion = { model = "fourtakas2019", delta = 0.1 }
+artificial_viscosity = 0.02
+domain = { min = [-0.5, -0.3, -0.2], max = [2.5, 0.6, 1.2] }
+
+[[fluid]]
+name = "water"
+density = 1000.0
+reference_speed = 2.5
+
+[[fill]]
+box = { min = [0.0, 0.0, 0.0], max = [2.2, 0.3, 0.5] }
+velocity = [0.5, 0.0, 0.0]
+
+[[boundary]]
+box = { min = [-0.4, 0.0, 0.0], max = [2.4, 0.3, 1.0] }
+open = ["left", "right", "z+"]
+slip = true
+
+[[inlet]]
+rectangle = [[0.0, 0.0, 0.0], [0.0, 0.3, 0.0], [0.0, 0.0, 0.8]]
+normal = [1.0, 0.0, 0.0]
+velocity = 0.5
+water_level = 0.5
+
+[[outlet]]
+rectangle = [[2.0, 0.0, 0.0], [2.0, 0.3, 0.0], [2.0, 0.0, 0.8]]
+normal = [1.0, 0.0, 0.0]
+water_level = 0.5
+"#;
+    let mut sim = sph_core::Simulation::from_toml_str(text, "open_channel_3d.toml", &[]).unwrap_or_else(|e| panic!("{e}"));
+    let mass = |sim: &sph_core::Simulation| {
+        let f = sim.frame();
+        (0..f.len()).filter(|&i| f.kind[i] == 0).map(|i| f.mass[i]).sum::<f64>()
+    };
+    let m0 = mass(&sim);
+    advance(&mut sim, 0.5);
+    let t = sim.open_boundary_totals();
+    let (c0, r0) = (t[0].1.mass_created, t[1].1.mass_removed);
+    advance(&mut sim, 1.5);
+    let t = sim.open_boundary_totals();
+    let (created, removed) = (t[0].1.mass_created - c0, t[1].1.mass_removed - r0);
+    let m1 = mass(&sim);
+    println!("3D open channel, t = 0.5-1.5 s: created {created:.2} kg/s, removed {removed:.2} kg/s (ρUdw = 75); mass {:+.2}%", 100.0 * (m1 / m0 - 1.0));
+    assert!((created / 75.0 - 1.0).abs() < 0.02, "inlet flux {created} kg/s against 75");
+    assert!((removed / 75.0 - 1.0).abs() < 0.05, "outlet flux {removed} kg/s against 75");
+    assert!((m1 / m0 - 1.0).abs() < 0.02, "the channel's water changed by {:+.2}%", 100.0 * (m1 / m0 - 1.0));
+}
+
 /// A water level is a height against gravity that sets the buffer's pressure: refused with a
 /// `pressure`, without gravity, on an inlet whose normal is not horizontal, or below every buffer
 /// particle.
