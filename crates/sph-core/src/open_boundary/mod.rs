@@ -248,9 +248,9 @@ impl<D: Dim> OpenBoundaries<D> {
             let i = base + l;
             let zone = &self.zones[self.places[l].0 as usize - 1];
             let (p_p, v_p) = match zone.kind {
-                ZoneKind::Inlet { level: Some(l), .. } => (Some(eos.background + eos.rho0 * l.g * l.depth::<D>(ps.x[i])), None),
+                ZoneKind::Inlet { level: Some(l), .. } => (Some(l.pressure::<D>(&eos, ps.x[i])), None),
                 ZoneKind::Inlet { pressure, .. } => (pressure, None),
-                ZoneKind::Outlet { level: Some(l), velocity, .. } => (Some(eos.background + eos.rho0 * l.g * l.depth::<D>(ps.x[i])), velocity),
+                ZoneKind::Outlet { level: Some(l), velocity, .. } => (Some(l.pressure::<D>(&eos, ps.x[i])), velocity),
                 ZoneKind::Outlet { pressure, velocity, .. } => (pressure, velocity),
             };
             match (p_p, val) {

@@ -2,6 +2,7 @@
 //! outward normal, and the buffer of `layers` particle layers behind it.
 
 use crate::dim::Dim;
+use crate::equations::eos::Tait;
 use std::sync::Arc;
 
 /// Inflow or outflow, with what each imposes (Tafuni et al. 2018, §3: each buffer quantity is
@@ -34,8 +35,9 @@ pub enum ZoneKind {
     },
 }
 
-/// The free-surface level of an inlet (a river, a spillway fed from a reservoir): the buffer's
-/// particles lie below it and take the hydrostatic pressure p = p_b + ρ₀ g (level − height).
+/// The free-surface level at an inlet (a river, a channel fed from a reservoir) or an outlet (the
+/// downstream level): the buffer's particles take the hydrostatic pressure under it,
+/// p = p_b + ρ₀ g (level − height); an inlet's buffer holds fluid below the level only.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct WaterLevel {
     /// Height of the free surface [m], measured along `up`.
@@ -50,6 +52,12 @@ impl WaterLevel {
     /// Depth of `x` below the level [m] (0 above it).
     pub fn depth<D: Dim>(&self, x: D::Vector) -> f64 {
         (self.height - D::dot(x, D::from_slice(&self.up[..D::N]))).max(0.0)
+    }
+
+    /// The hydrostatic pressure at `x` under the level in a fluid of equation of state `eos` [Pa]
+    /// (its background pressure included, as [`Tait::density`] takes it).
+    pub fn pressure<D: Dim>(&self, eos: &Tait, x: D::Vector) -> f64 {
+        eos.background + eos.rho0 * self.g * self.depth::<D>(x)
     }
 }
 

@@ -327,8 +327,8 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>, gaug
         seeds.retain(|sd| open.zones.iter().all(|z| z.place(D::from_slice(&sd.x)) == crate::open_boundary::Place::Fluid || (!z.is_inlet() && z.place(D::from_slice(&sd.x)) == crate::open_boundary::Place::Buffer)));
         super::open::check_walls::<D>(cx, open, dx, &boundary_sets)?;
         for (_, inlet) in &open.inlets {
-            for (x, v) in inlet.x.iter().zip(&inlet.v) {
-                seeds.push(Seed { x: *x, v: *v, p: None, fluid: inlet.fluid, fill: 0 });
+            for ((x, v), p) in inlet.x.iter().zip(&inlet.v).zip(&inlet.p) {
+                seeds.push(Seed { x: *x, v: *v, p: *p, fluid: inlet.fluid, fill: 0 });
             }
         }
     }

@@ -100,10 +100,12 @@ pub struct OutletCfg {
     pub layers: Option<usize>,
 }
 
-/// An inlet's buffer particles: positions and velocities, to seed as fluid `fluid` (material index).
+/// An inlet's buffer particles: positions, velocities and, where the inlet prescribes it, the
+/// pressure, to seed as fluid `fluid` (material index).
 pub(super) struct InletSeeds {
     pub(super) x: Vec<[f64; 3]>,
     pub(super) v: Vec<[f64; 3]>,
+    pub(super) p: Vec<Option<f64>>,
     pub(super) fluid: usize,
 }
 
@@ -282,7 +284,7 @@ pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, dx: f64, support: f64, flui
             }
             Ok(())
         };
-        let mut seeds = InletSeeds { x: Vec::new(), v: Vec::new(), fluid };
+        let mut seeds = InletSeeds { x: Vec::new(), v: Vec::new(), p: Vec::new(), fluid };
         let mut vmax: f64 = 0.0;
         let counts = z.counts(dx);
         let columns = counts.iter().product::<usize>();
@@ -312,9 +314,11 @@ pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, dx: f64, support: f64, flui
             let at: Vec<D::Vector> = seeds.x[..columns].iter().map(|x| D::from_slice(&x[..D::N])).collect();
             z.law = Some(InflowLaw { columns: at, velocity: Arc::new(velocity) });
         }
-        // A water level: the buffer holds fluid below it only.
+        // A water level: the buffer holds fluid below it only, at the hydrostatic pressure; a
+        // prescribed pressure is the buffer's from the start.
+        let at = |x: &[f64; 3]| D::from_slice(&x[..D::N]);
         if let ZoneKind::Inlet { level: Some(l), .. } = z.kind {
-            let below: Vec<bool> = seeds.x.iter().map(|x| l.depth::<D>(D::from_slice(&x[..D::N])) > 0.0).collect();
+            let below: Vec<bool> = seeds.x.iter().map(|x| l.depth::<D>(at(x)) > 0.0).collect();
             if !below.iter().any(|&b| b) {
                 return Err(cx.err(&format!("{key}.water_level"), format!("{} m lies below every buffer particle of the inlet: no fluid would enter", l.height)));
             }
@@ -322,6 +326,11 @@ pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, dx: f64, support: f64, flui
             seeds.x.retain(|_| *k.next().unwrap());
             let mut k = below.iter();
             seeds.v.retain(|_| *k.next().unwrap());
+            seeds.p = seeds.x.iter().map(|x| Some(l.pressure::<D>(&eos, at(x)))).collect();
+        } else if let ZoneKind::Inlet { pressure: Some(p), .. } = z.kind {
+            seeds.p = vec![Some(p); seeds.x.len()];
+        } else {
+            seeds.p = vec![None; seeds.x.len()];
         }
         inlets.push((key, seeds));
         zones.push(z);
