@@ -131,8 +131,13 @@ def main():
     lines += ["", "In the first second the free surface settles by about 1 cm (its particles' kernels are truncated) while",
               "both boundaries hold the level at d: that launches a surface wave which both level boundaries reflect (a",
               "fixed level reflects surface waves), so the mean speed swings by a few per cent with a period of about",
-              "4.3 s and does not decay over the run (plot). The surface deficit does not shrink with dx: in metres the",
-              "two resolutions agree, so at d/dx = 40 it exceeds the CI test's half-spacing criterion, a fixed fraction of dx.",
+              "4.3 s and does not decay over the run (plot). At d/dx = 40 the swing is larger (less numerical damping)",
+              "and **misses the 3% asked of the speed** (−3.5…+3.6%). The surface deficit does not shrink with dx: in metres",
+              "the two resolutions agree, so at d/dx = 40 it exceeds the CI test's half-spacing criterion, a fixed fraction",
+              "of dx. What would remove both: a start that is in balance with the SPH free surface (the level boundaries",
+              "at the settled level), or a damping zone for surface waves before the outlet; neither is built.",
+              "Two fluids: crossings counted from frames 0.1 s apart (each particle is 0.25% of a fluid's 2 s flux at",
+              "H/dx 20); the CI test's figures (tests/open_boundaries.rs) come from the same run stepped from Rust.",
               "", "![open channels](open_channels.png)", ""]
     (OUT / "open_channels.md").write_text("\n".join(lines))
     fig, ax = plt.subplots(1, 2, figsize=(11, 4))
