@@ -247,11 +247,10 @@ impl<D: Dim> OpenBoundaries<D> {
         for (&l, val) in buffer.iter().zip(&values) {
             let i = base + l;
             let zone = &self.zones[self.places[l].0 as usize - 1];
-            let (p_p, v_p) = match zone.kind {
-                ZoneKind::Inlet { level: Some(l), .. } => (Some(l.pressure::<D>(&eos, ps.x[i])), None),
-                ZoneKind::Inlet { pressure, .. } => (pressure, None),
-                ZoneKind::Outlet { level: Some(l), velocity, .. } => (Some(l.pressure::<D>(&eos, ps.x[i])), velocity),
-                ZoneKind::Outlet { pressure, velocity, .. } => (pressure, velocity),
+            let p_p = zone.kind.pressure_at::<D>(&eos, ps.x[i]);
+            let v_p = match zone.kind {
+                ZoneKind::Outlet { velocity, .. } => velocity,
+                ZoneKind::Inlet { .. } => None,
             };
             match (p_p, val) {
                 (Some(p), _) => ps.rho[i] = eos.density(p),
@@ -283,9 +282,8 @@ impl<D: Dim> OpenBoundaries<D> {
                 continue;
             }
             // It was an inlet buffer particle; which inlet now holds it just behind the plane?
-            let behind = |zn: &Zone<D>, margin: f64| zn.is_inlet() && zn.s(ps.x[i]) < 0.0 && zn.over_patch_within(ps.x[i], margin);
-            let found = self.zones.iter().position(|zn| behind(zn, 0.0)).or_else(|| self.zones.iter().position(|zn| behind(zn, zn.margin)));
-            if let Some(zi) = found {
+            let x = ps.x[i];
+            if let Some(zi) = first_over(&self.zones, |zn, margin| zn.is_inlet() && zn.s(x) < 0.0 && zn.over_patch_within(x, margin)) {
                 spawn.push((i, zi));
             }
         }
@@ -342,17 +340,11 @@ impl<D: Dim> OpenBoundaries<D> {
 /// none does. Zones side by side (two inlets of two fluids) share the margin at their common
 /// edge: a particle there belongs to the zone it lies over.
 fn locate<D: Dim>(zones: &[Zone<D>], x: D::Vector) -> (u16, Place) {
-    let mut within = (0, Place::Fluid);
-    for (z, zone) in zones.iter().enumerate() {
-        let p = zone.place(x);
-        if p != Place::Fluid {
-            if zone.over_patch_within(x, 0.0) {
-                return (z as u16 + 1, p);
-            }
-            if within.0 == 0 {
-                within = (z as u16 + 1, p);
-            }
-        }
-    }
-    within
+    first_over(zones, |z, margin| z.s(x) >= 0.0 && z.over_patch_within(x, margin)).map_or((0, Place::Fluid), |z| (z as u16 + 1, zones[z].place(x)))
+}
+
+/// The first zone for which `holds(zone, 0)` (a position over its patch itself), else the first
+/// for which `holds(zone, its margin)`.
+fn first_over<D: Dim>(zones: &[Zone<D>], holds: impl Fn(&Zone<D>, f64) -> bool) -> Option<usize> {
+    zones.iter().position(|z| holds(z, 0.0)).or_else(|| zones.iter().position(|z| holds(z, z.margin)))
 }

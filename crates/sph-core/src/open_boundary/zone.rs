@@ -35,6 +35,18 @@ pub enum ZoneKind {
     },
 }
 
+impl ZoneKind {
+    /// The pressure this boundary prescribes at `x` in a fluid of equation of state `eos` [Pa]:
+    /// the hydrostatic pressure under its water level, else its `pressure`; `None`: the density
+    /// is extrapolated.
+    pub fn pressure_at<D: Dim>(&self, eos: &Tait, x: D::Vector) -> Option<f64> {
+        match *self {
+            ZoneKind::Inlet { level: Some(l), .. } | ZoneKind::Outlet { level: Some(l), .. } => Some(l.pressure::<D>(eos, x)),
+            ZoneKind::Inlet { pressure, .. } | ZoneKind::Outlet { pressure, .. } => pressure,
+        }
+    }
+}
+
 /// The free-surface level at an inlet (a river, a channel fed from a reservoir) or an outlet (the
 /// downstream level): the buffer's particles take the hydrostatic pressure under it,
 /// p = p_b + ρ₀ g (level − height); an inlet's buffer holds fluid below the level only.

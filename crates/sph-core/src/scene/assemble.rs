@@ -236,8 +236,7 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>, gaug
     };
 
     // A fluid is used when a fill holds it or an inlet brings it.
-    let inlet_fluid = |c: &super::open::InletCfg| c.fluid.as_ref().map_or(Some(0), |n| scene.fluid.iter().position(|m| &m.name == n));
-    let used: Vec<bool> = (0..scene.fluid.len()).map(|f| seeds.iter().any(|sd| sd.fluid == f) || scene.inlet.iter().any(|c| inlet_fluid(c) == Some(f))).collect();
+    let used: Vec<bool> = (0..scene.fluid.len()).map(|f| seeds.iter().any(|sd| sd.fluid == f) || scene.inlet.iter().any(|c| c.fluid_index(scene) == Some(f))).collect();
     let mut materials = Vec::new();
     for (i, f) in scene.fluid.iter().enumerate() {
         let c0 = match (f.sound_speed, f.reference_speed) {

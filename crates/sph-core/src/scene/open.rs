@@ -65,6 +65,14 @@ pub struct InletCfg {
     pub water_level: Option<f64>,
 }
 
+impl InletCfg {
+    /// Index of the `[[fluid]]` that enters (`fluid`, default the first) among the scene's
+    /// fluids; `None` for an unknown name.
+    pub(super) fn fluid_index(&self, scene: &Scene) -> Option<usize> {
+        self.fluid.as_ref().map_or(Some(0), |n| scene.fluid.iter().position(|m| &m.name == n))
+    }
+}
+
 /// The piecewise-linear factor of `time_factor` at `t` (points sorted by time, at least one).
 fn table_at(points: &[[f64; 2]], t: f64) -> f64 {
     let k = points.partition_point(|q| q[0] <= t);
@@ -216,12 +224,10 @@ pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, dx: f64, support: f64, flui
     for (i, c) in scene.inlet.iter().enumerate() {
         let key = format!("inlet[{i}]");
         let mut z = patch(&key, &c.segment, &c.rectangle, &c.normal, c.layers, true)?;
-        let fluid = match &c.fluid {
-            None => 0,
-            Some(n) => fluids.iter().position(|f| &f.0 == n).ok_or_else(|| {
-                cx.err(&format!("{key}.fluid"), format!("unknown fluid `{n}` (the [[fluid]] names: {})", fluids.iter().map(|f| f.0.as_str()).collect::<Vec<_>>().join(", ")))
-            })?,
-        };
+        let fluid = c.fluid_index(scene).ok_or_else(|| {
+            let names: Vec<&str> = fluids.iter().map(|f| f.0.as_str()).collect();
+            cx.err(&format!("{key}.fluid"), format!("unknown fluid `{}` (the [[fluid]] names: {})", c.fluid.as_deref().unwrap_or(""), names.join(", ")))
+        })?;
         let eos = fluids[fluid].1;
         let level = water_level(&key, c.water_level, c.pressure.is_some())?;
         if level.is_some() && D::dot(gravity, z.normal).abs() > 1e-9 * D::norm2(gravity).sqrt() {
@@ -317,7 +323,7 @@ pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, dx: f64, support: f64, flui
         // A water level: the buffer holds fluid below it only, at the hydrostatic pressure; a
         // prescribed pressure is the buffer's from the start.
         let at = |x: &[f64; 3]| D::from_slice(&x[..D::N]);
-        if let ZoneKind::Inlet { level: Some(l), .. } = z.kind {
+        if let Some(l) = level {
             let below: Vec<bool> = seeds.x.iter().map(|x| l.depth::<D>(at(x)) > 0.0).collect();
             if !below.iter().any(|&b| b) {
                 return Err(cx.err(&format!("{key}.water_level"), format!("{} m lies below every buffer particle of the inlet: no fluid would enter", l.height)));
@@ -326,12 +332,8 @@ pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, dx: f64, support: f64, flui
             seeds.x.retain(|_| *k.next().unwrap());
             let mut k = below.iter();
             seeds.v.retain(|_| *k.next().unwrap());
-            seeds.p = seeds.x.iter().map(|x| Some(l.pressure::<D>(&eos, at(x)))).collect();
-        } else if let ZoneKind::Inlet { pressure: Some(p), .. } = z.kind {
-            seeds.p = vec![Some(p); seeds.x.len()];
-        } else {
-            seeds.p = vec![None; seeds.x.len()];
         }
+        seeds.p = seeds.x.iter().map(|x| z.kind.pressure_at::<D>(&eos, at(x))).collect();
         inlets.push((key, seeds));
         zones.push(z);
     }
@@ -365,10 +367,10 @@ pub(super) fn build<D: Dim>(scene: &Scene, cx: &Ctx, dx: f64, support: f64, flui
     }
     // Buffers must not overlap: a particle belongs to one (patches may touch: side by side they
     // share only their margins).
-    let bare = |z: &Zone<D>| Zone { margin: 0.0, ..z.clone() };
+    let over = |z: &Zone<D>, x: D::Vector| z.s(x) >= 0.0 && z.over_patch_within(x, 0.0);
     for (a, za) in zones.iter().enumerate() {
         for zb in &zones[a + 1..] {
-            if za.lattice(dx).iter().any(|&x| bare(zb).place(x) != Place::Fluid) || zb.lattice(dx).iter().any(|&x| bare(za).place(x) == Place::Buffer) {
+            if za.lattice(dx).iter().any(|&x| over(zb, x)) || zb.lattice(dx).iter().any(|&x| over(za, x) && za.s(x) < za.depth) {
                 return Err(cx.err(&zb.name, format!("its buffer overlaps the buffer of {}", za.name)));
             }
         }
