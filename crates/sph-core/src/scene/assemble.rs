@@ -517,7 +517,7 @@ fn build_world<D: Dim>(scene: &Scene, cx: &Ctx, warnings: &mut Vec<String>, gaug
     }
     let mut world = World::new(ps, sets, physics, settings, (lo, hi), bodies);
     if let Some(open) = open {
-        super::open::install(&cx, &mut world, open, dx)?;
+        super::open::install(cx, &mut world, open, dx)?;
     }
     if let Some(l) = linked {
         world.constraints = Box::new(l);
