@@ -236,12 +236,13 @@ fn rayleigh_taylor_grows_at_the_linear_rate() {
 
 /// Internal seiche in a closed tank (1000 over 1800 kg/m³, layers 0.25 m, L = 1 m): rigid-lid
 /// linear theory gives T = 2π/ω, ω² = g k (ρ₁ − ρ₂)/(ρ₁ coth(k h₁) + ρ₂ coth(k h₂)), k = π/L,
-/// T = 2.615 s. The issue asks for the period within 3%. Measured at dx = 0.02 m (the interface
-/// smoothed over 2h = 0.08 m, a third of a layer): T = 2.531 s (−3.2%, re-measured 2026-12-22; −3.5%
-/// before) from the zero crossings of the interface mode over the first 1.5 periods (2.50 s, −4.4%,
-/// over 2.3 periods); held here to 5% at this resolution, which misses the 3% asked; the finer run
-/// is in validation/multi_fluid.md. Without the interface repulsion the period is 2.547 s (−2.6%):
-/// like an interfacial tension the repulsion stiffens the interface and shortens the period.
+/// T = 2.615 s. The issue asks for the period within 3%, held here. Measured at dx = 0.02 m (the
+/// interface smoothed over 2h = 0.08 m, a third of a layer) from the zero crossings of the
+/// interface mode over the first 1.5 periods: T = 2.580 s (−1.3%) with the case's background
+/// pressure of 1 kPa. The background pressure shortens the period (the pair pressure term gives the
+/// lattice a stiffness that grows with the absolute pressure): at 5 kPa, the case before
+/// 2026-12-24, it was 2.531 s (−3.2%, which missed 3%), at 2 kPa −2.1%, without one −1.0%
+/// (docs/choosing-settings.md). The interface repulsion changes it by less than 0.1%.
 #[test]
 fn internal_seiche_has_the_rigid_lid_period() {
     let mut sim = case("internal_seiche_2d", &[]);
@@ -264,7 +265,7 @@ fn internal_seiche_has_the_rigid_lid_period() {
     assert!(crossings.len() >= 3, "the interface oscillates (zero crossings at {crossings:?})");
     let period = 2.0 * (crossings[crossings.len() - 1] - crossings[0]) / (crossings.len() - 1) as f64;
     println!("seiche: zero crossings {crossings:.3?}, period {period:.4} s, rigid-lid theory {theory:.4} s ({:+.1}%)", 100.0 * (period / theory - 1.0));
-    assert!((period / theory - 1.0).abs() < 0.05, "period {period:.3} s against {theory:.3} s");
+    assert!((period / theory - 1.0).abs() < 0.03, "period {period:.3} s against {theory:.3} s");
 }
 
 /// Height of the interface on the vertical line `x = x0` across a periodic width `width`: the
@@ -314,14 +315,14 @@ fn colour_front(f: &Frame, dx: f64, width: f64, x0: f64) -> f64 {
 /// to t* = 0.1, 0.2, ... 3.
 ///
 /// The issue's criteria (bubble within 5%, spike within 10% for t* ≤ 3) are NOT met. Measured at
-/// H/dx = 32 (frames of `sph run`, validation/rayleigh_taylor_he.md): both fronts lag the data; the
-/// bubble by up to 18.4% (t* = 0.8) of its displacement, falling to 6.2% at t* = 3; the spike by
-/// up to 28.1% (t* = 1.5), still 22.7% at t* = 3. The early growth is slow (σ ≈ 1.34 against
-/// the viscous linear rate 1.63 per unit t* over t* ≤ 0.5). With `interface_repulsion = 0` the lag
-/// is smaller (spike at most 20.1%, bubble 17.5%) but still outside the criteria; at H/dx = 64 the
-/// lag shrinks slowly (bubble at most 15.7%, 6.6% at t* = 3; spike at most 23.2%, 18.2% at t* = 3). What is held
-/// here is what is met: both fronts lag (never lead) the data from t* = 0.3, the bubble within 20% throughout
-/// and within 8% at t* = 3 (its lag shrinking after t* = 1), the spike within 30%.
+/// H/dx = 32 (frames of `sph run`, validation/rayleigh_taylor_he.md) with the case's background
+/// pressure of 100 Pa: both fronts lag the data; the bubble by up to 13.1% (t* = 0.8) of its
+/// displacement, 1.8% at t* = 3; the spike by up to 18.4% (t* = 1.0), 11.3% at t* = 3. With
+/// 1500 Pa (the case before 2026-12-24) the lags were 18.4% and 28.1% (the pair pressure term
+/// stiffens the particle lattice in proportion to the absolute pressure, docs/choosing-settings.md).
+/// What is held here is what is met, with a margin for round-off and platform: both fronts lag
+/// (never lead) the data from t* = 0.3, the bubble within 15% throughout and within 5% at t* = 3
+/// (its lag shrinking after t* = 1), the spike within 20%.
 #[test]
 fn rayleigh_taylor_he1999_bubble_and_spike_follow_the_data() {
     let (h, g) = (0.25f64, 9.81f64);
@@ -350,8 +351,8 @@ fn rayleigh_taylor_he1999_bubble_and_spike_follow_the_data() {
     for &(ts, eb, es) in errs.iter().filter(|e| e.0 >= 0.3 - 1e-9) {
         assert!(eb < 0.0 && es < 0.0, "at t* = {ts:.1} a front leads the data (bubble {:+.1}%, spike {:+.1}%)", 100.0 * eb, 100.0 * es);
     }
-    assert!(wb < 0.20, "bubble error {:.1}% (measured 18.4%; the issue asks 5%)", 100.0 * wb);
-    assert!(ws < 0.30, "spike error {:.1}% (measured 28.1%; the issue asks 10%)", 100.0 * ws);
+    assert!(wb < 0.15, "bubble error {:.1}% (measured 13.1%; the issue asks 5%)", 100.0 * wb);
+    assert!(ws < 0.20, "spike error {:.1}% (measured 18.4%; the issue asks 10%)", 100.0 * ws);
     let (e1, e3) = (errs[9].1.abs(), errs[29].1.abs());
-    assert!(e3 < 0.08 && e3 < 0.5 * e1, "bubble error at t* = 3 {:.1}% (at t* = 1: {:.1}%)", 100.0 * e3, 100.0 * e1);
+    assert!(e3 < 0.05 && e3 < 0.5 * e1, "bubble error at t* = 3 {:.1}% (at t* = 1: {:.1}%)", 100.0 * e3, 100.0 * e1);
 }

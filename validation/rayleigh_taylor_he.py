@@ -183,8 +183,11 @@ def main():
             name = f"rayleigh_taylor_he_fluids_n{n}.png"
             f2.savefig(os.path.join(ROOT, "validation", name), dpi=110)
             md.append(f"![fluids at t* = 1, 2, 3]({name})\n")
-    variants = [("n32_eps0_c30", "H/dx = 32, `simulation.interface_repulsion = 0` (no repulsion between the fluids)"),
-                ("n32_c44_partial", "H/dx = 32, the derived sound speeds (heavy 44.3 m/s, light 76.7 m/s), stopped at t* = 1.4")]
+    variants = [("n32_pb1500", "H/dx = 32, `fluid[0].background_pressure = 1500` (the case before 2026-12-24: about the heavy layer's weight)"),
+                ("n32_eps0", "H/dx = 32, `simulation.interface_repulsion = 0` (no repulsion between the fluids)"),
+                ("n32_c4", "H/dx = 32, `simulation.kernel = \"wendland_c4\"`"),
+                ("n32_h25", "H/dx = 32, `simulation.h_over_dx = 2.5`"),
+                ("n32_c44_partial", "H/dx = 32, the derived sound speeds (heavy 44.3 m/s, light 76.7 m/s), background pressure 1500 Pa, stopped at t* = 1.4")]
     if any(os.path.exists(os.path.join(a.out, v, "particles.h5")) for v, _ in variants):
         md.append("## Sensitivity (H/dx = 32)\n")
         md.append("Runs made with `--set` beside the case as written (their folders under the work folder; not re-run by this script).\n")
