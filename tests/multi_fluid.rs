@@ -47,11 +47,14 @@ fn two_layer_errors(f: &Frame, rho: (f64, f64), h1: f64, depth: f64, dx: f64) ->
 
 /// Two layers at 1.8:1 stay at rest (the criteria: interface rms displacement < 0.1 dx,
 /// speeds < 10⁻³ √(gH), pressure within 2% of the two-layer hydrostatic profile). Measured at
-/// dx = 0.02 m: interface rms 0.003 dx; pressure within 1.8% at t = 0.1 s and 0.9% after 0.6 s;
-/// rms speed 2-4 × 10⁻⁴ √(gH) after 0.2 s; the largest speed 1.3% √(gH) in the start-up at
-/// t = 0.1 s (a wall corner, as in the one-fluid still tank of tests/walls.rs), ≤ 1.5 × 10⁻³ after
-/// 0.5 s. The speed criterion is asserted on the rms after the start-up; the largest speed is
-/// held to 2 × 10⁻³ √(gH) after 0.5 s (the measured 1.5 × 10⁻³ misses the 10⁻³ asked).
+/// dx = 0.02 m: interface rms ≤ 0.003 dx; pressure within 1.8% at t = 0.1 s and 1.0% after 0.6 s;
+/// rms speed 9.8 × 10⁻⁴ √(gH) at t = 0.1 s, ≤ 3.4 × 10⁻⁴ from 0.3 s; the largest speed 3.4 × 10⁻³
+/// √(gH) in the start-up at t = 0.1 s (the top corner of the water at a side wall, as in the
+/// one-fluid still tank of tests/walls.rs), 1.2 × 10⁻³ at 0.3 s, ≤ 6.8 × 10⁻⁴ from 0.6 s. The
+/// speed criterion is asserted on the rms after the start-up and on the largest speed from 0.6 s;
+/// the start-up is held to 5 × 10⁻³. Until 2026-12-24 the dry wall particles above the free
+/// surface stayed in the multi-fluid pressure term and threw that corner particle at 1.3% of
+/// √(gH) (1.5 × 10⁻³ after 0.5 s; `terms/wall_pressure.rs`).
 #[test]
 fn two_layer_tank_at_1_8_to_1_stays_at_rest_on_the_hydrostatic_profile() {
     let mut sim = case("two_layer_tank_2d", &[]);
@@ -69,8 +72,9 @@ fn two_layer_tank_at_1_8_to_1_stays_at_rest_on_the_hydrostatic_profile() {
         if k > 0 {
             assert!(s_rms < 1e-3, "rms speed {s_rms:.2e} √(gH) at t = {t}");
         }
+        assert!(s_max < 5e-3, "largest speed {s_max:.2e} √(gH) at t = {t} (start-up)");
         if t >= 0.6 {
-            assert!(s_max < 2e-3, "largest speed {s_max:.2e} √(gH) at t = {t}");
+            assert!(s_max < 1e-3, "largest speed {s_max:.2e} √(gH) at t = {t}");
         }
     }
 }

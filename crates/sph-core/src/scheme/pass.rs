@@ -133,6 +133,7 @@ impl<D: Dim> CoreTerm<D, D::Vector> for ForceCore {
             ForceCore::Pressure(t) => FusedTerm::<D, D::Vector>::describe(t),
             ForceCore::WallPressure(t) => FusedTerm::<D, D::Vector>::describe(t),
             ForceCore::MultiFluidPressure(t) => FusedTerm::<D, D::Vector>::describe(t),
+            ForceCore::MultiFluidWallPressure(t) => FusedTerm::<D, D::Vector>::describe(t),
             ForceCore::BoundaryForce(t) => FusedTerm::<D, D::Vector>::describe(t),
         }
     }
@@ -141,6 +142,7 @@ impl<D: Dim> CoreTerm<D, D::Vector> for ForceCore {
             ForceCore::Pressure(t) => walk::<D, K, _, X, _, PERIODIC, BUF>(k, w, s, dst, src, t, extra, with_w, pairs, out),
             ForceCore::WallPressure(t) => walk::<D, K, _, X, _, PERIODIC, BUF>(k, w, s, dst, src, t, extra, with_w, pairs, out),
             ForceCore::MultiFluidPressure(t) => walk::<D, K, _, X, _, PERIODIC, BUF>(k, w, s, dst, src, t, extra, with_w, pairs, out),
+            ForceCore::MultiFluidWallPressure(t) => walk::<D, K, _, X, _, PERIODIC, BUF>(k, w, s, dst, src, t, extra, with_w, pairs, out),
             ForceCore::BoundaryForce(t) => walk::<D, K, _, X, _, PERIODIC, BUF>(k, w, s, dst, src, t, extra, with_w, pairs, out),
         }
     }

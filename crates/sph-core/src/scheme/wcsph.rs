@@ -167,11 +167,15 @@ impl<D: Dim> Scheme<D> for Wcsph<D> {
             .filter_map(|s| match s.kind {
                 SetKind::Fluid { fluid } | SetKind::Wall { fluid } => {
                     let e = w.physics.materials[fluid].eos;
-                    Some(format!("{}: Tait, ρ₀ {} kg/m³, c₀ {:.4} m/s, γ {}", s.name, e.rho0, e.c0, e.gamma))
+                    let bg = if e.background != 0.0 { format!(", background pressure {} Pa", e.background) } else { String::new() };
+                    Some(format!("{}: Tait, ρ₀ {} kg/m³, c₀ {:.4} m/s, γ {}{bg}", s.name, e.rho0, e.c0, e.gamma))
                 }
                 _ => None,
             })
             .collect();
+        if w.physics.materials.iter().any(|m| m.eos.background != 0.0) {
+            eos.push("background pressure: it stiffens the particle lattice in proportion; give the least that keeps P > 0 (docs/choosing-settings.md)".into());
+        }
         if self.solids {
             eos.push("solids: pressure extrapolated from the fluid (Adami, Hu & Adams 2012, eq. 27)".into());
         }

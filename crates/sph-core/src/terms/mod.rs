@@ -38,7 +38,7 @@ pub use continuity::Continuity;
 pub use inline::{ForceInline, Inlinable, Inline, RateInline};
 pub use multi_fluid_pressure::MultiFluidPressure;
 pub use pressure::Pressure;
-pub use wall_pressure::WallPressure;
+pub use wall_pressure::{MultiFluidWallPressure, WallPressure};
 pub use volume_continuity::VolumeContinuity;
 use std::fmt::Debug;
 use std::ops::Range;
@@ -87,6 +87,8 @@ pub enum ForceCore {
     WallPressure(WallPressure),
     /// Momentum pressure term for several fluids.
     MultiFluidPressure(MultiFluidPressure),
+    /// Momentum pressure term for several fluids between fluid and `adami2012` wall particles (dry ones left out).
+    MultiFluidWallPressure(MultiFluidWallPressure),
     /// Boundary force particles (fluid, reaction or contact).
     BoundaryForce(BoundaryForce),
 }

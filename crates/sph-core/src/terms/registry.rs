@@ -28,7 +28,7 @@ use super::laminar_viscosity::LaminarViscosity;
 use super::interface_repulsion::InterfaceRepulsion;
 use super::multi_fluid_pressure::MultiFluidPressure;
 use super::pressure::Pressure;
-use super::wall_pressure::WallPressure;
+use super::wall_pressure::{MultiFluidWallPressure, WallPressure};
 use super::volume_continuity::VolumeContinuity;
 use super::{ForceCore, Mirror, PairTerm, RateCore};
 use crate::dim::Dim;
@@ -65,14 +65,14 @@ fn pressure<D: Dim>(phys: &Physics<D>) -> ForceCore {
     }
 }
 
-/// The pressure term between fluid and `adami2012` wall particles: [`WallPressure`] (dry wall
-/// particles left out) with one fluid; with several the walls meet air, not nothing, above the
-/// water and keep Monaghan & Rafiee's form. Bodies keep the plain term: switching their solid
+/// The pressure term between fluid and `adami2012` wall particles, dry wall particles left out:
+/// [`WallPressure`] with one fluid, [`MultiFluidWallPressure`] (Monaghan & Rafiee's form) with
+/// several. Bodies keep the plain term: switching their solid
 /// particles in and out of the term as they pierce the surface broke tests/joints.rs's energy
 /// balance of the raft released in still water (validation/walls.md).
 fn wall_pressure<D: Dim>(phys: &Physics<D>) -> ForceCore {
     if phys.multi_fluid.is_some() {
-        ForceCore::MultiFluidPressure(MultiFluidPressure)
+        ForceCore::MultiFluidWallPressure(MultiFluidWallPressure)
     } else {
         ForceCore::WallPressure(WallPressure)
     }

@@ -24,6 +24,12 @@
 //! Dry particles stay in the continuity equation and the viscous terms, so fluid thrown at a dry wall still
 //! compresses against it, and its pressure (extrapolated onto the wall) then wets it.
 //!
+//! With several fluids the same rule holds with Monaghan & Rafiee's (P_i + P_j)/(ρ_i ρ_j) form
+//! ([`MultiFluidWallPressure`]): layers under a free surface meet dry wall particles above the top
+//! fluid exactly as one fluid does (the 1.8:1 two-layer tank's corner particle reached 1.3% of
+//! √(gH) with them in), while a wall beside air in a closed tank stays wet (the air around it is
+//! not above the background pressure with the wall below it, or the wall's support is full).
+//!
 //! Not for bodies (`registry::wall_pressure`): with their dry solid particles left out the
 //! floating box's and cylinder's drafts came nearer Archimedes' (−0.58%, −0.37% against −1.06%,
 //! −0.82%), but a particle switched in or out of the term as the body moves through the surface
@@ -33,6 +39,7 @@
 use super::{FusedTerm, State};
 use crate::dim::Dim;
 use crate::equations::momentum::pressure_factor;
+use super::multi_fluid_pressure::pressure_factor as multi_fluid_factor;
 
 /// The symmetric pressure term for fluid–wall pairs, zero for a dry wall particle.
 #[derive(Clone, Copy, Debug, Default)]
@@ -45,5 +52,44 @@ impl<D: Dim> FusedTerm<D, D::Vector> for WallPressure {
     #[inline(always)]
     fn pair(&self, s: &State<'_, D>, i: usize, j: usize, r_ij: D::Vector, _r: f64, fac: f64, acc: &mut D::Vector) {
         *acc -= r_ij * (fac * s.m[j] * s.wet[i] * s.wet[j] * pressure_factor(s.pr2[i], s.pr2[j]));
+    }
+}
+
+/// Monaghan & Rafiee's multi-fluid pressure term for fluid–wall pairs, zero for a dry wall particle.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct MultiFluidWallPressure;
+
+impl<D: Dim> FusedTerm<D, D::Vector> for MultiFluidWallPressure {
+    fn describe(&self) -> String {
+        "pressure: -Σ m_j (P_i + P_j)/(ρ_i ρ_j) ∇W (Monaghan & Rafiee 2013), dry wall particles (above the free surface) left out".into()
+    }
+    #[inline(always)]
+    fn pair(&self, s: &State<'_, D>, i: usize, j: usize, r_ij: D::Vector, _r: f64, fac: f64, acc: &mut D::Vector) {
+        *acc -= r_ij * (fac * s.m[j] * s.wet[i] * s.wet[j] * multi_fluid_factor(s.pr2[i], s.rho[i], s.pr2[j], s.rho[j]));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dim::D2;
+    use crate::terms::multi_fluid_pressure::MultiFluidPressure;
+    use glam::DVec2;
+
+    /// A wet wall particle gives Monaghan & Rafiee's term exactly; a dry one nothing.
+    #[test]
+    fn multi_fluid_wall_term_is_the_multi_fluid_term_for_a_wet_particle_and_zero_for_a_dry_one() {
+        let (rho, m, p) = ([1000.0, 1.2], [0.4, 0.4], [3.0e3, 2.0e3]);
+        let pr2 = [p[0] / (rho[0] * rho[0]), p[1] / (rho[1] * rho[1])];
+        let x = [DVec2::ZERO, DVec2::new(0.01, 0.0)];
+        let v = [DVec2::ZERO; 2];
+        let r_ij = x[0] - x[1];
+        for (wet, scale) in [([1.0, 1.0], 1.0), ([1.0, 0.0], 0.0)] {
+            let s = State::<D2> { x: &x, v: &v, rho: &rho, m: &m, pr2: &pr2, vol: &[], v_wall: &[], wet: &wet, rho0: &[] };
+            let (mut wall, mut plain) = (DVec2::ZERO, DVec2::ZERO);
+            FusedTerm::<D2, DVec2>::pair(&MultiFluidWallPressure, &s, 0, 1, r_ij, 0.01, -3.0, &mut wall);
+            FusedTerm::<D2, DVec2>::pair(&MultiFluidPressure, &s, 0, 1, r_ij, 0.01, -3.0, &mut plain);
+            assert!((wall - plain * scale).length() <= 1e-14 * plain.length(), "wet {wet:?}: {wall} against {plain}");
+        }
     }
 }
