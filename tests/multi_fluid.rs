@@ -242,11 +242,12 @@ fn rayleigh_taylor_grows_at_the_linear_rate() {
 /// linear theory gives T = 2π/ω, ω² = g k (ρ₁ − ρ₂)/(ρ₁ coth(k h₁) + ρ₂ coth(k h₂)), k = π/L,
 /// T = 2.615 s. The issue asks for the period within 3%, held here. Measured at dx = 0.02 m (the
 /// interface smoothed over 2h = 0.08 m, a third of a layer) from the zero crossings of the
-/// interface mode over the first 1.5 periods: T = 2.580 s (−1.3%) with the case's background
+/// interface mode over the first 1.5 periods: T = 2.586 s (−1.1%) with the case's background
 /// pressure of 1 kPa. The background pressure shortens the period (the pair pressure term gives the
-/// lattice a stiffness that grows with the absolute pressure): at 5 kPa, the case before
-/// 2026-12-24, it was 2.531 s (−3.2%, which missed 3%), at 2 kPa −2.1%, without one −1.0%
-/// (docs/choosing-settings.md). The interface repulsion changes it by less than 0.1%.
+/// lattice a stiffness that grows with the absolute pressure): at 5 kPa −2.2%, at 2 kPa −1.8%,
+/// without one −1.2% (docs/choosing-settings.md). The case before 2026-12-24 (5 kPa, and every
+/// wall particle, dry or not, in the multi-fluid pressure term) gave 2.531 s
+/// (−3.2%), which missed 3%. The interface repulsion changes it by less than 0.1%.
 #[test]
 fn internal_seiche_has_the_rigid_lid_period() {
     let mut sim = case("internal_seiche_2d", &[]);

@@ -149,8 +149,8 @@ def seiche(work, md):
         per = 2 * (z[-1] - z[0]) / (len(z) - 1) if len(z) > 1 else float("nan")
         md.append(f"| {dx} | {len(z)} | {per:.3f} s | {100 * (per / T - 1):+.1f}% |")
         ax.plot(t, a, label=f"dx = {dx}")
-    md.append("\nBackground pressure 1 kPa (the case since 2026-12-24). With the former 5 kPa (≈ ρgH) the same runs gave 2.499 s (−4.4%) and 2.569 s (−1.8%): "
-              "the pair pressure term stiffens the particle lattice in proportion to the absolute pressure (docs/choosing-settings.md).\n")
+    md.append("\nBackground pressure 1 kPa (the case since 2026-12-24). The case before (5 kPa ≈ ρgH, and every wall particle, dry or not, in the multi-fluid pressure term) gave "
+              "2.499 s (−4.4%) and 2.569 s (−1.8%): the pair pressure term stiffens the particle lattice in proportion to the absolute pressure (docs/choosing-settings.md).\n")
     ax.set_xlabel("t [s]"); ax.set_ylabel("interface mode [m]"); ax.legend(); fig.tight_layout(); fig.savefig(os.path.join(ROOT, "validation", "multi_fluid_seiche.png"), dpi=110)
     md.append("\n![seiche](multi_fluid_seiche.png)\n")
 
