@@ -32,6 +32,8 @@ def main():
           "Pressure: up to the air's offset, as a fraction of the floor pressure; speeds over √(gH), H = 0.5 m.\n"]
     for DX, name in [(0.02, "air_water_tank"), (0.01, "air_water_tank_dx0.01")]:
         section(md, DX, os.path.join(WORK, name))
+    md.append("The open-topped tank with the air's free surface (cases/two_layer_tank_2d.toml at 1000:1, validation/multi_fluid.md) "
+              "misses every criterion: interface rms 0.1–0.3 dx, pressure off by up to 26%.\n")
     open(os.path.join(ROOT, "validation", "air_water_tank.md"), "w").write("\n".join(md) + "\n")
     print("\n".join(md))
 
@@ -76,8 +78,7 @@ def section(md, DX, OUT):
     md.append(f"From t = 1.5 s (the start-up over): interface rms {late['iface']:.3f} dx; pressure {100 * late['p']:.2f}% "
               f"({100 * late['pw']:.2f}% in the water below its two rows next to the air: the error sits in the water's rows within a kernel of the air); "
               f"rms speed water {late['vw']:.2e}, air {late['va']:.2e} √(gH) (< 1e-3: water {ok(late['vw'], 1e-3)}, air {ok(late['va'], 1e-3)}); "
-              f"largest water {late['mw']:.2e}, air {late['ma']:.2e}. The open-topped tank with the air's free surface (cases/two_layer_tank_2d.toml at 1000:1, validation/multi_fluid.md) "
-              "misses every criterion: interface rms 0.1–0.3 dx, pressure off by up to 26%.\n")
+              f"largest water {late['mw']:.2e}, air {late['ma']:.2e}.\n")
 
 
 if __name__ == "__main__":
